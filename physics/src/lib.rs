@@ -1,0 +1,10 @@
+//! Plain-Rust physics of the robot-contact co-simulation (no FFI).
+//!
+//! Each module is one part of `../shared/spec/MODEL.md`; the FMUs, the master and the
+//! benchmarks all call into this crate so the equations exist once.
+
+pub mod arm;
+pub mod controller;
+pub mod double_s;
+pub mod environment;
+pub mod plant;
