@@ -1,0 +1,636 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the value store and the
+//! checks every call goes through. Safe Rust; the C boundary is in `ffi`.
+
+use crate::logging::{Log, Logger, Status};
+use crate::variables::{Causality, VarType, Variability, Variable};
+use crate::{Model, Values};
+use std::fmt;
+
+/// The states of the FMI 2.0 Co-Simulation state machine (FMI 2.0.4 §4.2.4). The
+/// `stepInProgress`/`stepCanceled` states never occur: every `fmi2DoStep` completes before
+/// it returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Phase::Instantiated => "instantiated",
+            Phase::InitializationMode => "initialization mode",
+            Phase::StepComplete => "step complete",
+            Phase::StepFailed => "step failed",
+            Phase::Terminated => "terminated",
+            Phase::Error => "error",
+            Phase::Fatal => "fatal",
+        })
+    }
+}
+
+impl Phase {
+    pub(crate) fn to_byte(self) -> u8 {
+        self as u8
+    }
+
+    pub(crate) fn from_byte(byte: u8) -> Option<Phase> {
+        [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::StepFailed,
+            Phase::Terminated,
+            Phase::Error,
+            Phase::Fatal,
+        ]
+        .get(byte as usize)
+        .copied()
+    }
+}
+
+/// Phases in which values may be read (FMI 2.0.4 allows reading for diagnosis after an
+/// error, too).
+const READABLE: &[Phase] = &[
+    Phase::InitializationMode,
+    Phase::StepComplete,
+    Phase::StepFailed,
+    Phase::Terminated,
+    Phase::Error,
+];
+const WRITABLE: &[Phase] = &[
+    Phase::Instantiated,
+    Phase::InitializationMode,
+    Phase::StepComplete,
+];
+const STATUS_QUERY: &[Phase] = &[Phase::StepComplete, Phase::StepFailed, Phase::Terminated];
+/// Every phase but fatal: where FMU-state functions, reset and debug logging are legal.
+pub(crate) const NOT_FATAL: &[Phase] = &[
+    Phase::Instantiated,
+    Phase::InitializationMode,
+    Phase::StepComplete,
+    Phase::StepFailed,
+    Phase::Terminated,
+    Phase::Error,
+];
+
+/// Everything an FMU state saves: the whole dynamic content of an instance.
+#[derive(Clone)]
+pub(crate) struct Core<M> {
+    pub(crate) phase: Phase,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) last_successful_time: f64,
+    pub(crate) values: Values,
+    pub(crate) model: Option<M>,
+    pub(crate) outputs_stale: bool,
+}
+
+/// A value type the FMI get/set functions move (Real, Integer, Boolean).
+pub trait Slot: Copy {
+    const TYPE: VarType;
+    /// The C type the importer passes (`fmi2Real`, `fmi2Integer`, `fmi2Boolean`).
+    type C: Copy;
+    fn to_c(self) -> Self::C;
+    fn from_c(c: Self::C) -> Self;
+    fn store(values: &Values) -> &[Self];
+    fn store_mut(values: &mut Values) -> &mut [Self];
+}
+
+impl Slot for f64 {
+    const TYPE: VarType = VarType::Real;
+    type C = f64;
+    fn to_c(self) -> f64 {
+        self
+    }
+    fn from_c(c: f64) -> f64 {
+        c
+    }
+    fn store(values: &Values) -> &[f64] {
+        &values.reals
+    }
+    fn store_mut(values: &mut Values) -> &mut [f64] {
+        &mut values.reals
+    }
+}
+
+impl Slot for i32 {
+    const TYPE: VarType = VarType::Integer;
+    type C = i32;
+    fn to_c(self) -> i32 {
+        self
+    }
+    fn from_c(c: i32) -> i32 {
+        c
+    }
+    fn store(values: &Values) -> &[i32] {
+        &values.integers
+    }
+    fn store_mut(values: &mut Values) -> &mut [i32] {
+        &mut values.integers
+    }
+}
+
+impl Slot for bool {
+    const TYPE: VarType = VarType::Boolean;
+    type C = std::ffi::c_int;
+    fn to_c(self) -> std::ffi::c_int {
+        std::ffi::c_int::from(self)
+    }
+    /// FMI 2.0 booleans are C ints: any non-zero value is true.
+    fn from_c(c: std::ffi::c_int) -> bool {
+        c != 0
+    }
+    fn store(values: &Values) -> &[bool] {
+        &values.booleans
+    }
+    fn store_mut(values: &mut Values) -> &mut [bool] {
+        &mut values.booleans
+    }
+}
+
+pub(crate) struct Instance<M: Model> {
+    pub(crate) logger: Logger,
+    pub(crate) guid: String,
+    variables: Vec<Variable>,
+    /// Position in `variables` of each value reference, per type.
+    by_reference: [Vec<usize>; 3],
+    real_inputs: Vec<usize>,
+    starts: Values,
+    /// Scratch copy of the values, so a failed step restores them without allocating.
+    backup: Values,
+    pub(crate) core: Core<M>,
+}
+
+fn type_slot(ty: VarType) -> usize {
+    match ty {
+        VarType::Real => 0,
+        VarType::Integer => 1,
+        VarType::Boolean => 2,
+    }
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(logger: Logger, guid: String, variables: Vec<Variable>) -> Self {
+        let mut by_reference: [Vec<usize>; 3] = Default::default();
+        for (index, v) in variables.iter().enumerate() {
+            let table = &mut by_reference[type_slot(v.var_type)];
+            let slot = v.value_reference as usize;
+            if table.len() <= slot {
+                table.resize(slot + 1, usize::MAX);
+            }
+            table[slot] = index;
+        }
+        let real_inputs = variables
+            .iter()
+            .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
+            .map(|v| v.value_reference as usize)
+            .collect();
+        let starts = Values::from_starts(&variables);
+        Instance {
+            logger,
+            guid,
+            by_reference,
+            real_inputs,
+            backup: starts.clone(),
+            core: Core {
+                phase: Phase::Instantiated,
+                time: 0.0,
+                start_time: 0.0,
+                stop_time: None,
+                last_successful_time: 0.0,
+                values: starts.clone(),
+                model: None,
+                outputs_stale: true,
+            },
+            starts,
+            variables,
+        }
+    }
+
+    /// Logs an error for `function` and returns `fmi2Error`.
+    pub(crate) fn error(&self, function: &str, message: fmt::Arguments<'_>) -> Status {
+        self.logger
+            .log(Status::Error, format_args!("{function}: {message}"));
+        Status::Error
+    }
+
+    pub(crate) fn info(&self, message: fmt::Arguments<'_>) {
+        self.logger.log(Status::Ok, message);
+    }
+
+    pub(crate) fn info_enabled(&self) -> bool {
+        self.logger.is_enabled(Status::Ok)
+    }
+
+    /// Refuses a call that the state machine does not allow in the current phase.
+    pub(crate) fn require(&self, function: &str, allowed: &[Phase]) -> Result<(), Status> {
+        if allowed.contains(&self.core.phase) {
+            Ok(())
+        } else {
+            let list: Vec<String> = allowed.iter().map(|p| p.to_string()).collect();
+            Err(self.error(
+                function,
+                format_args!(
+                    "not allowed in state '{}' (allowed in: {})",
+                    self.core.phase,
+                    list.join(", ")
+                ),
+            ))
+        }
+    }
+
+    fn variable(&self, ty: VarType, vr: u32) -> Option<&Variable> {
+        let index = *self.by_reference[type_slot(ty)].get(vr as usize)?;
+        self.variables.get(index)
+    }
+
+    /// The first Real input that is NaN or infinite, as (name, value).
+    fn non_finite_input(&self) -> Option<(&'static str, f64)> {
+        self.real_inputs.iter().find_map(|&slot| {
+            let x = self.core.values.reals[slot];
+            (!x.is_finite()).then(|| {
+                let index = self.by_reference[0][slot];
+                (self.variables[index].name, x)
+            })
+        })
+    }
+
+    /// Brings calculated outputs up to date with the inputs and parameters.
+    fn refresh_outputs(&mut self, function: &str) -> Result<Status, Status> {
+        if !self.core.outputs_stale {
+            return Ok(Status::Ok);
+        }
+        match self.core.phase {
+            Phase::InitializationMode => {
+                let mut model = M::configure(&self.core.values)
+                    .map_err(|e| self.error(function, format_args!("{e}")))?;
+                model.start(&mut self.core.values, self.core.time);
+                self.core.model = Some(model);
+            }
+            Phase::StepComplete => {}
+            // After a failure or termination the last computed outputs are what is read.
+            _ => return Ok(Status::Ok),
+        }
+        if let Some((name, value)) = self.non_finite_input() {
+            return Err(self.error(
+                function,
+                format_args!(
+                    "input `{name}` = {value}: inputs must be finite to compute the outputs"
+                ),
+            ));
+        }
+        let time = self.core.time;
+        let Core { values, model, .. } = &mut self.core;
+        let model = model
+            .as_mut()
+            .expect("configured in initialization mode or later");
+        let mut log = Log::new(&self.logger);
+        model.update_outputs(values, time, &mut log);
+        self.core.outputs_stale = false;
+        Ok(if log.warned() {
+            Status::Warning
+        } else {
+            Status::Ok
+        })
+    }
+
+    pub(crate) fn get<T: Slot>(
+        &mut self,
+        function: &str,
+        refs: &[u32],
+        out: &mut [T::C],
+    ) -> Status {
+        if let Err(status) = self.require(function, READABLE) {
+            return status;
+        }
+        let mut needs_outputs = false;
+        for &vr in refs {
+            match self.variable(T::TYPE, vr) {
+                None => {
+                    return self.error(
+                        function,
+                        format_args!(
+                            "unknown value reference {vr} (no {} variable has it)",
+                            T::TYPE.as_str()
+                        ),
+                    );
+                }
+                Some(v) => {
+                    needs_outputs |= matches!(v.causality, Causality::Output | Causality::Local);
+                }
+            }
+        }
+        let status = if needs_outputs {
+            match self.refresh_outputs(function) {
+                Ok(status) => status,
+                Err(status) => return status,
+            }
+        } else {
+            Status::Ok
+        };
+        let store = T::store(&self.core.values);
+        for (slot, &vr) in out.iter_mut().zip(refs) {
+            *slot = store[vr as usize].to_c();
+        }
+        status
+    }
+
+    /// Why `v` may not be set in the current phase, if it may not.
+    fn set_refusal(&self, v: &Variable) -> Option<String> {
+        let phase = self.core.phase;
+        match v.causality {
+            Causality::Input => None,
+            Causality::Parameter => match v.variability {
+                Variability::Fixed | Variability::Constant
+                    if phase == Phase::StepComplete || v.variability == Variability::Constant =>
+                {
+                    Some(format!(
+                        "`{}` is a {} parameter: it can be set only before initialization ends (state '{phase}')",
+                        v.name,
+                        v.variability.as_str()
+                    ))
+                }
+                _ => None,
+            },
+            other => Some(format!(
+                "`{}` has causality {}: it can never be set",
+                v.name,
+                other.as_str()
+            )),
+        }
+    }
+
+    pub(crate) fn set<T: Slot>(&mut self, function: &str, refs: &[u32], values: &[T::C]) -> Status {
+        if let Err(status) = self.require(function, WRITABLE) {
+            return status;
+        }
+        let mut tunable_changed = false;
+        for &vr in refs {
+            let Some(v) = self.variable(T::TYPE, vr) else {
+                return self.error(
+                    function,
+                    format_args!(
+                        "unknown value reference {vr} (no {} variable has it)",
+                        T::TYPE.as_str()
+                    ),
+                );
+            };
+            if let Some(reason) = self.set_refusal(v) {
+                return self.error(function, format_args!("{reason}"));
+            }
+            tunable_changed |= v.causality == Causality::Parameter;
+        }
+        let reconfigure = tunable_changed && self.core.phase == Phase::StepComplete;
+        if reconfigure {
+            let store = T::store(&self.core.values);
+            let backup = T::store_mut(&mut self.backup);
+            for &vr in refs {
+                backup[vr as usize] = store[vr as usize];
+            }
+        }
+        let store = T::store_mut(&mut self.core.values);
+        for (&vr, &value) in refs.iter().zip(values) {
+            store[vr as usize] = T::from_c(value);
+        }
+        if reconfigure {
+            match M::configure(&self.core.values) {
+                Ok(model) => self.core.model = Some(model),
+                Err(e) => {
+                    let backup = T::store(&self.backup);
+                    let store = T::store_mut(&mut self.core.values);
+                    for &vr in refs {
+                        store[vr as usize] = backup[vr as usize];
+                    }
+                    return self.error(function, format_args!("{e} (the previous value is kept)"));
+                }
+            }
+        }
+        self.core.outputs_stale = true;
+        Status::Ok
+    }
+
+    pub(crate) fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        const F: &str = "fmi2SetupExperiment";
+        if let Err(status) = self.require(F, &[Phase::Instantiated]) {
+            return status;
+        }
+        if !start_time.is_finite() {
+            return self.error(F, format_args!("startTime = {start_time}: must be finite"));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return self.error(
+                F,
+                format_args!("stopTime = {stop}: must be finite and >= startTime = {start_time}"),
+            );
+        }
+        if let Some(tol) = tolerance
+            && self.info_enabled()
+        {
+            self.info(format_args!(
+                "{F}: tolerance {tol} noted; the FMU integrates with fixed steps (solver.maxStep where it has one)"
+            ));
+        }
+        self.core.start_time = start_time;
+        self.core.time = start_time;
+        self.core.last_successful_time = start_time;
+        self.core.stop_time = stop_time;
+        Status::Ok
+    }
+
+    pub(crate) fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(status) = self.require("fmi2EnterInitializationMode", &[Phase::Instantiated]) {
+            return status;
+        }
+        self.core.phase = Phase::InitializationMode;
+        self.core.time = self.core.start_time;
+        self.core.outputs_stale = true;
+        Status::Ok
+    }
+
+    pub(crate) fn exit_initialization_mode(&mut self) -> Status {
+        const F: &str = "fmi2ExitInitializationMode";
+        if let Err(status) = self.require(F, &[Phase::InitializationMode]) {
+            return status;
+        }
+        match M::configure(&self.core.values) {
+            Ok(mut model) => {
+                model.start(&mut self.core.values, self.core.time);
+                self.core.model = Some(model);
+                self.core.phase = Phase::StepComplete;
+                self.core.outputs_stale = true;
+                Status::Ok
+            }
+            Err(e) => self.error(
+                F,
+                format_args!(
+                    "{e} (the FMU stays in initialization mode; set a valid value and call again)"
+                ),
+            ),
+        }
+    }
+
+    pub(crate) fn do_step(&mut self, current: f64, step: f64) -> Status {
+        const F: &str = "fmi2DoStep";
+        if let Err(status) = self.require(F, &[Phase::StepComplete]) {
+            return status;
+        }
+        let time = self.core.time;
+        if !(step.is_finite() && step > 0.0) {
+            return self.error(
+                F,
+                format_args!("communicationStepSize = {step}: must be finite and > 0"),
+            );
+        }
+        let tolerance = 1e-9 * time.abs().max(1.0);
+        if !current.is_finite() || (current - time).abs() > tolerance {
+            return self.error(
+                F,
+                format_args!(
+                    "currentCommunicationPoint = {current} does not match the FMU's time {time}"
+                ),
+            );
+        }
+        let model = self
+            .core
+            .model
+            .as_ref()
+            .expect("configured at exitInitializationMode");
+        let max_step = model.max_step_size();
+        if step > max_step {
+            return self.error(
+                F,
+                format_args!(
+                    "communicationStepSize = {step}: must be <= {max_step} s for this FMU"
+                ),
+            );
+        }
+        if let Some(stop) = self.core.stop_time
+            && current + step > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return self.error(
+                F,
+                format_args!(
+                    "a step of {step} from {current} passes the stop time {stop} set by fmi2SetupExperiment"
+                ),
+            );
+        }
+        if let Some((name, value)) = self.non_finite_input() {
+            return self.error(
+                F,
+                format_args!("input `{name}` = {value}: inputs must be finite (the FMU keeps its state at t = {time})"),
+            );
+        }
+        if self.info_enabled() {
+            self.info(format_args!("{F}: t = {current}, h = {step}"));
+        }
+        self.backup.reals.copy_from_slice(&self.core.values.reals);
+        self.backup
+            .integers
+            .copy_from_slice(&self.core.values.integers);
+        self.backup
+            .booleans
+            .copy_from_slice(&self.core.values.booleans);
+        let Core { values, model, .. } = &mut self.core;
+        let model = model
+            .as_mut()
+            .expect("configured at exitInitializationMode");
+        let mut log = Log::new(&self.logger);
+        let result = model.do_step(values, current, step, &mut log);
+        let warned = log.warned();
+        match result {
+            Ok(()) => {
+                self.core.time = current + step;
+                self.core.last_successful_time = self.core.time;
+                self.core.outputs_stale = true;
+                if warned { Status::Warning } else { Status::Ok }
+            }
+            Err(e) => {
+                self.core.values.reals.copy_from_slice(&self.backup.reals);
+                self.core
+                    .values
+                    .integers
+                    .copy_from_slice(&self.backup.integers);
+                self.core
+                    .values
+                    .booleans
+                    .copy_from_slice(&self.backup.booleans);
+                self.core.phase = Phase::StepFailed;
+                self.logger.log(
+                    Status::Discard,
+                    format_args!("{F}: step from t = {current} by {step} discarded: {e} (state kept at t = {current})"),
+                );
+                Status::Discard
+            }
+        }
+    }
+
+    pub(crate) fn terminate(&mut self) -> Status {
+        if let Err(status) =
+            self.require("fmi2Terminate", &[Phase::StepComplete, Phase::StepFailed])
+        {
+            return status;
+        }
+        self.core.phase = Phase::Terminated;
+        Status::Ok
+    }
+
+    pub(crate) fn reset(&mut self) -> Status {
+        if let Err(status) = self.require("fmi2Reset", NOT_FATAL) {
+            return status;
+        }
+        self.core = Core {
+            phase: Phase::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            last_successful_time: 0.0,
+            values: self.starts.clone(),
+            model: None,
+            outputs_stale: true,
+        };
+        Status::Ok
+    }
+
+    pub(crate) fn status_query(&self, function: &str) -> Result<(), Status> {
+        self.require(function, STATUS_QUERY)
+    }
+
+    /// `fmi2Terminated`: the FMU wants the simulation to end once it reached its stop time.
+    pub(crate) fn wants_to_terminate(&self) -> bool {
+        self.core
+            .stop_time
+            .is_some_and(|stop| self.core.time >= stop - 1e-9 * stop.abs().max(1.0))
+    }
+
+    pub(crate) fn value_counts(&self) -> [usize; 3] {
+        [
+            self.starts.reals.len(),
+            self.starts.integers.len(),
+            self.starts.booleans.len(),
+        ]
+    }
+
+    /// Rebuilds the model from restored values (after deserializing an FMU state).
+    pub(crate) fn rebuild_model(&self, core: &mut Core<M>) -> Result<(), String> {
+        core.model = match core.phase {
+            Phase::Instantiated | Phase::InitializationMode => None,
+            _ => Some(M::configure(&core.values).map_err(|e| e.0)?),
+        };
+        core.outputs_stale = true;
+        Ok(())
+    }
+}

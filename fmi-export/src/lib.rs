@@ -1,0 +1,118 @@
+//! The FMI 2.0 Co-Simulation export layer shared by the robot, controller and environment
+//! FMUs.
+//!
+//! A model crate implements [`Model`] (its variables and its step) and calls
+//! [`export_fmu!`]; this crate supplies the 44 C functions of FMI 2.0, the state machine,
+//! argument and permission checks, logging, FMU state and its serialization, and the
+//! generated modelDescription.xml and documentation.
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod documentation;
+pub mod ffi;
+mod instance;
+mod logging;
+pub mod model_description;
+mod state;
+pub mod units;
+mod variables;
+
+pub use instance::Phase;
+#[doc(hidden)]
+pub use instance::Slot;
+pub use logging::Log;
+pub use variables::{
+    Boolean, Causality, Initial, Integer, Real, Start, Values, VarType, Variability, Variable,
+};
+
+/// The log categories every FMU declares, with their meaning.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
+    ("logStatusError", "Messages of calls that return fmi2Error"),
+    ("logStatusFatal", "Messages of calls that return fmi2Fatal"),
+    (
+        "logAll",
+        "Every message, including information on each call",
+    ),
+];
+
+/// What a model tells the export layer about itself.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    /// The FMI `modelIdentifier`: the shared library's and the `.fmu` file's name.
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub default_stop_time: f64,
+    pub default_step_size: f64,
+}
+
+/// A failure of the model, reported to the importer with the message as given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError(pub String);
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// A model that the layer turns into an FMI 2.0 Co-Simulation FMU.
+///
+/// Every dynamic quantity of the model (states, filter memories, anything a step changes)
+/// must live in [`Values`]: the layer's FMU state, its serialization and `fmi2Reset` only
+/// save and restore the values, and rebuild the model itself with [`Model::configure`].
+pub trait Model: Sized + Clone + Send + 'static {
+    const INFO: ModelInfo;
+
+    /// The one declaration of the variables (from [`declare_variables!`]).
+    fn variables() -> Vec<Variable>;
+
+    /// Checks the parameters and builds what is derived from them (a planned trajectory,
+    /// parameter structs). Called when initialization ends and whenever a tunable
+    /// parameter changes; an error names the parameter, its value and the rule.
+    fn configure(values: &Values) -> Result<Self, ModelError>;
+
+    /// Sets the initial states from the parameters, at the start time.
+    fn start(&mut self, values: &mut Values, time: f64);
+
+    /// Computes every output from the states and the current inputs at `time`.
+    fn update_outputs(&mut self, values: &mut Values, time: f64, log: &mut Log);
+
+    /// Advances the states from `time` to `time + step`, inputs held. On error the layer
+    /// restores the values it had before the call.
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        time: f64,
+        step: f64,
+        log: &mut Log,
+    ) -> Result<(), ModelError>;
+
+    /// The largest communication step the model accepts (a step that would take hours to
+    /// compute is refused instead of hanging the importer).
+    fn max_step_size(&self) -> f64 {
+        1e6
+    }
+
+    /// An HTML fragment with the model's equations, for `documentation/index.html`.
+    fn equations_html() -> &'static str;
+}
+
+/// Exports a [`Model`] as the 44 `fmi2*` C functions of an FMI 2.0 shared library.
+///
+/// Invoke once, in the model crate's `lib.rs` (a `cdylib`).
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::__export_functions!($model);
+    };
+}

@@ -1,0 +1,185 @@
+//! FMU states (`fmi2GetFMUstate` and friends) and their byte serialization.
+//!
+//! A serialized state is `MAGIC`, the GUID, the phase and times, the three value arrays
+//! and a SHA-256 checksum of all that; deserializing checks every length before reading,
+//! so a truncated, corrupted or foreign blob is refused rather than read out of bounds.
+
+use crate::Model;
+use crate::instance::{Core, Instance, Phase};
+use sha2::{Digest, Sha256};
+
+const MAGIC: &[u8; 8] = b"RCFMUST1";
+const CHECKSUM_LEN: usize = 32;
+
+/// A saved FMU state, handed to the importer as an opaque pointer.
+pub(crate) struct Snapshot<M> {
+    pub(crate) core: Core<M>,
+}
+
+pub(crate) fn serialize<M: Model>(instance: &Instance<M>, core: &Core<M>) -> Vec<u8> {
+    let mut out = Vec::with_capacity(serialized_size(instance, core));
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&(instance.guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(instance.guid.as_bytes());
+    out.push(core.phase.to_byte());
+    for x in [core.time, core.start_time, core.last_successful_time] {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out.push(u8::from(core.stop_time.is_some()));
+    out.extend_from_slice(&core.stop_time.unwrap_or(0.0).to_le_bytes());
+    out.extend_from_slice(&(core.values.reals.len() as u32).to_le_bytes());
+    for x in &core.values.reals {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out.extend_from_slice(&(core.values.integers.len() as u32).to_le_bytes());
+    for x in &core.values.integers {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out.extend_from_slice(&(core.values.booleans.len() as u32).to_le_bytes());
+    out.extend(core.values.booleans.iter().map(|&b| u8::from(b)));
+    let checksum = Sha256::digest(&out);
+    out.extend_from_slice(&checksum);
+    out
+}
+
+pub(crate) fn serialized_size<M: Model>(instance: &Instance<M>, core: &Core<M>) -> usize {
+    MAGIC.len()
+        + 4
+        + instance.guid.len()
+        + 1
+        + 3 * 8
+        + 1
+        + 8
+        + 4
+        + 8 * core.values.reals.len()
+        + 4
+        + 4 * core.values.integers.len()
+        + 4
+        + core.values.booleans.len()
+        + CHECKSUM_LEN
+}
+
+/// Reads bytes in order, refusing to go past the end.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&end| end <= self.bytes.len());
+        match end {
+            Some(end) => {
+                let slice = &self.bytes[self.at..end];
+                self.at = end;
+                Ok(slice)
+            }
+            None => Err(format!(
+                "truncated: {what} needs {n} bytes at offset {} of {}",
+                self.at,
+                self.bytes.len()
+            )),
+        }
+    }
+
+    fn u32(&mut self, what: &str) -> Result<u32, String> {
+        let b = self.take(4, what)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    fn f64(&mut self, what: &str) -> Result<f64, String> {
+        let b = self.take(8, what)?;
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(f64::from_le_bytes(a))
+    }
+
+    fn count(&mut self, what: &str, expected: usize) -> Result<usize, String> {
+        let n = self.u32(what)? as usize;
+        if n == expected {
+            Ok(n)
+        } else {
+            Err(format!("{what}: {n} in the blob, this FMU has {expected}"))
+        }
+    }
+}
+
+pub(crate) fn deserialize<M: Model>(
+    instance: &Instance<M>,
+    bytes: &[u8],
+) -> Result<Core<M>, String> {
+    if bytes.len() < MAGIC.len() + CHECKSUM_LEN {
+        return Err(format!(
+            "truncated: {} bytes is shorter than any FMU state",
+            bytes.len()
+        ));
+    }
+    let (body, checksum) = bytes.split_at(bytes.len() - CHECKSUM_LEN);
+    let mut r = Reader { bytes: body, at: 0 };
+    if r.take(MAGIC.len(), "magic")? != MAGIC {
+        return Err("not an FMU state of this project (bad magic bytes)".to_owned());
+    }
+    let guid_len = r.u32("GUID length")? as usize;
+    let guid = r.take(guid_len, "GUID")?;
+    if guid != instance.guid.as_bytes() {
+        return Err(format!(
+            "the state belongs to another model (GUID {}, this FMU is {})",
+            String::from_utf8_lossy(guid),
+            instance.guid
+        ));
+    }
+    if Sha256::digest(body).as_slice() != checksum {
+        return Err("corrupted: the checksum does not match the content".to_owned());
+    }
+    let phase_byte = r.take(1, "phase")?[0];
+    let phase =
+        Phase::from_byte(phase_byte).ok_or_else(|| format!("unknown phase {phase_byte}"))?;
+    let time = r.f64("time")?;
+    let start_time = r.f64("start time")?;
+    let last_successful_time = r.f64("last successful time")?;
+    let has_stop = r.take(1, "stop-time flag")?[0] != 0;
+    let stop = r.f64("stop time")?;
+    let [n_real, n_int, n_bool] = instance.value_counts();
+    let n = r.count("Real values", n_real)?;
+    let mut values = instance.core.values.clone();
+    for slot in values.reals.iter_mut().take(n) {
+        *slot = r.f64("Real value")?;
+    }
+    let n = r.count("Integer values", n_int)?;
+    for slot in values.integers.iter_mut().take(n) {
+        let b = r.take(4, "Integer value")?;
+        *slot = i32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+    }
+    let n = r.count("Boolean values", n_bool)?;
+    let bools = r.take(n, "Boolean values")?;
+    for (slot, &b) in values.booleans.iter_mut().zip(bools) {
+        *slot = b != 0;
+    }
+    if r.at != body.len() {
+        return Err(format!(
+            "{} unexpected bytes after the values",
+            body.len() - r.at
+        ));
+    }
+    if ![time, start_time, last_successful_time]
+        .iter()
+        .all(|t| t.is_finite())
+    {
+        return Err("a time in the state is not finite".to_owned());
+    }
+    let mut core = Core {
+        phase,
+        time,
+        start_time,
+        stop_time: has_stop.then_some(stop),
+        last_successful_time,
+        values,
+        model: None,
+        outputs_stale: true,
+    };
+    instance.rebuild_model(&mut core)?;
+    Ok(core)
+}

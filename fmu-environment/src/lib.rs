@@ -1,0 +1,162 @@
+//! The environment FMU (MODEL.md §3): the contact force of a wall on the tool tip.
+#![deny(unsafe_op_in_unsafe_fn)]
+
+use contact_physics::environment::{Disturbance, DisturbanceGating, EnvironmentParams, WallModel};
+use fmi_export::{
+    Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
+};
+use nalgebra::Vector2;
+
+fmi_export::declare_variables! {
+    real {
+        TIP_X = Variable::real("tip.x", Input, Continuous, 0.3649).unit("m")
+            .describe("Tool tip position along the wall normal"),
+        TIP_Y = Variable::real("tip.y", Input, Continuous, 0.3418).unit("m")
+            .describe("Tool tip position along the wall"),
+        TIP_VX = Variable::real("tip.vx", Input, Continuous, 0.0).unit("m/s")
+            .describe("Tool tip velocity along the wall normal"),
+        TIP_VY = Variable::real("tip.vy", Input, Continuous, 0.0).unit("m/s")
+            .describe("Tool tip velocity along the wall"),
+        FORCE_FX = Variable::real("force.fx", Output, Continuous, 0.0).unit("N")
+            .describe("Normal contact force on the tool, F_x = -(F_n + d) (negative: the wall pushes back)")
+            .depends_on(&["tip.x", "tip.vx"]),
+        FORCE_FY = Variable::real("force.fy", Output, Continuous, 0.0).unit("N")
+            .describe("Tangential friction force on the tool, F_t = -mu (F_n + d) tanh(v_y / v_eps)")
+            .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
+        FORCE_NORMAL = Variable::real("force.normal", Output, Continuous, 0.0).unit("N")
+            .describe("Normal force magnitude F_n + d (wall force plus the disturbance where it applies)")
+            .depends_on(&["tip.x", "tip.vx"]),
+        PENETRATION = Variable::real("penetration", Output, Continuous, 0.0).unit("m")
+            .describe("Penetration delta = tip.x - wall.x (negative: in free space)")
+            .depends_on(&["tip.x"]),
+        POWER = Variable::real("power", Output, Continuous, 0.0).unit("W")
+            .describe("Power F . v delivered by the environment to the tool")
+            .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
+        WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
+            .describe("Position of the wall surface (the wall occupies x > wall.x)"),
+        WALL_K = Variable::real("wall.k", Parameter, Fixed, 1e6).unit("N/m").min(0.0)
+            .describe("Wall stiffness K_env (N/m^n for hunt-crossley)"),
+        WALL_D = Variable::real("wall.d", Parameter, Fixed, 1e2).unit("N.s/m").min(0.0)
+            .describe("Wall damping D_env of the kelvin-voigt model"),
+        WALL_N = Variable::real("wall.n", Parameter, Fixed, 1.5).min(0.0)
+            .describe("Hunt-Crossley exponent n (> 0)"),
+        WALL_LAMBDA = Variable::real("wall.lambda", Parameter, Fixed, 0.0).min(0.0)
+            .describe("Hunt-Crossley damping lambda (N.s/m^(n+1))"),
+        DISTURBANCE_A = Variable::real("disturbance.A", Parameter, Fixed, 10.0).unit("N")
+            .describe("Disturbance amplitude A of d(t) = A sin(2 pi t / T + phi) + B"),
+        DISTURBANCE_B = Variable::real("disturbance.B", Parameter, Fixed, 50.0).unit("N")
+            .describe("Disturbance offset B"),
+        DISTURBANCE_T = Variable::real("disturbance.T", Parameter, Fixed, 22.0).unit("s").min(0.0)
+            .describe("Disturbance period T (> 0)"),
+        DISTURBANCE_PHI = Variable::real("disturbance.phi", Parameter, Fixed, 0.0).unit("rad").display_unit("deg")
+            .describe("Disturbance phase phi"),
+        FRICTION_MU = Variable::real("friction.mu", Parameter, Fixed, 0.0).min(0.0)
+            .describe("Tangential friction coefficient mu (0: frictionless wall)"),
+        FRICTION_V_EPS = Variable::real("friction.vEps", Parameter, Fixed, 1e-3).unit("m/s").min(0.0)
+            .describe("Velocity scale v_eps of the tanh friction law (> 0)"),
+    }
+    integer {
+        WALL_MODEL = Variable::integer("wall.model", Parameter, Fixed, 2).min(0.0).max(3.0)
+            .describe("Normal contact law")
+            .choices(&[(0, "none"), (1, "elastic"), (2, "kelvin-voigt"), (3, "hunt-crossley")]),
+        DISTURBANCE_GATING = Variable::integer("disturbance.gating", Parameter, Fixed, 0).min(0.0).max(1.0)
+            .describe("Where the disturbance acts")
+            .choices(&[(0, "only while in contact"), (1, "always")]),
+    }
+    boolean {
+        IN_CONTACT = Variable::boolean("inContact", Output, Discrete, false)
+            .describe("True while the tip penetrates the wall (penetration > 0)")
+            .depends_on(&["tip.x"]),
+        DISTURBANCE_ENABLED = Variable::boolean("disturbance.enabled", Parameter, Fixed, false)
+            .describe("Switches the normal disturbance d(t) of the variable-environment scenarios on"),
+    }
+}
+
+/// The environment model: its parameters, checked once; it has no state of its own.
+#[derive(Clone, Debug)]
+pub struct Environment {
+    params: EnvironmentParams,
+}
+
+fn integer_choice<T: TryFrom<i32>>(value: i32, name: &str, rule: &str) -> Result<T, ModelError> {
+    T::try_from(value).map_err(|_| ModelError(format!("parameter `{name}` = {value}: {rule}")))
+}
+
+impl Model for Environment {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "environment",
+        model_name: "Contact environment",
+        description: "A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction.",
+        default_stop_time: 2.0,
+        default_step_size: 1e-5,
+    };
+
+    fn variables() -> Vec<Variable> {
+        variables()
+    }
+
+    fn configure(v: &Values) -> Result<Self, ModelError> {
+        let params = EnvironmentParams {
+            model: integer_choice::<WallModel>(
+                v[WALL_MODEL],
+                "wall.model",
+                "must be 0 (none), 1 (elastic), 2 (kelvin-voigt) or 3 (hunt-crossley)",
+            )?,
+            wall_x: v[WALL_X],
+            k: v[WALL_K],
+            d: v[WALL_D],
+            n: v[WALL_N],
+            lambda: v[WALL_LAMBDA],
+            disturbance: Disturbance {
+                enabled: v[DISTURBANCE_ENABLED],
+                amplitude: v[DISTURBANCE_A],
+                offset: v[DISTURBANCE_B],
+                period: v[DISTURBANCE_T],
+                phase: v[DISTURBANCE_PHI],
+                gating: integer_choice::<DisturbanceGating>(
+                    v[DISTURBANCE_GATING],
+                    "disturbance.gating",
+                    "must be 0 (only while in contact) or 1 (always)",
+                )?,
+            },
+            mu: v[FRICTION_MU],
+            v_eps: v[FRICTION_V_EPS],
+        };
+        params.validate().map_err(|e| ModelError(e.to_string()))?;
+        Ok(Environment { params })
+    }
+
+    fn start(&mut self, _values: &mut Values, _time: f64) {}
+
+    fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {
+        let contact = self.params.contact(
+            time,
+            Vector2::new(v[TIP_X], v[TIP_Y]),
+            Vector2::new(v[TIP_VX], v[TIP_VY]),
+        );
+        v[FORCE_FX] = contact.force.x;
+        v[FORCE_FY] = contact.force.y;
+        v[FORCE_NORMAL] = contact.normal;
+        v[PENETRATION] = contact.penetration;
+        v[POWER] = contact.power;
+        v[IN_CONTACT] = contact.in_contact;
+    }
+
+    fn do_step(
+        &mut self,
+        _values: &mut Values,
+        _time: f64,
+        _step: f64,
+        _log: &mut Log,
+    ) -> Result<(), ModelError> {
+        // The wall has no state: its outputs at the new time follow from the inputs alone.
+        Ok(())
+    }
+
+    fn equations_html() -> &'static str {
+        include_str!("equations.html")
+    }
+}
+
+#[cfg(feature = "export")]
+fmi_export::export_fmu!(Environment);

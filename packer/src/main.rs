@@ -1,0 +1,59 @@
+//! `fmu-packer [--out DIR] [--no-build] [--binary MODEL:PLATFORM=PATH]...`
+//!
+//! Builds the release libraries and writes one `.fmu` per model into DIR (default `dist`).
+
+use fmu_packer::{ExtraBinary, PackOptions, package, workspace_root};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let mut options = PackOptions {
+        out_dir: workspace_root().join("dist"),
+        build: true,
+        extra_binaries: Vec::new(),
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let result = match arg.as_str() {
+            "--out" => args
+                .next()
+                .map(|d| options.out_dir = PathBuf::from(d))
+                .ok_or("--out needs a directory".to_owned()),
+            "--no-build" => {
+                options.build = false;
+                Ok(())
+            }
+            "--binary" => match args.next().map(|s| s.parse::<ExtraBinary>()) {
+                Some(Ok(extra)) => {
+                    options.extra_binaries.push(extra);
+                    Ok(())
+                }
+                Some(Err(e)) => Err(e.to_string()),
+                None => Err("--binary needs MODEL:PLATFORM=PATH".to_owned()),
+            },
+            "-h" | "--help" => {
+                println!(
+                    "usage: fmu-packer [--out DIR] [--no-build] [--binary MODEL:PLATFORM=PATH]..."
+                );
+                return ExitCode::SUCCESS;
+            }
+            other => Err(format!("unknown argument '{other}' (see --help)")),
+        };
+        if let Err(message) = result {
+            eprintln!("fmu-packer: {message}");
+            return ExitCode::from(2);
+        }
+    }
+    match package(&options) {
+        Ok(paths) => {
+            for path in paths {
+                println!("{}", path.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("fmu-packer: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
