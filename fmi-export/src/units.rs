@@ -54,6 +54,7 @@ pub const UNITS: &[UnitDef] = &[
     unit("N.m", 1, 2, -2, 0),
     unit("N/m", 1, 0, -2, 0),
     unit("N.s/m", 1, 0, -1, 0),
+    unit("N.m.s/rad", 1, 2, -1, -1),
     unit("J", 1, 2, -2, 0),
     unit("W", 1, 2, -3, 0),
     unit("1/s", 0, 0, -1, 0),

@@ -35,9 +35,11 @@ impl FmuSpec {
 
 /// The FMUs this project builds.
 pub fn all_fmus() -> Result<Vec<FmuSpec>, PackError> {
-    Ok(vec![FmuSpec::of::<environment::Environment>(
-        "fmu-environment",
-    )?])
+    Ok(vec![
+        FmuSpec::of::<robot::Robot>("fmu-robot")?,
+        FmuSpec::of::<controller::Controller>("fmu-controller")?,
+        FmuSpec::of::<environment::Environment>("fmu-environment")?,
+    ])
 }
 
 #[derive(Debug)]

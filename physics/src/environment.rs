@@ -1,1 +1,622 @@
-//! TODO
+//! The wall, its disturbance and its friction, MODEL §3: a pure function of time and
+//! tip state, so the environment FMU has no state of its own to integrate.
+//!
+//! Decisions where MODEL §3 leaves room:
+//! - The clip at ≥ 0 applies to the wall's own force Fn only; the disturbance d is an
+//!   external push added after the clip (with A > B it can pull, as the user asked).
+//! - `normal` (the FMU's `force.normal`) is Fn + d whenever d applies, so with
+//!   gating = always it reads d in free space.
+//! - Friction needs a surface: Ft acts only while δ > 0, and its normal load
+//!   Fn + d is taken as ≥ 0, so friction only ever dissipates.
+
+use nalgebra::Vector2;
+
+use crate::arm::ParamError;
+
+/// Constitutive law of the wall's normal force (`wall.model`).
+#[repr(i32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WallModel {
+    /// Free space: the wall exerts no force (δ and the in-contact flag are still
+    /// reported, so a contact-gated disturbance still acts for δ > 0).
+    None = 0,
+    /// Spring: K δ.
+    Elastic = 1,
+    /// Spring and damper in parallel, the paper's Eq. (9): K δ + D δ̇.
+    #[default]
+    KelvinVoigt = 2,
+    /// Nonlinear spring and penetration-scaled damper: K δⁿ + λ δⁿ δ̇.
+    HuntCrossley = 3,
+}
+
+impl TryFrom<i32> for WallModel {
+    /// The rejected FMU value.
+    type Error = i32;
+
+    fn try_from(value: i32) -> Result<Self, i32> {
+        match value {
+            0 => Ok(Self::None),
+            1 => Ok(Self::Elastic),
+            2 => Ok(Self::KelvinVoigt),
+            3 => Ok(Self::HuntCrossley),
+            other => Err(other),
+        }
+    }
+}
+
+/// When the normal disturbance acts (`disturbance.gating`).
+#[repr(i32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DisturbanceGating {
+    /// Only while the tip penetrates the wall: it acts at the contact interface.
+    #[default]
+    Contact = 0,
+    /// At all times, in free space too.
+    Always = 1,
+}
+
+impl TryFrom<i32> for DisturbanceGating {
+    /// The rejected FMU value.
+    type Error = i32;
+
+    fn try_from(value: i32) -> Result<Self, i32> {
+        match value {
+            0 => Ok(Self::Contact),
+            1 => Ok(Self::Always),
+            other => Err(other),
+        }
+    }
+}
+
+/// Normal disturbance d(t) = A sin(2π t / T + φ) + B, the paper's Eq. (10); it pushes
+/// the tool out of the wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disturbance {
+    /// `disturbance.enabled`.
+    pub enabled: bool,
+    /// A, `disturbance.A` (N).
+    pub amplitude: f64,
+    /// B, `disturbance.B` (N).
+    pub offset: f64,
+    /// T, `disturbance.T` (s).
+    pub period: f64,
+    /// φ, `disturbance.phi` (rad).
+    pub phase: f64,
+    /// `disturbance.gating`.
+    pub gating: DisturbanceGating,
+}
+
+impl Default for Disturbance {
+    /// MODEL §3 values, switched off as in the fixed-environment runs.
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            amplitude: 10.0,
+            offset: 50.0,
+            period: 22.0,
+            phase: 0.0,
+            gating: DisturbanceGating::Contact,
+        }
+    }
+}
+
+/// Parameters of the environment FMU (MODEL §3, names in §10).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvironmentParams {
+    /// `wall.model`.
+    pub model: WallModel,
+    /// Wall surface x (m), `wall.x`; the wall occupies x > `wall_x`.
+    pub wall_x: f64,
+    /// K_env (N/m, or N/mⁿ for hunt-crossley), `wall.k`.
+    pub k: f64,
+    /// D_env (N·s/m), `wall.d`, used by kelvin-voigt.
+    pub d: f64,
+    /// Hunt-crossley exponent n, `wall.n`.
+    pub n: f64,
+    /// Hunt-crossley damping λ (N·s/mⁿ⁺¹), `wall.lambda`.
+    pub lambda: f64,
+    /// The normal disturbance.
+    pub disturbance: Disturbance,
+    /// Coulomb friction coefficient μ, `friction.mu`.
+    pub mu: f64,
+    /// Tangential speed (m/s) over which friction's tanh saturates, `friction.vEps`.
+    pub v_eps: f64,
+}
+
+impl Default for EnvironmentParams {
+    /// MODEL §3 defaults (the paper's Table III wall, no disturbance, no friction).
+    fn default() -> Self {
+        Self {
+            model: WallModel::KelvinVoigt,
+            wall_x: 0.5,
+            k: 1e6,
+            d: 1e2,
+            n: 1.5,
+            lambda: 0.0,
+            disturbance: Disturbance::default(),
+            mu: 0.0,
+            v_eps: 1e-3,
+        }
+    }
+}
+
+/// What the environment returns for one tip state.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ContactOutput {
+    /// F on the tool tip, (−(Fn + d), Ft) (N): `force.fx`, `force.fy`.
+    pub force: Vector2<f64>,
+    /// Fn + d, with d counted only when it applies (N): `force.normal`.
+    pub normal: f64,
+    /// δ = x − `wall.x`, signed, > 0 inside the wall (m): `penetration`.
+    pub penetration: f64,
+    /// δ > 0: `inContact`.
+    pub in_contact: bool,
+    /// F·v, the power delivered to the tool (W): `power`.
+    pub power: f64,
+}
+
+impl EnvironmentParams {
+    /// Checks every parameter, whatever the wall model, so that switching
+    /// `wall.model` later never exposes an invalid value.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let error = |parameter: &str, value: f64, rule: &'static str| ParamError {
+            parameter: parameter.to_owned(),
+            value,
+            rule,
+        };
+        let finite = |parameter: &str, value: f64| {
+            if value.is_finite() {
+                Ok(())
+            } else {
+                Err(error(parameter, value, "must be finite"))
+            }
+        };
+        let non_negative = |parameter: &str, value: f64| {
+            if value.is_finite() && value >= 0.0 {
+                Ok(())
+            } else {
+                Err(error(parameter, value, "must be finite and >= 0"))
+            }
+        };
+        let positive = |parameter: &str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(error(parameter, value, "must be finite and > 0"))
+            }
+        };
+        finite("wall.x", self.wall_x)?;
+        non_negative("wall.k", self.k)?;
+        non_negative("wall.d", self.d)?;
+        positive("wall.n", self.n)?;
+        non_negative("wall.lambda", self.lambda)?;
+        finite("disturbance.A", self.disturbance.amplitude)?;
+        finite("disturbance.B", self.disturbance.offset)?;
+        positive("disturbance.T", self.disturbance.period)?;
+        finite("disturbance.phi", self.disturbance.phase)?;
+        non_negative("friction.mu", self.mu)?;
+        positive("friction.vEps", self.v_eps)?;
+        Ok(())
+    }
+
+    /// d(t) (N) if the disturbance is enabled, else 0, regardless of contact: the
+    /// gating is applied by [`Self::contact`].
+    pub fn disturbance_at(&self, t: f64) -> f64 {
+        let d = &self.disturbance;
+        if d.enabled {
+            d.amplitude * (std::f64::consts::TAU * t / d.period + d.phase).sin() + d.offset
+        } else {
+            0.0
+        }
+    }
+
+    /// The force on the tool for a tip at `tip_position` moving at `tip_velocity`
+    /// (world frame, MODEL §1) at time `t`.
+    pub fn contact(
+        &self,
+        t: f64,
+        tip_position: Vector2<f64>,
+        tip_velocity: Vector2<f64>,
+    ) -> ContactOutput {
+        let penetration = tip_position.x - self.wall_x;
+        let rate = tip_velocity.x;
+        let in_contact = penetration > 0.0;
+        let wall = if in_contact {
+            let raw = match self.model {
+                WallModel::None => 0.0,
+                WallModel::Elastic => self.k * penetration,
+                WallModel::KelvinVoigt => self.k * penetration + self.d * rate,
+                WallModel::HuntCrossley => penetration.powf(self.n) * (self.k + self.lambda * rate),
+            };
+            // The wall never pulls; written so that a NaN stays visible.
+            if raw < 0.0 { 0.0 } else { raw }
+        } else {
+            0.0
+        };
+        let disturbance_applies = self.disturbance.enabled
+            && (in_contact || self.disturbance.gating == DisturbanceGating::Always);
+        let disturbance = if disturbance_applies {
+            self.disturbance_at(t)
+        } else {
+            0.0
+        };
+        let normal = wall + disturbance;
+        let tangential = if in_contact && self.mu != 0.0 {
+            -self.mu * normal.max(0.0) * (tip_velocity.y / self.v_eps).tanh()
+        } else {
+            0.0
+        };
+        let force = Vector2::new(-normal, tangential);
+        ContactOutput {
+            force,
+            normal,
+            penetration,
+            in_contact,
+            power: force.dot(&tip_velocity),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tip(x: f64, y: f64) -> Vector2<f64> {
+        Vector2::new(x, y)
+    }
+
+    fn with_model(model: WallModel) -> EnvironmentParams {
+        EnvironmentParams {
+            model,
+            ..EnvironmentParams::default()
+        }
+    }
+
+    #[track_caller]
+    fn assert_close(actual: f64, expected: f64, tol: f64) {
+        assert!(
+            (actual - expected).abs() <= tol,
+            "{actual} != {expected} (tol {tol})"
+        );
+    }
+
+    #[test]
+    fn defaults_are_model_section_3() {
+        let p = EnvironmentParams::default();
+        assert_eq!(p.model, WallModel::KelvinVoigt);
+        assert_eq!(
+            (p.wall_x, p.k, p.d, p.n, p.lambda),
+            (0.5, 1e6, 1e2, 1.5, 0.0)
+        );
+        assert_eq!((p.mu, p.v_eps), (0.0, 1e-3));
+        let d = p.disturbance;
+        assert!(!d.enabled);
+        assert_eq!(
+            (d.amplitude, d.offset, d.period, d.phase),
+            (10.0, 50.0, 22.0, 0.0)
+        );
+        assert_eq!(d.gating, DisturbanceGating::Contact);
+        assert_eq!(p.validate(), Ok(()));
+    }
+
+    #[test]
+    fn enum_codes_round_trip() {
+        for m in [
+            WallModel::None,
+            WallModel::Elastic,
+            WallModel::KelvinVoigt,
+            WallModel::HuntCrossley,
+        ] {
+            assert_eq!(WallModel::try_from(m as i32), Ok(m));
+        }
+        assert_eq!(WallModel::try_from(4), Err(4));
+        assert_eq!(WallModel::try_from(-1), Err(-1));
+        assert_eq!(
+            DisturbanceGating::try_from(0),
+            Ok(DisturbanceGating::Contact)
+        );
+        assert_eq!(
+            DisturbanceGating::try_from(1),
+            Ok(DisturbanceGating::Always)
+        );
+        assert_eq!(DisturbanceGating::try_from(2), Err(2));
+    }
+
+    #[test]
+    fn elastic_wall() {
+        let p = with_model(WallModel::Elastic);
+        // 1 mm inside, moving in: K δ = 1000 N, the velocity does not matter.
+        let c = p.contact(0.0, tip(0.501, 0.3), tip(0.2, 0.0));
+        assert!(c.in_contact);
+        assert_close(c.penetration, 1e-3, 1e-15);
+        assert_close(c.normal, 1000.0, 1e-9);
+        assert_close(c.force.x, -1000.0, 1e-9);
+        assert_eq!(c.force.y, 0.0);
+        assert_close(c.power, -200.0, 1e-9);
+        // At the surface and outside: nothing.
+        for x in [0.5, 0.4] {
+            let c = p.contact(0.0, tip(x, 0.3), tip(0.2, 0.0));
+            assert!(!c.in_contact);
+            assert_eq!((c.normal, c.force, c.power), (0.0, Vector2::zeros(), 0.0));
+        }
+        assert_close(
+            p.contact(0.0, tip(0.4, 0.3), tip(0.0, 0.0)).penetration,
+            -0.1,
+            1e-15,
+        );
+    }
+
+    #[test]
+    fn kelvin_voigt_wall() {
+        let p = EnvironmentParams::default();
+        // δ = 2 mm, δ̇ = 0.5 m/s: 1e6·2e-3 + 1e2·0.5 = 2050 N.
+        let c = p.contact(0.0, tip(0.502, 0.0), tip(0.5, 0.0));
+        assert_close(c.normal, 2050.0, 1e-9);
+        assert_close(c.force.x, -2050.0, 1e-9);
+        assert_close(c.power, -1025.0, 1e-9);
+        // Moving out: 2000 − 100·1 = 1900 N.
+        let c = p.contact(0.0, tip(0.502, 0.0), tip(-1.0, 0.0));
+        assert_close(c.normal, 1900.0, 1e-9);
+        assert_close(c.power, 1900.0, 1e-9);
+        // Moving out fast: 2000 − 100·30 would pull; the wall lets go instead.
+        let c = p.contact(0.0, tip(0.502, 0.0), tip(-30.0, 0.0));
+        assert!(c.in_contact);
+        assert_eq!((c.normal, c.force.x, c.power), (0.0, 0.0, 0.0));
+        // At the surface, even moving in: δ = 0 is not contact.
+        let c = p.contact(0.0, tip(0.5, 0.0), tip(1.0, 0.0));
+        assert!(!c.in_contact);
+        assert_eq!(c.normal, 0.0);
+    }
+
+    #[test]
+    fn no_wall_is_free_space() {
+        let p = with_model(WallModel::None);
+        let c = p.contact(0.0, tip(0.6, 0.0), tip(1.0, 1.0));
+        assert!(c.in_contact, "penetration is still reported");
+        assert_close(c.penetration, 0.1, 1e-15);
+        assert_eq!((c.normal, c.force, c.power), (0.0, Vector2::zeros(), 0.0));
+    }
+
+    #[test]
+    fn hunt_crossley_wall() {
+        let p = EnvironmentParams {
+            model: WallModel::HuntCrossley,
+            lambda: 1e3,
+            ..EnvironmentParams::default()
+        };
+        // δ = 0.01 m so δ^1.5 = 1e-3; δ̇ = 0.1: 1e-3·(1e6 + 1e3·0.1) = 1000.1 N.
+        let c = p.contact(0.0, tip(0.51, 0.0), tip(0.1, 0.0));
+        assert_close(c.normal, 1000.1, 1e-9);
+        assert_close(c.power, -100.01, 1e-10);
+        // δ̇ = −0.5: 1e-3·(1e6 − 500) = 999.5 N.
+        assert_close(
+            p.contact(0.0, tip(0.51, 0.0), tip(-0.5, 0.0)).normal,
+            999.5,
+            1e-9,
+        );
+        // δ̇ < −K/λ = −1000 m/s would pull: clipped.
+        assert_eq!(
+            p.contact(0.0, tip(0.51, 0.0), tip(-2000.0, 0.0)).normal,
+            0.0
+        );
+        // Exponent 1.5 with no damping: δ = 4e-4 gives 1e6·8e-6 = 8 N.
+        let p = EnvironmentParams { lambda: 0.0, ..p };
+        assert_close(
+            p.contact(0.0, tip(0.5004, 0.0), tip(3.0, 0.0)).normal,
+            8.0,
+            1e-9,
+        );
+        assert_eq!(p.contact(0.0, tip(0.5, 0.0), tip(3.0, 0.0)).normal, 0.0);
+        assert_eq!(p.contact(0.0, tip(0.3, 0.0), tip(3.0, 0.0)).normal, 0.0);
+    }
+
+    fn disturbed(gating: DisturbanceGating) -> EnvironmentParams {
+        EnvironmentParams {
+            disturbance: Disturbance {
+                enabled: true,
+                gating,
+                ..Disturbance::default()
+            },
+            ..EnvironmentParams::default()
+        }
+    }
+
+    #[test]
+    fn disturbance_values() {
+        let p = disturbed(DisturbanceGating::Contact);
+        assert_close(p.disturbance_at(0.0), 50.0, 1e-12);
+        assert_close(p.disturbance_at(5.5), 60.0, 1e-12);
+        assert_close(p.disturbance_at(11.0), 50.0, 1e-12);
+        assert_close(p.disturbance_at(16.5), 40.0, 1e-12);
+        assert_close(p.disturbance_at(22.0), 50.0, 1e-12);
+        assert_close(p.disturbance_at(22.0 / 12.0), 55.0, 1e-12);
+        let shifted = EnvironmentParams {
+            disturbance: Disturbance {
+                phase: std::f64::consts::FRAC_PI_2,
+                ..p.disturbance
+            },
+            ..p
+        };
+        assert_close(shifted.disturbance_at(0.0), 60.0, 1e-12);
+        assert_eq!(EnvironmentParams::default().disturbance_at(5.5), 0.0);
+    }
+
+    #[test]
+    fn disturbance_gating() {
+        let t = 5.5; // d = 60 N
+        let inside = (tip(0.501, 0.0), tip(0.0, 0.0)); // Fn = 1000 N
+        let outside = (tip(0.45, 0.0), tip(0.3, 0.0));
+
+        let contact = disturbed(DisturbanceGating::Contact);
+        let c = contact.contact(t, inside.0, inside.1);
+        assert_close(c.normal, 1060.0, 1e-9);
+        assert_close(c.force.x, -1060.0, 1e-9);
+        let c = contact.contact(t, outside.0, outside.1);
+        assert_eq!((c.normal, c.force.x, c.power), (0.0, 0.0, 0.0));
+
+        let always = disturbed(DisturbanceGating::Always);
+        assert_close(always.contact(t, inside.0, inside.1).normal, 1060.0, 1e-9);
+        let c = always.contact(t, outside.0, outside.1);
+        assert!(!c.in_contact);
+        assert_close(c.normal, 60.0, 1e-12);
+        assert_close(c.force.x, -60.0, 1e-12);
+        assert_close(c.power, -18.0, 1e-12);
+
+        // The clip is the wall's: a wall letting go still leaves the push.
+        let c = contact.contact(t, tip(0.502, 0.0), tip(-30.0, 0.0));
+        assert_close(c.normal, 60.0, 1e-12);
+    }
+
+    #[test]
+    fn friction_opposes_sliding() {
+        let p = EnvironmentParams {
+            mu: 0.3,
+            ..disturbed(DisturbanceGating::Always)
+        };
+        let t = 5.5; // d = 60 N, Fn = 1000 N at δ = 1 mm at rest in x
+        let c = p.contact(t, tip(0.501, 0.2), tip(0.0, 1.0));
+        assert_close(c.force.y, -0.3 * 1060.0 * 1000f64.tanh(), 1e-9);
+        assert!(c.force.y < 0.0);
+        assert_close(c.power, c.force.y, 1e-12);
+        let c = p.contact(t, tip(0.501, 0.2), tip(0.0, -1.0));
+        assert!(c.force.y > 0.0);
+        assert!(c.power < 0.0, "friction dissipates");
+        // Within the tanh band: vy = v_eps / 2.
+        let c = p.contact(t, tip(0.501, 0.2), tip(0.0, 5e-4));
+        assert_close(c.force.y, -0.3 * 1060.0 * 0.5f64.tanh(), 1e-9);
+        assert_eq!(p.contact(t, tip(0.501, 0.2), tip(0.0, 0.0)).force.y, 0.0);
+        // No surface, no friction, even though d pushes in free space.
+        assert_eq!(p.contact(t, tip(0.4, 0.2), tip(0.0, 1.0)).force.y, 0.0);
+        // A pulling disturbance gives no friction rather than a propulsive one.
+        let pulling = EnvironmentParams {
+            disturbance: Disturbance {
+                offset: -2000.0,
+                ..p.disturbance
+            },
+            ..p
+        };
+        let c = pulling.contact(t, tip(0.501, 0.2), tip(0.0, 1.0));
+        assert_close(c.normal, 1000.0 - 1990.0, 1e-9);
+        assert_eq!(c.force.y, 0.0);
+    }
+
+    #[test]
+    fn power_is_force_dot_velocity() {
+        let p = EnvironmentParams {
+            mu: 0.5,
+            ..EnvironmentParams::default()
+        };
+        let v = tip(0.01, -0.002);
+        let c = p.contact(0.0, tip(0.5001, 0.1), v);
+        // Fn = 100 + 1 = 101 N; Ft = −0.5·101·tanh(−2) > 0.
+        assert_close(c.force.x, -101.0, 1e-6);
+        assert_close(c.force.y, 50.5 * 2f64.tanh(), 1e-6);
+        assert_close(c.power, c.force.x * 0.01 + c.force.y * -0.002, 1e-12);
+        assert!(c.power < 0.0);
+    }
+
+    #[test]
+    fn validate_names_the_parameter() {
+        let base = EnvironmentParams::default();
+        let d = base.disturbance;
+        let cases: [(EnvironmentParams, &str); 15] = [
+            (
+                EnvironmentParams {
+                    wall_x: f64::NAN,
+                    ..base
+                },
+                "wall.x",
+            ),
+            (
+                EnvironmentParams {
+                    wall_x: f64::INFINITY,
+                    ..base
+                },
+                "wall.x",
+            ),
+            (EnvironmentParams { k: -1.0, ..base }, "wall.k"),
+            (EnvironmentParams { d: -1e-9, ..base }, "wall.d"),
+            (EnvironmentParams { n: 0.0, ..base }, "wall.n"),
+            (
+                EnvironmentParams {
+                    lambda: -2.0,
+                    ..base
+                },
+                "wall.lambda",
+            ),
+            (
+                EnvironmentParams {
+                    lambda: f64::INFINITY,
+                    ..base
+                },
+                "wall.lambda",
+            ),
+            (
+                EnvironmentParams {
+                    disturbance: Disturbance {
+                        amplitude: f64::NAN,
+                        ..d
+                    },
+                    ..base
+                },
+                "disturbance.A",
+            ),
+            (
+                EnvironmentParams {
+                    disturbance: Disturbance {
+                        offset: f64::INFINITY,
+                        ..d
+                    },
+                    ..base
+                },
+                "disturbance.B",
+            ),
+            (
+                EnvironmentParams {
+                    disturbance: Disturbance { period: 0.0, ..d },
+                    ..base
+                },
+                "disturbance.T",
+            ),
+            (
+                EnvironmentParams {
+                    disturbance: Disturbance { period: -22.0, ..d },
+                    ..base
+                },
+                "disturbance.T",
+            ),
+            (
+                EnvironmentParams {
+                    disturbance: Disturbance {
+                        phase: f64::NAN,
+                        ..d
+                    },
+                    ..base
+                },
+                "disturbance.phi",
+            ),
+            (EnvironmentParams { mu: -0.1, ..base }, "friction.mu"),
+            (EnvironmentParams { v_eps: 0.0, ..base }, "friction.vEps"),
+            (
+                EnvironmentParams {
+                    k: f64::NAN,
+                    ..base
+                },
+                "wall.k",
+            ),
+        ];
+        for (params, name) in cases {
+            let e = params.validate().unwrap_err();
+            assert_eq!(e.parameter, name);
+            assert!(e.value.is_nan() || e.value.is_infinite() || e.value <= 0.0);
+        }
+        // Zero stiffness, damping and friction are legitimate.
+        let soft = EnvironmentParams {
+            k: 0.0,
+            d: 0.0,
+            mu: 0.0,
+            ..base
+        };
+        assert_eq!(soft.validate(), Ok(()));
+    }
+}

@@ -1,0 +1,268 @@
+//! The controller FMU (MODEL.md §4–5): feedback-linearized hybrid control, position along
+//! the wall (a double-S reference) and force along its normal.
+#![deny(unsafe_op_in_unsafe_fn)]
+
+use contact_physics::arm::ArmParams;
+use contact_physics::controller::{
+    ControllerInputs, ControllerParams, ForceRateFilter, ForceRateSource, Gains,
+};
+use contact_physics::double_s::{DoubleS, DoubleSLimits};
+use fmi_export::{
+    Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
+};
+use nalgebra::Vector2;
+
+const ALL_INPUTS: &[&str] = &["q1", "q2", "qd1", "qd2", "force.fx", "force.fy"];
+const JOINTS: &[&str] = &["q1", "q2", "qd1", "qd2"];
+
+fmi_export::declare_variables! {
+    real {
+        Q1 = Variable::real("q1", Input, Continuous, 0.109190).unit("rad").display_unit("deg")
+            .describe("Measured joint 1 angle (encoder)"),
+        Q2 = Variable::real("q2", Input, Continuous, 1.570883).unit("rad").display_unit("deg")
+            .describe("Measured joint 2 angle (encoder)"),
+        QD1 = Variable::real("qd1", Input, Continuous, 0.0).unit("rad/s").display_unit("deg/s")
+            .describe("Measured joint 1 velocity"),
+        QD2 = Variable::real("qd2", Input, Continuous, 0.0).unit("rad/s").display_unit("deg/s")
+            .describe("Measured joint 2 velocity"),
+        FORCE_FX = Variable::real("force.fx", Input, Continuous, 0.0).unit("N")
+            .describe("Measured interaction force f, x (force sensor; pushing the wall gives fx > 0)"),
+        FORCE_FY = Variable::real("force.fy", Input, Continuous, 0.0).unit("N")
+            .describe("Measured interaction force f, y"),
+        TAU1 = Variable::real("tau1", Output, Continuous, 0.0).unit("N.m")
+            .describe("Joint 1 torque command (after limits.tau1)").depends_on(ALL_INPUTS),
+        TAU2 = Variable::real("tau2", Output, Continuous, 0.0).unit("N.m")
+            .describe("Joint 2 torque command (after limits.tau2)").depends_on(ALL_INPUTS),
+        REF_X = Variable::real("ref.x", Output, Continuous, 0.0).unit("m")
+            .describe("Desired normal position x_D = wall.x (reported only: the normal axis is force-controlled)")
+            .depends_on(&[]),
+        REF_Y = Variable::real("ref.y", Output, Continuous, 0.0).unit("m")
+            .describe("Desired tangential position y_D(t) (double-S profile)").depends_on(&[]),
+        REF_VY = Variable::real("ref.vy", Output, Continuous, 0.0).unit("m/s")
+            .describe("Desired tangential velocity").depends_on(&[]),
+        REF_AY = Variable::real("ref.ay", Output, Continuous, 0.0).unit("m/s2")
+            .describe("Desired tangential acceleration").depends_on(&[]),
+        REF_FX = Variable::real("ref.fx", Output, Continuous, 0.0).unit("N")
+            .describe("Desired normal force f_D = ref.fN").depends_on(&[]),
+        ERROR_X = Variable::real("error.x", Output, Continuous, 0.0).unit("m")
+            .describe("Normal position error wall.x - x at the wrist estimate W(q)").depends_on(&["q1", "q2"]),
+        ERROR_Y = Variable::real("error.y", Output, Continuous, 0.0).unit("m")
+            .describe("Tangential position error y_D - y at the wrist estimate").depends_on(&["q1", "q2"]),
+        ERROR_VX = Variable::real("error.vx", Output, Continuous, 0.0).unit("m/s")
+            .describe("Normal velocity error 0 - xdot at the wrist estimate").depends_on(JOINTS),
+        ERROR_VY = Variable::real("error.vy", Output, Continuous, 0.0).unit("m/s")
+            .describe("Tangential velocity error ydot_D - ydot at the wrist estimate").depends_on(JOINTS),
+        ERROR_FX = Variable::real("error.fx", Output, Continuous, 0.0).unit("N")
+            .describe("Normal force error f_D - fx").depends_on(&["force.fx"]),
+        ERROR_FY = Variable::real("error.fy", Output, Continuous, 0.0).unit("N")
+            .describe("Tangential force error 0 - fy").depends_on(&["force.fy"]),
+        COMMAND_AX = Variable::real("command.ax", Output, Continuous, 0.0).unit("m/s2")
+            .describe("Task command a_x of the normal force law (Eq. 24)")
+            .depends_on(&["q1", "q2", "qd1", "qd2", "force.fx"]),
+        COMMAND_AY = Variable::real("command.ay", Output, Continuous, 0.0).unit("m/s2")
+            .describe("Task command a_y of the tangential position law (Eq. 16)").depends_on(JOINTS),
+        TASK_FORCE_FX = Variable::real("taskForce.fx", Output, Continuous, 0.0).unit("N")
+            .describe("Task-space force J^-T tau, x").depends_on(ALL_INPUTS),
+        TASK_FORCE_FY = Variable::real("taskForce.fy", Output, Continuous, 0.0).unit("N")
+            .describe("Task-space force J^-T tau, y (the paper's tangential 'force')").depends_on(ALL_INPUTS),
+        FILTER_STATE = Variable::real("forceRate.filterState", Local, Continuous, 0.0).unit("N")
+            .describe("Memory of the low-pass filter of the measured force (forceRate.source = 1)"),
+        GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, 1e3).unit("1/s2").min(0.0)
+            .describe("Tangential position gain k_TP"),
+        GAIN_KTV = Variable::real("gain.kTV", Parameter, Fixed, 1e2).unit("1/s").min(0.0)
+            .describe("Tangential velocity gain k_TV"),
+        GAIN_KNP = Variable::real("gain.kNP", Parameter, Fixed, 1e7).unit("1/s2").min(0.0)
+            .describe("Normal force gain k_NP (fixed set 1e7; published variable set 10)"),
+        GAIN_KNV = Variable::real("gain.kNV", Parameter, Fixed, 1e3).unit("1/s").min(0.0)
+            .describe("Normal force-rate gain k_NV (fixed set 1e3; published variable set 0.01)"),
+        K_ENV = Variable::real("kEnv", Parameter, Fixed, 1e6).unit("N/m").min(0.0)
+            .describe("The controller's estimate of the wall stiffness (> 0)"),
+        FORCE_RATE_TAU = Variable::real("forceRate.tau", Parameter, Fixed, 1e-3).unit("s").min(0.0)
+            .describe("Time constant of the measured-force derivative filter (> 0)"),
+        REF_FN = Variable::real("ref.fN", Parameter, Fixed, 10.0).unit("N")
+            .describe("Desired normal force f_D"),
+        WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
+            .describe("Wall position x_D, reported as ref.x"),
+        TRAJ_Y0 = Variable::real("traj.y0", Parameter, Fixed, 0.0).unit("m")
+            .describe("Start of the tangential double-S profile"),
+        TRAJ_Y1 = Variable::real("traj.y1", Parameter, Fixed, 0.45).unit("m")
+            .describe("End of the tangential double-S profile"),
+        TRAJ_VMAX = Variable::real("traj.vmax", Parameter, Fixed, 0.04).unit("m/s").min(0.0)
+            .describe("Velocity limit of the profile (> 0)"),
+        TRAJ_AMAX = Variable::real("traj.amax", Parameter, Fixed, 0.01).unit("m/s2").min(0.0)
+            .describe("Acceleration limit of the profile (> 0)"),
+        TRAJ_JMAX = Variable::real("traj.jmax", Parameter, Fixed, 0.005).unit("m/s3").min(0.0)
+            .describe("Jerk limit of the profile (> 0)"),
+        TRAJ_T_START = Variable::real("traj.tStart", Parameter, Fixed, 0.0).unit("s")
+            .describe("Start time of the profile"),
+        DLS_THRESHOLD = Variable::real("dls.threshold", Parameter, Fixed, 1e-3).unit("m2").min(0.0)
+            .describe("|det J| below which damped least squares replaces the inverse"),
+        DLS_LAMBDA = Variable::real("dls.lambda", Parameter, Fixed, 1e-2).unit("m").min(0.0)
+            .describe("Damping lambda of the damped least-squares inverse (> 0)"),
+        MODEL_L1 = Variable::real("model.L1", Parameter, Fixed, 0.4).unit("m").min(0.0).describe("Controller model: length of link 1"),
+        MODEL_L2 = Variable::real("model.L2", Parameter, Fixed, 0.3).unit("m").min(0.0).describe("Controller model: length of link 2"),
+        MODEL_M1 = Variable::real("model.m1", Parameter, Fixed, 1.0).unit("kg").min(0.0).describe("Controller model: mass of link 1"),
+        MODEL_M2 = Variable::real("model.m2", Parameter, Fixed, 0.5).unit("kg").min(0.0).describe("Controller model: mass of link 2"),
+        MODEL_LC1 = Variable::real("model.lc1", Parameter, Fixed, 0.2).unit("m").min(0.0).describe("Controller model: centre of mass of link 1"),
+        MODEL_LC2 = Variable::real("model.lc2", Parameter, Fixed, 0.15).unit("m").min(0.0).describe("Controller model: centre of mass of link 2"),
+        MODEL_I1 = Variable::real("model.I1", Parameter, Fixed, 1.0 * 0.4 * 0.4 / 12.0).unit("kg.m2").min(0.0).describe("Controller model: inertia of link 1"),
+        MODEL_I2 = Variable::real("model.I2", Parameter, Fixed, 0.5 * 0.3 * 0.3 / 12.0).unit("kg.m2").min(0.0).describe("Controller model: inertia of link 2"),
+        MODEL_G = Variable::real("model.g", Parameter, Fixed, 9.81).unit("m/s2").describe("Controller model: gravity along -y"),
+        MODEL_TOOL_MASS = Variable::real("model.toolMass", Parameter, Fixed, 0.1).unit("kg").min(0.0)
+            .describe("Controller model: tool mass, lumped at the wrist"),
+        LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+            .describe("Torque limit |tau1| of the command (0 = no limit)"),
+        LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+            .describe("Torque limit |tau2| of the command (0 = no limit)"),
+    }
+    integer {
+        FORCE_RATE_SOURCE = Variable::integer("forceRate.source", Parameter, Fixed, 0).min(0.0).max(1.0)
+            .describe("Force rate used by the normal law")
+            .choices(&[(0, "model: kEnv * xdot (Eq. 20 differentiated)"), (1, "measured: filtered derivative of force.fx")]),
+    }
+    boolean {
+        SINGULAR = Variable::boolean("singular", Output, Discrete, false)
+            .describe("True while |det J| < dls.threshold and damped least squares is used")
+            .depends_on(&["q1", "q2"]),
+    }
+}
+
+/// The controller with its checked parameters and planned reference.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    params: ControllerParams,
+    reference: DoubleS,
+    /// Whether the last evaluation was singular, so the warning is given once per entry.
+    was_singular: bool,
+}
+
+impl Model for Controller {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "controller",
+        model_name: "Hybrid force/position controller",
+        description: "Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities.",
+        default_stop_time: 2.0,
+        default_step_size: 1e-5,
+    };
+
+    fn variables() -> Vec<Variable> {
+        variables()
+    }
+
+    fn configure(v: &Values) -> Result<Self, ModelError> {
+        let force_rate_source = ForceRateSource::try_from(v[FORCE_RATE_SOURCE]).map_err(|bad| {
+            ModelError(format!(
+                "parameter `forceRate.source` = {bad}: must be 0 (model) or 1 (measured)"
+            ))
+        })?;
+        let params = ControllerParams {
+            model: ArmParams {
+                l1: v[MODEL_L1],
+                l2: v[MODEL_L2],
+                m1: v[MODEL_M1],
+                m2: v[MODEL_M2],
+                lc1: v[MODEL_LC1],
+                lc2: v[MODEL_LC2],
+                i1: v[MODEL_I1],
+                i2: v[MODEL_I2],
+                g: v[MODEL_G],
+            },
+            tool_mass: v[MODEL_TOOL_MASS],
+            gains: Gains {
+                k_tp: v[GAIN_KTP],
+                k_tv: v[GAIN_KTV],
+                k_np: v[GAIN_KNP],
+                k_nv: v[GAIN_KNV],
+            },
+            k_env: v[K_ENV],
+            force_rate_source,
+            force_rate_tau: v[FORCE_RATE_TAU],
+            force_ref: v[REF_FN],
+            wall_x: v[WALL_X],
+            dls_threshold: v[DLS_THRESHOLD],
+            dls_lambda: v[DLS_LAMBDA],
+            torque_limits: Vector2::new(v[LIMITS_TAU1], v[LIMITS_TAU2]),
+        };
+        params.validate().map_err(|e| ModelError(e.to_string()))?;
+        let limits = DoubleSLimits {
+            vmax: v[TRAJ_VMAX],
+            amax: v[TRAJ_AMAX],
+            jmax: v[TRAJ_JMAX],
+        };
+        let reference = DoubleS::plan(v[TRAJ_Y0], v[TRAJ_Y1], 0.0, 0.0, limits, v[TRAJ_T_START])
+            .map_err(|e| ModelError(format!("infeasible tangential trajectory: {e}")))?;
+        Ok(Controller {
+            params,
+            reference,
+            was_singular: false,
+        })
+    }
+
+    fn start(&mut self, v: &mut Values, _time: f64) {
+        v[FILTER_STATE] = ForceRateFilter::new(v[FORCE_FX]).state;
+    }
+
+    fn update_outputs(&mut self, v: &mut Values, time: f64, log: &mut Log) {
+        let reference = self.reference.eval(time);
+        let filter = ForceRateFilter {
+            state: v[FILTER_STATE],
+        };
+        let inputs = ControllerInputs {
+            q: Vector2::new(v[Q1], v[Q2]),
+            qd: Vector2::new(v[QD1], v[QD2]),
+            force: Vector2::new(v[FORCE_FX], v[FORCE_FY]),
+            ref_y: reference.position,
+            ref_vy: reference.velocity,
+            ref_ay: reference.acceleration,
+            measured_force_rate: filter.rate(v[FORCE_FX], self.params.force_rate_tau),
+        };
+        let out = self.params.control(&inputs);
+        if out.singular && !self.was_singular {
+            log.warning(format_args!(
+                "t = {time}: |det J| < dls.threshold = {} at q = ({}, {}); using damped least squares (lambda = {})",
+                self.params.dls_threshold, inputs.q.x, inputs.q.y, self.params.dls_lambda
+            ));
+        }
+        self.was_singular = out.singular;
+        v[TAU1] = out.tau.x;
+        v[TAU2] = out.tau.y;
+        v[REF_X] = self.params.wall_x;
+        v[REF_Y] = reference.position;
+        v[REF_VY] = reference.velocity;
+        v[REF_AY] = reference.acceleration;
+        v[REF_FX] = self.params.force_ref;
+        v[ERROR_X] = out.error_x;
+        v[ERROR_Y] = out.error_y;
+        v[ERROR_VX] = out.error_vx;
+        v[ERROR_VY] = out.error_vy;
+        v[ERROR_FX] = out.error_fx;
+        v[ERROR_FY] = out.error_fy;
+        v[COMMAND_AX] = out.command.x;
+        v[COMMAND_AY] = out.command.y;
+        v[TASK_FORCE_FX] = out.task_force.x;
+        v[TASK_FORCE_FY] = out.task_force.y;
+        v[SINGULAR] = out.singular;
+    }
+
+    fn do_step(
+        &mut self,
+        v: &mut Values,
+        _time: f64,
+        step: f64,
+        _log: &mut Log,
+    ) -> Result<(), ModelError> {
+        let mut filter = ForceRateFilter {
+            state: v[FILTER_STATE],
+        };
+        filter.advance(v[FORCE_FX], self.params.force_rate_tau, step);
+        v[FILTER_STATE] = filter.state;
+        Ok(())
+    }
+
+    fn equations_html() -> &'static str {
+        include_str!("equations.html")
+    }
+}
+
+#[cfg(feature = "export")]
+fmi_export::export_fmu!(Controller);
