@@ -1,6 +1,8 @@
 //! Packaging of the FMUs: release build of the shared libraries, then one `.fmu` (zip) per
 //! model with its modelDescription.xml, binaries and documentation.
 
+pub mod system;
+
 use fmi_export::Model;
 use std::fmt;
 use std::fs;

@@ -8,3 +8,4 @@ pub mod controller;
 pub mod double_s;
 pub mod environment;
 pub mod plant;
+pub mod system;

@@ -1,0 +1,154 @@
+//! Result files in the manner of the FMI cross-check: a quoted header, time first.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+/// Formats a number so it reads back bit-identical (shortest round-trip form).
+pub fn number(x: f64, out: &mut String) {
+    use std::fmt::Write as _;
+    let magnitude = x.abs();
+    if x == 0.0 || (1e-4..1e7).contains(&magnitude) || !x.is_finite() {
+        let _ = write!(out, "{x}");
+    } else {
+        let _ = write!(out, "{x:e}");
+    }
+}
+
+/// Writes rows as they come; flushed on drop so a failed run keeps what it had.
+pub struct CsvWriter {
+    out: BufWriter<File>,
+    line: String,
+}
+
+impl CsvWriter {
+    pub fn create(path: &Path, headers: &[String]) -> io::Result<CsvWriter> {
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        let mut out = BufWriter::new(File::create(path)?);
+        let quoted: Vec<String> = std::iter::once("time".to_owned())
+            .chain(headers.iter().cloned())
+            .map(|h| format!("\"{}\"", h.replace('"', "\"\"")))
+            .collect();
+        writeln!(out, "{}", quoted.join(","))?;
+        Ok(CsvWriter {
+            out,
+            line: String::new(),
+        })
+    }
+
+    pub fn row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+        self.line.clear();
+        number(time, &mut self.line);
+        for &v in values {
+            self.line.push(',');
+            number(v, &mut self.line);
+        }
+        self.line.push('\n');
+        self.out.write_all(self.line.as_bytes())
+    }
+
+    pub fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// A CSV read back: headers (without "time") and rows of numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    pub headers: Vec<String>,
+    pub time: Vec<f64>,
+    /// columns[j][i]: value of headers[j] at time[i].
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.headers
+            .iter()
+            .position(|h| h == name)
+            .map(|j| self.columns[j].as_slice())
+    }
+}
+
+/// Reads a CSV written by [`CsvWriter`] (or any cross-check style file).
+pub fn read(path: &Path) -> Result<Table, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty file", path.display()))?;
+    let names: Vec<String> = header
+        .split(',')
+        .map(|h| h.trim().trim_matches('"').to_owned())
+        .collect();
+    if names.first().map(|s| s.as_str()) != Some("time") {
+        return Err(format!(
+            "{}: the first column must be \"time\"",
+            path.display()
+        ));
+    }
+    let headers = names[1..].to_vec();
+    let mut time = Vec::new();
+    let mut columns = vec![Vec::new(); headers.len()];
+    for (n, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let mut fields = line.split(',');
+        let parse = |f: Option<&str>| -> Result<f64, String> {
+            f.ok_or_else(|| format!("{}: line {} has too few fields", path.display(), n + 2))?
+                .trim()
+                .parse::<f64>()
+                .map_err(|e| format!("{}: line {}: {e}", path.display(), n + 2))
+        };
+        time.push(parse(fields.next())?);
+        for column in columns.iter_mut() {
+            column.push(parse(fields.next())?);
+        }
+    }
+    Ok(Table {
+        headers,
+        time,
+        columns,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_is_quoted_time_first_and_numbers_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        let values = [0.1 + 0.2, -1.5e-12, 1e300, 0.0, 12345678.9];
+        {
+            let mut w = CsvWriter::create(
+                &path,
+                &[
+                    "robot.tip.x".into(),
+                    "a\"b".into(),
+                    "c".into(),
+                    "d".into(),
+                    "e".into(),
+                ],
+            )
+            .unwrap();
+            w.row(0.0, &values).unwrap();
+            w.row(1e-5, &values).unwrap();
+            w.flush().unwrap();
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("\"time\",\"robot.tip.x\",\"a\"\"b\",\"c\""),
+            "{text}"
+        );
+        let table = read(&path).unwrap();
+        assert_eq!(table.time, vec![0.0, 1e-5]);
+        for (j, v) in values.iter().enumerate() {
+            assert_eq!(table.columns[j][1].to_bits(), v.to_bits());
+        }
+    }
+}

@@ -1,0 +1,314 @@
+//! `cosim`: run the robot-contact co-simulation.
+//!
+//! ```text
+//! cosim run   [--scenario NAME] [--fmu-dir DIR] [--step H] [--stop T] [--output-interval DT]
+//!             [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv]
+//! cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving]
+//! cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
+//!             [--step H] [--set ...] [--out FILE.csv]
+//! cosim list
+//! ```
+
+use cosim::MasterError;
+use cosim::check::{Tolerance, compare};
+use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
+use cosim::run::{RunOptions, System};
+use cosim::system::{Assignment, SystemSpec};
+use fmu_packer::system::{SCENARIOS, Scenario, scenario};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage:
+  cosim run   [--scenario NAME] [--fmu-dir DIR] [--step H] [--stop T] [--output-interval DT]
+              [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv] [--quiet]
+  cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving] [--quiet]
+  cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
+              [--step H] [--set ...] [--out FILE.csv]
+  cosim list  (the scenarios)";
+
+/// Command-line options shared by the commands.
+struct Options {
+    scenario: Option<&'static Scenario>,
+    fmu_dir: PathBuf,
+    results: PathBuf,
+    step: f64,
+    stop: Option<f64>,
+    output_interval: f64,
+    sets: Vec<Assignment>,
+    out: Option<PathBuf>,
+    reference: Option<PathBuf>,
+    tolerance: Tolerance,
+    jobs: usize,
+    halving: bool,
+    quiet: bool,
+}
+
+fn number(flag: &str, value: Option<String>) -> Result<f64, MasterError> {
+    let text = value.ok_or_else(|| MasterError(format!("{flag} needs a value")))?;
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(MasterError(format!(
+            "{flag} '{text}': expected a positive number"
+        ))),
+    }
+}
+
+fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
+    let root = fmu_packer::workspace_root();
+    let mut o = Options {
+        scenario: None,
+        fmu_dir: root.join("dist"),
+        results: root.join("results"),
+        step: DEFAULT_STEP,
+        stop: None,
+        output_interval: DEFAULT_OUTPUT_INTERVAL,
+        sets: Vec::new(),
+        out: None,
+        reference: None,
+        tolerance: Tolerance::default(),
+        jobs: paper::default_threads(),
+        halving: true,
+        quiet: false,
+    };
+    let mut args = args.peekable();
+    while let Some(flag) = args.next() {
+        match flag.as_str() {
+            "--scenario" => {
+                let name = args
+                    .next()
+                    .ok_or_else(|| MasterError("--scenario needs a name".into()))?;
+                o.scenario = Some(scenario(&name).ok_or_else(|| {
+                    let names: Vec<&str> = SCENARIOS.iter().map(|s| s.name).collect();
+                    MasterError(format!(
+                        "unknown scenario '{name}' (scenarios: {})",
+                        names.join(", ")
+                    ))
+                })?);
+            }
+            "--fmu-dir" => {
+                o.fmu_dir = PathBuf::from(
+                    args.next()
+                        .ok_or_else(|| MasterError("--fmu-dir needs a directory".into()))?,
+                )
+            }
+            "--results" => {
+                o.results = PathBuf::from(
+                    args.next()
+                        .ok_or_else(|| MasterError("--results needs a directory".into()))?,
+                )
+            }
+            "--out" => {
+                o.out = Some(PathBuf::from(
+                    args.next()
+                        .ok_or_else(|| MasterError("--out needs a file".into()))?,
+                ))
+            }
+            "--reference" => {
+                o.reference =
+                    Some(PathBuf::from(args.next().ok_or_else(|| {
+                        MasterError("--reference needs a file".into())
+                    })?))
+            }
+            "--step" => o.step = number("--step", args.next())?,
+            "--stop" => o.stop = Some(number("--stop", args.next())?),
+            "--output-interval" => o.output_interval = number("--output-interval", args.next())?,
+            "--rtol" => o.tolerance.relative = number("--rtol", args.next())?,
+            "--atol" => o.tolerance.absolute = number("--atol", args.next())?,
+            "--jobs" => o.jobs = number("--jobs", args.next())? as usize,
+            "--set" => {
+                o.sets.push(Assignment::parse(&args.next().ok_or_else(|| {
+                    MasterError("--set needs COMPONENT.VARIABLE=VALUE".into())
+                })?)?)
+            }
+            "--no-halving" => o.halving = false,
+            "--quiet" => o.quiet = true,
+            other => return Err(MasterError(format!("unknown option '{other}'\n{USAGE}"))),
+        }
+    }
+    Ok(o)
+}
+
+fn run(o: &Options) -> Result<ExitCode, MasterError> {
+    paper::ensure_fmus(&o.fmu_dir)?;
+    let mut system = System::load(&SystemSpec::paper(&o.fmu_dir))?;
+    let mut assignments = o.scenario.map(Assignment::of_scenario).unwrap_or_default();
+    assignments.extend(o.sets.iter().cloned());
+    let stop = o.stop.or(o.scenario.map(|s| s.stop_time)).unwrap_or(2.0);
+    let label = o.scenario.map_or("run", |s| s.name).to_owned();
+    let out = o
+        .out
+        .clone()
+        .unwrap_or_else(|| o.results.join(format!("{label}.csv")));
+    let summary = system.run(
+        &assignments,
+        &RunOptions {
+            start_time: 0.0,
+            stop_time: stop,
+            step: o.step,
+            output_interval: o.output_interval,
+            csv: Some(out.clone()),
+            progress: (!o.quiet).then_some(label),
+        },
+    )?;
+    eprintln!(
+        "{} steps, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
+        summary.steps,
+        summary.rows,
+        summary.wall.as_secs_f64(),
+        stop / summary.wall.as_secs_f64(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
+    paper::ensure_fmus(&o.fmu_dir)?;
+    let started = std::time::Instant::now();
+    let mut jobs: Vec<Job> = SCENARIOS
+        .iter()
+        .map(|s| Job {
+            scenario: s,
+            step: o.step,
+            output_interval: o.output_interval,
+            csv: o.results.join(format!("{}.csv", s.name)),
+            overrides: o.sets.clone(),
+            progress: !o.quiet,
+        })
+        .collect();
+    if o.halving {
+        jobs.extend(SCENARIOS.iter().map(|s| {
+            Job {
+                scenario: s,
+                step: o.step / 2.0,
+                output_interval: o.output_interval,
+                csv: o
+                    .results
+                    .join("halved-step")
+                    .join(format!("{}.csv", s.name)),
+                overrides: o.sets.clone(),
+                progress: !o.quiet,
+            }
+        }));
+    }
+    let results = paper::run_jobs(&o.fmu_dir, &jobs, o.jobs);
+    let mut failed = false;
+    for (job, result) in jobs.iter().zip(&results) {
+        match result {
+            Ok(s) => eprintln!(
+                "{:<40} h = {:<8} {:>8} steps {:>7.2} s wall -> {}",
+                job.scenario.name,
+                job.step,
+                s.steps,
+                s.wall.as_secs_f64(),
+                job.csv.display()
+            ),
+            Err(e) => {
+                failed = true;
+                eprintln!("{e}");
+            }
+        }
+    }
+    eprintln!("all runs: {:.2} s wall", started.elapsed().as_secs_f64());
+    Ok(if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn check(o: &Options) -> Result<ExitCode, MasterError> {
+    let scenario = o
+        .scenario
+        .ok_or_else(|| MasterError("check needs --scenario NAME".into()))?;
+    let reference_path = o
+        .reference
+        .clone()
+        .ok_or_else(|| MasterError("check needs --reference FILE.csv".into()))?;
+    let reference = cosim::csv::read(&reference_path).map_err(MasterError)?;
+    paper::ensure_fmus(&o.fmu_dir)?;
+    let out = o.out.clone().unwrap_or_else(|| {
+        o.results
+            .join("check")
+            .join(format!("{}.csv", scenario.name))
+    });
+    paper::run_job(
+        &o.fmu_dir,
+        &Job {
+            scenario,
+            step: o.step,
+            output_interval: o.output_interval,
+            csv: out.clone(),
+            overrides: o.sets.clone(),
+            progress: !o.quiet,
+        },
+    )?;
+    let result = cosim::csv::read(&out).map_err(MasterError)?;
+    let drifts = compare(&result, &reference, o.tolerance).map_err(MasterError)?;
+    if drifts.is_empty() {
+        println!(
+            "{}: {} signals at {} times within tolerance (rtol {}, atol {} of range) of {}",
+            scenario.name,
+            reference.headers.len(),
+            reference.time.len(),
+            o.tolerance.relative,
+            o.tolerance.absolute,
+            reference_path.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{}: {} signals drift from {}:",
+        scenario.name,
+        drifts.len(),
+        reference_path.display()
+    );
+    for d in &drifts {
+        println!(
+            "  {:<32} from t = {} ({} samples outside); worst at t = {}: {} vs reference {} (allowed ±{:.3e})",
+            d.signal,
+            d.first_time,
+            d.samples_outside,
+            d.worst_time,
+            d.worst_value,
+            d.worst_reference,
+            d.worst_allowed
+        );
+    }
+    Ok(ExitCode::FAILURE)
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let Some(command) = args.next() else {
+        eprintln!("{USAGE}");
+        return ExitCode::from(2);
+    };
+    let result = match command.as_str() {
+        "list" => {
+            for s in SCENARIOS {
+                println!(
+                    "{:<40} tool.kind {}  stop {} s",
+                    s.name, s.tool_kind, s.stop_time
+                );
+            }
+            return ExitCode::SUCCESS;
+        }
+        "-h" | "--help" | "help" => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        "run" | "paper" | "check" => parse(args).and_then(|o| match command.as_str() {
+            "run" => run(&o),
+            "paper" => paper_command(&o),
+            _ => check(&o),
+        }),
+        other => Err(MasterError(format!("unknown command '{other}'\n{USAGE}"))),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("cosim: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

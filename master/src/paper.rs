@@ -1,0 +1,146 @@
+//! The paper's runs: FMUs built when missing or stale, the nine scenarios in parallel,
+//! the CSVs, and the report.
+
+use crate::MasterError;
+use crate::run::{RunOptions, RunSummary, System};
+use crate::system::{Assignment, SystemSpec};
+use fmu_packer::system::Scenario;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::SystemTime;
+
+/// The communication step of the paper runs (see the report for the halving check).
+pub const DEFAULT_STEP: f64 = 1e-5;
+/// Sampling of the result files and the statistics (MODEL.md §8).
+pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
+
+fn newest_source(dir: &Path, newest: &mut SystemTime) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            newest_source(&path, newest);
+        } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
+            *newest = (*newest).max(modified);
+        }
+    }
+}
+
+/// Whether the packaged FMUs in `fmu_dir` are older than the sources they come from.
+pub fn fmus_stale(fmu_dir: &Path) -> bool {
+    let root = fmu_packer::workspace_root();
+    let mut newest = SystemTime::UNIX_EPOCH;
+    for krate in [
+        "fmi-export",
+        "physics",
+        "fmu-robot",
+        "fmu-controller",
+        "fmu-environment",
+        "packer",
+    ] {
+        newest_source(&root.join(krate).join("src"), &mut newest);
+        newest_source(&root.join(krate).join("Cargo.toml"), &mut newest);
+    }
+    if let Ok(m) = std::fs::metadata(root.join("Cargo.lock")).and_then(|m| m.modified()) {
+        newest = newest.max(m);
+    }
+    ["robot.fmu", "controller.fmu", "environment.fmu"]
+        .iter()
+        .any(|f| {
+            std::fs::metadata(fmu_dir.join(f))
+                .and_then(|m| m.modified())
+                .map(|built| built < newest)
+                .unwrap_or(true)
+        })
+}
+
+/// Builds and packages the FMUs into `fmu_dir` when they are missing or stale.
+pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
+    if !fmus_stale(fmu_dir) {
+        return Ok(());
+    }
+    eprintln!("building and packaging the FMUs into {}", fmu_dir.display());
+    fmu_packer::package(&fmu_packer::PackOptions {
+        out_dir: fmu_dir.to_path_buf(),
+        build: true,
+        extra_binaries: Vec::new(),
+    })
+    .map(|_| ())
+    .map_err(|e| MasterError(format!("packaging the FMUs failed: {e}")))
+}
+
+/// One scenario run of the paper's system.
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub scenario: &'static Scenario,
+    pub step: f64,
+    pub output_interval: f64,
+    pub csv: PathBuf,
+    pub overrides: Vec<Assignment>,
+    pub progress: bool,
+}
+
+/// Runs one job with its own FMU instances.
+pub fn run_job(fmu_dir: &Path, job: &Job) -> Result<RunSummary, MasterError> {
+    let mut system = System::load(&SystemSpec::paper(fmu_dir))?;
+    let mut assignments = Assignment::of_scenario(job.scenario);
+    assignments.extend(job.overrides.iter().cloned());
+    system
+        .run(
+            &assignments,
+            &RunOptions {
+                start_time: 0.0,
+                stop_time: job.scenario.stop_time,
+                step: job.step,
+                output_interval: job.output_interval,
+                csv: Some(job.csv.clone()),
+                progress: job
+                    .progress
+                    .then(|| format!("{} h={}", job.scenario.name, job.step)),
+            },
+        )
+        .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))
+}
+
+/// Runs the jobs on `threads` worker threads, longest first; results in job order.
+pub fn run_jobs(
+    fmu_dir: &Path,
+    jobs: &[Job],
+    threads: usize,
+) -> Vec<Result<RunSummary, MasterError>> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| {
+        let cost = |j: &Job| j.scenario.stop_time / j.step;
+        cost(&jobs[b]).total_cmp(&cost(&jobs[a]))
+    });
+    let queue = Mutex::new(order.into_iter());
+    let results: Mutex<Vec<Option<Result<RunSummary, MasterError>>>> =
+        Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| {
+                loop {
+                    let next = queue.lock().expect("queue lock").next();
+                    let Some(i) = next else { break };
+                    let result = run_job(fmu_dir, &jobs[i]);
+                    results.lock().expect("results lock")[i] = Some(result);
+                }
+            });
+        }
+    });
+    results
+        .into_inner()
+        .expect("results lock")
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(MasterError("job did not run".to_owned()))))
+        .collect()
+}
+
+/// Worker threads to use by default: one per core.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}

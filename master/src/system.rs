@@ -1,0 +1,195 @@
+//! A system to co-simulate: which FMUs, how they are connected, which parameters they get.
+
+use crate::MasterError;
+use crate::fmu::{Fmu, Kind};
+use fmi_rs::fmi2::types::fmi2Status;
+use fmi_rs::model_description::fmi2::Causality;
+use fmu_packer::system::{COMPONENTS, CONNECTIONS, Scenario, Value};
+use std::path::{Path, PathBuf};
+
+/// The FMUs and connections of a system, by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SystemSpec {
+    /// (instance name, FMU file).
+    pub components: Vec<(String, PathBuf)>,
+    /// (from component, output, to component, input).
+    pub connections: Vec<(String, String, String, String)>,
+}
+
+impl SystemSpec {
+    /// The paper's system (MODEL.md §6) from the FMUs in `fmu_dir`.
+    pub fn paper(fmu_dir: &Path) -> SystemSpec {
+        SystemSpec {
+            components: COMPONENTS
+                .iter()
+                .map(|c| {
+                    (
+                        c.name.to_owned(),
+                        fmu_dir.join(format!("{}.fmu", c.model_identifier)),
+                    )
+                })
+                .collect(),
+            connections: CONNECTIONS
+                .iter()
+                .map(|c| {
+                    (
+                        c.from.0.to_owned(),
+                        c.from.1.to_owned(),
+                        c.to.0.to_owned(),
+                        c.to.1.to_owned(),
+                    )
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A parameter value before it meets the variable's declared type.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// From the command line: parsed according to the variable's type.
+    Text(String),
+    Typed(Value),
+}
+
+/// One parameter assignment `component.variable = value`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignment {
+    pub component: String,
+    pub variable: String,
+    pub value: ParamValue,
+}
+
+impl Assignment {
+    /// Parses `component.variable=value` (the variable itself may contain dots).
+    pub fn parse(text: &str) -> Result<Assignment, MasterError> {
+        let bad = || {
+            MasterError(format!(
+                "--set '{text}': expected COMPONENT.VARIABLE=VALUE, e.g. robot.tool.k=1e4"
+            ))
+        };
+        let (name, value) = text.split_once('=').ok_or_else(bad)?;
+        let (component, variable) = name.trim().split_once('.').ok_or_else(bad)?;
+        if component.is_empty() || variable.is_empty() || value.trim().is_empty() {
+            return Err(bad());
+        }
+        Ok(Assignment {
+            component: component.to_owned(),
+            variable: variable.to_owned(),
+            value: ParamValue::Text(value.trim().to_owned()),
+        })
+    }
+
+    /// The settings of a scenario.
+    pub fn of_scenario(scenario: &Scenario) -> Vec<Assignment> {
+        scenario
+            .settings
+            .iter()
+            .map(|s| Assignment {
+                component: s.component.to_owned(),
+                variable: s.name.to_owned(),
+                value: ParamValue::Typed(s.value),
+            })
+            .collect()
+    }
+}
+
+/// A value converted to what the FMU's `fmi2Set*` takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Native {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Native, MasterError> {
+    let mismatch = |v: &dyn std::fmt::Debug| {
+        MasterError(format!(
+            "{what} is {} but the value {v:?} is not",
+            kind.name()
+        ))
+    };
+    Ok(match (kind, value) {
+        (Kind::Real, ParamValue::Typed(Value::Real(x))) => Native::Real(*x),
+        (Kind::Real, ParamValue::Typed(Value::Integer(x))) => Native::Real(f64::from(*x)),
+        (Kind::Integer, ParamValue::Typed(Value::Integer(x))) => Native::Integer(*x),
+        (Kind::Boolean, ParamValue::Typed(Value::Boolean(x))) => Native::Boolean(*x),
+        (_, ParamValue::Typed(v)) => return Err(mismatch(v)),
+        (Kind::Real, ParamValue::Text(t)) => match t.parse::<f64>() {
+            Ok(x) if x.is_finite() => Native::Real(x),
+            _ => {
+                return Err(MasterError(format!(
+                    "{what} is Real: '{t}' is not a finite number"
+                )));
+            }
+        },
+        (Kind::Integer, ParamValue::Text(t)) => Native::Integer(
+            t.parse::<i32>()
+                .map_err(|_| MasterError(format!("{what} is Integer: '{t}' is not an integer")))?,
+        ),
+        (Kind::Boolean, ParamValue::Text(t)) => Native::Boolean(match t.as_str() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => {
+                return Err(MasterError(format!(
+                    "{what} is Boolean: '{t}' is not true/false/1/0"
+                )));
+            }
+        }),
+    })
+}
+
+/// Sets the assignments on the loaded FMUs (before initialization), checking each name,
+/// causality and type first so that a bad one changes nothing.
+pub fn apply(fmus: &[Fmu], assignments: &[Assignment]) -> Result<(), MasterError> {
+    let mut resolved = Vec::new();
+    for a in assignments {
+        let what = format!("`{}.{}`", a.component, a.variable);
+        let fmu = fmus.iter().find(|f| f.name == a.component).ok_or_else(|| {
+            let names: Vec<&str> = fmus.iter().map(|f| f.name.as_str()).collect();
+            MasterError(format!(
+                "unknown component '{}' in {what} (components: {})",
+                a.component,
+                names.join(", ")
+            ))
+        })?;
+        let var = fmu.variable(&a.variable).map_err(|_| {
+            MasterError(format!(
+                "unknown parameter {what}: {} has no such variable",
+                a.component
+            ))
+        })?;
+        if !matches!(var.causality, Causality::Parameter | Causality::Input) {
+            return Err(MasterError(format!(
+                "{what} has causality {:?}: only parameters and inputs can be set",
+                var.causality
+            )));
+        }
+        let kind = var.kind.ok_or_else(|| {
+            MasterError(format!(
+                "{what} is a String variable, which the master does not set"
+            ))
+        })?;
+        resolved.push((
+            fmu,
+            var.value_reference,
+            convert(kind, &a.value, &what)?,
+            what,
+        ));
+    }
+    for (fmu, vr, value, what) in resolved {
+        let status = match value {
+            Native::Real(x) => fmu.instance.setReal(&[vr], &[x]),
+            Native::Integer(x) => fmu.instance.setInteger(&[vr], &[x]),
+            Native::Boolean(x) => fmu.instance.setBoolean(&[vr], &[i32::from(x)]),
+        };
+        if status != fmi2Status::Ok {
+            return Err(MasterError(format!(
+                "setting {what} = {value:?} failed ({status:?}); {} said: {}",
+                fmu.name,
+                fmu.messages().join(" | ")
+            )));
+        }
+    }
+    Ok(())
+}
