@@ -136,6 +136,18 @@ pub struct Controller {
     was_singular: bool,
 }
 
+impl Controller {
+    /// The controller parameters this configuration checked.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// The planned tangential reference.
+    pub fn reference(&self) -> &DoubleS {
+        &self.reference
+    }
+}
+
 impl Model for Controller {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "controller",

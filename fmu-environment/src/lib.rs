@@ -82,6 +82,13 @@ fn integer_choice<T: TryFrom<i32>>(value: i32, name: &str, rule: &str) -> Result
     T::try_from(value).map_err(|_| ModelError(format!("parameter `{name}` = {value}: {rule}")))
 }
 
+impl Environment {
+    /// The wall parameters this configuration checked.
+    pub fn params(&self) -> &EnvironmentParams {
+        &self.params
+    }
+}
+
 impl Model for Environment {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "environment",

@@ -135,6 +135,28 @@ pub struct Robot {
     max_substep: f64,
 }
 
+impl Robot {
+    /// The plant parameters this configuration checked.
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    /// The RK4 substep bound (`solver.maxStep`).
+    pub fn max_substep(&self) -> f64 {
+        self.max_substep
+    }
+
+    /// The initial state the parameters give (MODEL.md §2.4).
+    pub fn initial_state(v: &Values) -> PlantState {
+        PlantState {
+            q: Vector2::new(v[INIT_Q1], v[INIT_Q2]),
+            qd: Vector2::new(v[INIT_QD1], v[INIT_QD2]),
+            s: 0.0,
+            sd: 0.0,
+        }
+    }
+}
+
 fn state_of(v: &Values) -> PlantState {
     PlantState {
         q: Vector2::new(v[Q1], v[Q2]),

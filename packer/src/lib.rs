@@ -1,6 +1,7 @@
 //! Packaging of the FMUs: release build of the shared libraries, then one `.fmu` (zip) per
 //! model with its modelDescription.xml, binaries and documentation.
 
+pub mod ssp;
 pub mod system;
 
 use fmi_export::Model;
@@ -142,8 +143,9 @@ pub fn library_path(fmu: &FmuSpec) -> PathBuf {
         .join(format!("lib{}.so", fmu.model_identifier))
 }
 
-/// Writes `<out_dir>/<modelIdentifier>.fmu` for every FMU, and refreshes the committed
-/// `modelDescription/<modelIdentifier>.xml` files.
+/// Writes `<out_dir>/<modelIdentifier>.fmu` for every FMU, then the system as
+/// `<out_dir>/robot-contact.ssp` (see [`ssp`]), and refreshes the committed
+/// `modelDescription/<modelIdentifier>.xml` files. Returns the paths written, the `.ssp` last.
 pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
     let fmus = all_fmus()?;
     for extra in &options.extra_binaries {
@@ -205,6 +207,9 @@ pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
         write_fmu(&path, fmu, &binaries)?;
         written.push(path);
     }
+    let ssp = options.out_dir.join(ssp::SSP_FILE);
+    ssp::write_ssp(&ssp, &options.out_dir, ssp::DEFAULT_SCENARIO)?;
+    written.push(ssp);
     Ok(written)
 }
 
