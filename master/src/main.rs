@@ -12,6 +12,7 @@
 use cosim::MasterError;
 use cosim::check::{Tolerance, compare};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
+use cosim::report::{ReportInputs, ScenarioResult, write_report};
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
 use fmu_packer::system::{SCENARIOS, Scenario, scenario};
@@ -24,6 +25,7 @@ const USAGE: &str = "usage:
   cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving] [--quiet]
   cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
               [--step H] [--set ...] [--out FILE.csv]
+  cosim report [--results DIR] [--step H] [--no-halving]  (the report from a paper run's CSVs)
   cosim list  (the scenarios)";
 
 /// Command-line options shared by the commands.
@@ -31,7 +33,8 @@ struct Options {
     scenario: Option<&'static Scenario>,
     fmu_dir: PathBuf,
     results: PathBuf,
-    step: f64,
+    /// Communication step override; by default each scenario's family step.
+    step: Option<f64>,
     stop: Option<f64>,
     output_interval: f64,
     sets: Vec<Assignment>,
@@ -59,7 +62,7 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
         scenario: None,
         fmu_dir: root.join("dist"),
         results: root.join("results"),
-        step: DEFAULT_STEP,
+        step: None,
         stop: None,
         output_interval: DEFAULT_OUTPUT_INTERVAL,
         sets: Vec::new(),
@@ -109,7 +112,7 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
                         MasterError("--reference needs a file".into())
                     })?))
             }
-            "--step" => o.step = number("--step", args.next())?,
+            "--step" => o.step = Some(number("--step", args.next())?),
             "--stop" => o.stop = Some(number("--stop", args.next())?),
             "--output-interval" => o.output_interval = number("--output-interval", args.next())?,
             "--rtol" => o.tolerance.relative = number("--rtol", args.next())?,
@@ -128,6 +131,11 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
     Ok(o)
 }
 
+/// The communication step of `scenario`: `--step` if given, else its family's.
+fn step_of(o: &Options, scenario: &Scenario) -> f64 {
+    o.step.unwrap_or(scenario.family.communication_step())
+}
+
 fn run(o: &Options) -> Result<ExitCode, MasterError> {
     paper::ensure_fmus(&o.fmu_dir)?;
     let mut system = System::load(&SystemSpec::paper(&o.fmu_dir))?;
@@ -144,7 +152,10 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
         &RunOptions {
             start_time: 0.0,
             stop_time: stop,
-            step: o.step,
+            step: o
+                .step
+                .or(o.scenario.map(|s| s.family.communication_step()))
+                .unwrap_or(DEFAULT_STEP),
             output_interval: o.output_interval,
             csv: Some(out.clone()),
             progress: (!o.quiet).then_some(label),
@@ -168,7 +179,7 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
         .iter()
         .map(|s| Job {
             scenario: s,
-            step: o.step,
+            step: step_of(o, s),
             output_interval: o.output_interval,
             csv: o.results.join(format!("{}.csv", s.name)),
             overrides: o.sets.clone(),
@@ -179,7 +190,7 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
         jobs.extend(SCENARIOS.iter().map(|s| {
             Job {
                 scenario: s,
-                step: o.step / 2.0,
+                step: step_of(o, s) / 2.0,
                 output_interval: o.output_interval,
                 csv: o
                     .results
@@ -208,12 +219,42 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
             }
         }
     }
-    eprintln!("all runs: {:.2} s wall", started.elapsed().as_secs_f64());
-    Ok(if failed {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    })
+    let wall_seconds = started.elapsed().as_secs_f64();
+    eprintln!("all runs: {wall_seconds:.2} s wall");
+    if failed {
+        return Ok(ExitCode::FAILURE);
+    }
+    report(o, wall_seconds)
+}
+
+/// Writes the report from the CSVs of a `paper` run.
+fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
+    let results = SCENARIOS
+        .iter()
+        .map(|s| ScenarioResult {
+            scenario: s,
+            step: step_of(o, s),
+            csv: o.results.join(format!("{}.csv", s.name)),
+            halved_csv: o
+                .halving
+                .then(|| o.results.join("halved-step").join(format!("{}.csv", s.name))),
+        })
+        .collect();
+    let written = write_report(
+        &o.results,
+        &ReportInputs {
+            output_interval: o.output_interval,
+            results,
+            wall_seconds,
+        },
+    )
+    .map_err(MasterError)?;
+    eprintln!(
+        "report: {} ({} files written)",
+        o.results.join("report.md").display(),
+        written.len()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn check(o: &Options) -> Result<ExitCode, MasterError> {
@@ -235,7 +276,7 @@ fn check(o: &Options) -> Result<ExitCode, MasterError> {
         &o.fmu_dir,
         &Job {
             scenario,
-            step: o.step,
+            step: step_of(o, scenario),
             output_interval: o.output_interval,
             csv: out.clone(),
             overrides: o.sets.clone(),
@@ -297,9 +338,10 @@ fn main() -> ExitCode {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
         }
-        "run" | "paper" | "check" => parse(args).and_then(|o| match command.as_str() {
+        "run" | "paper" | "check" | "report" => parse(args).and_then(|o| match command.as_str() {
             "run" => run(&o),
             "paper" => paper_command(&o),
+            "report" => report(&o, f64::NAN),
             _ => check(&o),
         }),
         other => Err(MasterError(format!("unknown command '{other}'\n{USAGE}"))),

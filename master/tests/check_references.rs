@@ -56,7 +56,10 @@ fn a_drift_is_reported_with_signal_and_time_and_fails() {
         .lines()
         .map(|line| {
             let mut fields: Vec<String> = line.split(',').map(|s| s.to_owned()).collect();
-            if fields[0].parse::<f64>().is_ok_and(|t| (t - 1.5).abs() < 1e-9) {
+            if fields[0]
+                .parse::<f64>()
+                .is_ok_and(|t| (t - 1.5).abs() < 1e-9)
+            {
                 let v: f64 = fields[column].parse().unwrap();
                 fields[column] = (v + 1.0).to_string();
             }

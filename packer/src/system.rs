@@ -114,6 +114,20 @@ pub enum Family {
     VariablePublishedGains,
 }
 
+impl Family {
+    /// The communication step of the family's runs. The fixed runs resolve one impact
+    /// whose peak depends on where in a step the contact begins (the wall force changes by
+    /// K_env v h within a step): 1e-6 s keeps every reported statistic within about 1 %
+    /// when the step is halved (the report shows it). The variable runs chatter at the
+    /// wall, so their statistics are averages over many bounces: 1e-5 s.
+    pub const fn communication_step(self) -> f64 {
+        match self {
+            Family::Fixed => 1e-6,
+            Family::Variable | Family::VariablePublishedGains => 1e-5,
+        }
+    }
+}
+
 /// One of the paper's runs (MODEL.md §7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scenario {

@@ -1,0 +1,117 @@
+//! Test data: a scenario run in process with the monolithic closed loop (sample and hold
+//! at the communication step, what the FMUs do), written as the master's CSV: `time`,
+//! then every output of robot, environment and controller in declaration order,
+//! Booleans as 0/1.
+
+use crate::csv::CsvWriter;
+use crate::system::Assignment;
+use contact_physics::system::{Signals, SystemParams};
+use fmi_export::{Causality, Variable};
+use fmu_packer::system::Scenario;
+use std::path::Path;
+
+fn outputs(vars: Vec<Variable>) -> Vec<&'static str> {
+    vars.into_iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.name)
+        .collect()
+}
+
+/// The CSV header's columns after `time`, as (component, variable).
+pub fn columns() -> Vec<(&'static str, &'static str)> {
+    let mut all = Vec::new();
+    all.extend(
+        outputs(robot::variables())
+            .into_iter()
+            .map(|n| ("robot", n)),
+    );
+    all.extend(
+        outputs(environment::variables())
+            .into_iter()
+            .map(|n| ("environment", n)),
+    );
+    all.extend(
+        outputs(controller::variables())
+            .into_iter()
+            .map(|n| ("controller", n)),
+    );
+    all
+}
+
+fn value(p: &SystemParams, s: &Signals, component: &str, name: &str) -> f64 {
+    let b = |x: bool| f64::from(u8::from(x));
+    let c = &s.control;
+    match (component, name) {
+        ("robot", "q1") => s.state.q.x,
+        ("robot", "q2") => s.state.q.y,
+        ("robot", "qd1") => s.state.qd.x,
+        ("robot", "qd2") => s.state.qd.y,
+        ("robot", "tip.x") => s.tip.x,
+        ("robot", "tip.y") => s.tip.y,
+        ("robot", "tip.vx") => s.tip_velocity.x,
+        ("robot", "tip.vy") => s.tip_velocity.y,
+        ("robot", "sensor.fx") => s.sensor.x,
+        ("robot", "sensor.fy") => s.sensor.y,
+        ("robot", "passive.s") => s.state.s,
+        ("robot", "passive.sd") => s.state.sd,
+        ("robot", "applied.tau1") => p.plant.applied_torque(c.tau).x,
+        ("robot", "applied.tau2") => p.plant.applied_torque(c.tau).y,
+        ("robot", "applied.saturated") => b(p.plant.applied_torque(c.tau) != c.tau),
+        ("robot", "energy.kinetic") => p.plant.kinetic_energy(&s.state),
+        ("robot", "energy.potential") => p.plant.potential_energy(&s.state),
+        ("environment", "force.fx") => s.contact.force.x,
+        ("environment", "force.fy") => s.contact.force.y,
+        ("environment", "force.normal") => s.contact.normal,
+        ("environment", "penetration") => s.contact.penetration,
+        ("environment", "power") => s.contact.power,
+        ("environment", "inContact") => b(s.contact.in_contact),
+        ("controller", "tau1") => c.tau.x,
+        ("controller", "tau2") => c.tau.y,
+        ("controller", "ref.x") => p.controller.wall_x,
+        ("controller", "ref.y") => s.reference.position,
+        ("controller", "ref.vy") => s.reference.velocity,
+        ("controller", "ref.ay") => s.reference.acceleration,
+        ("controller", "ref.fx") => p.controller.force_ref,
+        ("controller", "error.x") => c.error_x,
+        ("controller", "error.y") => c.error_y,
+        ("controller", "error.vx") => c.error_vx,
+        ("controller", "error.vy") => c.error_vy,
+        ("controller", "error.fx") => c.error_fx,
+        ("controller", "error.fy") => c.error_fy,
+        ("controller", "command.ax") => c.command.x,
+        ("controller", "command.ay") => c.command.y,
+        ("controller", "taskForce.fx") => c.task_force.x,
+        ("controller", "taskForce.fy") => c.task_force.y,
+        ("controller", "singular") => b(c.singular),
+        // An output added to an FMU later: the report does not read it.
+        _ => 0.0,
+    }
+}
+
+/// Runs `scenario` until `stop` at communication step `h` in process (the closed loop
+/// configured by the FMUs' own code), writing a row every `interval` into `path` with the
+/// master's CSV writer.
+pub fn write_csv(scenario: &Scenario, stop: f64, h: f64, interval: f64, path: &Path) {
+    let mut system = crate::monolithic::system(&Assignment::of_scenario(scenario)).unwrap();
+    let p = system.params;
+    let columns = columns();
+    let headers: Vec<String> = columns.iter().map(|(c, n)| format!("{c}.{n}")).collect();
+    let mut csv = CsvWriter::create(path, &headers).unwrap();
+    let steps = (stop / h).round() as usize;
+    let every = ((interval / h).round() as usize).max(1);
+    let mut row = vec![0.0; columns.len()];
+    for i in 0..=steps {
+        system.time = i as f64 * h;
+        if i % every == 0 {
+            let s = system.signals();
+            for (v, (c, n)) in row.iter_mut().zip(&columns) {
+                *v = value(&p, &s, c, n);
+            }
+            csv.row(system.time, &row).unwrap();
+        }
+        if i < steps {
+            system.step_sample_and_hold(h);
+        }
+    }
+    csv.flush().unwrap();
+}
