@@ -274,8 +274,12 @@ impl<M: Model> Instance<M> {
                 model.start(&mut self.core.values, self.core.time);
                 self.core.model = Some(model);
             }
-            Phase::StepComplete => {}
-            // After a failure or termination the last computed outputs are what is read.
+            // After fmi2Terminate (and a discarded step) the outputs are still those of
+            // the current states and inputs: compute them if the master did not read
+            // them before.
+            Phase::StepComplete | Phase::StepFailed | Phase::Terminated => {}
+            // After an internal error the model may be inconsistent: the last computed
+            // outputs are what is read.
             _ => return Ok(Status::Ok),
         }
         if let Some((name, value)) = self.non_finite_input() {

@@ -97,8 +97,10 @@ impl Logger {
         }
     }
 
+    /// Whether messages of `status` are sent. `logAll` switches every category at once
+    /// (see `set_category`); a category turned off afterwards stays off.
     pub(crate) fn is_enabled(&self, status: Status) -> bool {
-        self.enabled[status.category()] || self.enabled[LOG_ALL]
+        self.enabled[status.category()]
     }
 
     /// Sends one message; the message travels as the argument of a `"%s"` format so that

@@ -525,3 +525,177 @@ pub fn generate(
     description.guid = guid.clone();
     Ok((render(&description), guid))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::{Causality::*, Variability::*};
+
+    fn declare(mut variables: Vec<Variable>) -> Vec<Variable> {
+        let mut next = [0u32; 3];
+        for v in &mut variables {
+            let slot = match v.var_type {
+                VarType::Real => 0,
+                VarType::Integer => 1,
+                VarType::Boolean => 2,
+            };
+            v.value_reference = next[slot];
+            next[slot] += 1;
+        }
+        variables
+    }
+
+    fn valid() -> Vec<Variable> {
+        declare(vec![
+            Variable::real("u", Input, Continuous, 0.0).unit("m"),
+            Variable::real("y", Output, Continuous, 0.0)
+                .unit("N")
+                .depends_on(&["u"]),
+            Variable::real("k", Parameter, Fixed, 2.0)
+                .min(0.0)
+                .max(10.0),
+            Variable::integer("mode", Parameter, Fixed, 1)
+                .min(0.0)
+                .max(3.0),
+            Variable::boolean("on", Output, Discrete, false),
+        ])
+    }
+
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "unit",
+        model_name: "Unit test model",
+        description: "A model for the generator's tests",
+        default_stop_time: 1.0,
+        default_step_size: 1e-3,
+    };
+
+    #[track_caller]
+    fn refused(variables: Vec<Variable>, needle: &str) {
+        let e = check_declaration(&variables).unwrap_err();
+        assert!(e.0.contains(needle), "{e} does not mention {needle}");
+        assert!(generate(&INFO, &variables).is_err());
+    }
+
+    #[test]
+    fn a_valid_declaration_passes() {
+        assert_eq!(check_declaration(&valid()), Ok(()));
+    }
+
+    #[test]
+    fn declaration_errors_name_the_variable() {
+        let mut twice = valid();
+        twice.push(Variable::real("u", Input, Continuous, 0.0));
+        refused(declare(twice), "variable `u` is declared twice");
+
+        let mut unit = valid();
+        unit[0] = Variable::real("u", Input, Continuous, 0.0).unit("furlong");
+        refused(declare(unit), "variable `u` names unknown unit `furlong`");
+
+        let mut display = valid();
+        display[0] = Variable::real("u", Input, Continuous, 0.0)
+            .unit("N")
+            .display_unit("mm");
+        refused(declare(display), "display unit `mm` that unit `N` lacks");
+
+        let mut deps = valid();
+        deps[2] = Variable::real("k", Parameter, Fixed, 2.0).depends_on(&["u"]);
+        refused(declare(deps), "`k` lists dependencies but is not an output");
+
+        let mut on_output = valid();
+        on_output[1] = Variable::real("y", Output, Continuous, 0.0).depends_on(&["k"]);
+        refused(
+            declare(on_output),
+            "output `y` depends on `k`, which is not an input",
+        );
+
+        let mut unknown = valid();
+        unknown[1] = Variable::real("y", Output, Continuous, 0.0).depends_on(&["nope"]);
+        refused(
+            declare(unknown),
+            "output `y` depends on unknown variable `nope`",
+        );
+
+        let mut nan = valid();
+        nan[2] = Variable::real("k", Parameter, Fixed, f64::NAN);
+        refused(declare(nan), "variable `k` has a non-finite start NaN");
+
+        let mut outside = valid();
+        outside[2] = Variable::real("k", Parameter, Fixed, 11.0).max(10.0);
+        refused(declare(outside), "start of `k` = 11 is outside [min, max]");
+
+        let mut int_outside = valid();
+        int_outside[3] = Variable::integer("mode", Parameter, Fixed, -1).min(0.0);
+        refused(
+            declare(int_outside),
+            "start of `mode` = -1 is outside [min, max]",
+        );
+
+        let mut sparse = valid();
+        sparse[2].value_reference = 7;
+        refused(sparse, "Real value references are not dense from 0");
+    }
+
+    #[test]
+    fn calculated_outputs_need_no_valid_start() {
+        // An output's start is not written to the XML, so it is not checked either.
+        let mut v = valid();
+        v[1] = Variable::real("y", Output, Continuous, f64::NAN).depends_on(&["u"]);
+        assert_eq!(check_declaration(&declare(v)), Ok(()));
+    }
+
+    #[test]
+    fn format_real_reads_back_bit_identical() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1e-5,
+            1e-4,
+            1e7,
+            123456.789,
+            -2.5e-12,
+            std::f64::consts::PI,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ] {
+            let text = format_real(x);
+            let back: f64 = text.parse().unwrap();
+            assert_eq!(back.to_bits(), x.to_bits(), "{x} -> {text}");
+        }
+        assert_eq!(format_real(1e6), "1000000");
+        assert_eq!(format_real(1e-5), "1e-5");
+    }
+
+    #[test]
+    fn the_guid_follows_the_content() {
+        let (xml, guid) = generate(&INFO, &valid()).unwrap();
+        assert_eq!(
+            generate(&INFO, &valid()).unwrap(),
+            (xml.clone(), guid.clone())
+        );
+        assert!(xml.contains(&format!("guid=\"{guid}\"")));
+        assert_eq!(guid.len(), 38);
+        let mut changed = valid();
+        changed[2] = Variable::real("k", Parameter, Fixed, 3.0);
+        let (_, other) = generate(&INFO, &declare(changed)).unwrap();
+        assert_ne!(guid, other, "a changed start value changes the GUID");
+    }
+
+    #[test]
+    fn model_structure_lists_outputs_with_their_dependencies() {
+        let (xml, _) = generate(&INFO, &valid()).unwrap();
+        // y (index 2) depends on u (index 1); on (index 5) on nothing.
+        assert!(
+            xml.contains(r#"<Unknown index="2" dependencies="1"/>"#),
+            "{xml}"
+        );
+        assert!(
+            xml.contains(r#"<Unknown index="5" dependencies=""/>"#),
+            "{xml}"
+        );
+        assert!(xml.contains("<InitialUnknowns>"));
+        assert!(!xml.contains("index=\"3\""), "parameters are not unknowns");
+    }
+}

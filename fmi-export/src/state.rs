@@ -183,3 +183,52 @@ pub(crate) fn deserialize<M: Model>(
     instance.rebuild_model(&mut core)?;
     Ok(core)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Reader;
+
+    #[test]
+    fn reader_refuses_to_read_past_the_end() {
+        let bytes = [1u8, 2, 3, 4, 5, 6];
+        let mut r = Reader {
+            bytes: &bytes,
+            at: 0,
+        };
+        assert_eq!(r.take(2, "head"), Ok(&bytes[..2]));
+        assert_eq!(r.u32("word"), Ok(u32::from_le_bytes([3, 4, 5, 6])));
+        assert_eq!(r.take(0, "nothing"), Ok(&bytes[6..]));
+        let e = r.take(1, "one more").unwrap_err();
+        assert!(e.contains("one more needs 1 bytes at offset 6 of 6"), "{e}");
+        assert_eq!(r.at, 6, "a refused read does not advance");
+        assert!(r.f64("time").is_err());
+    }
+
+    #[test]
+    fn reader_survives_lengths_that_overflow() {
+        let bytes = [0u8; 8];
+        let mut r = Reader {
+            bytes: &bytes,
+            at: 3,
+        };
+        assert!(r.take(usize::MAX, "huge").is_err());
+        assert!(r.take(usize::MAX - 2, "wrapping").is_err());
+        assert_eq!(r.at, 3);
+    }
+
+    #[test]
+    fn counts_must_match_the_model() {
+        let bytes = 5u32.to_le_bytes();
+        let mut r = Reader {
+            bytes: &bytes,
+            at: 0,
+        };
+        let e = r.count("Real values", 4).unwrap_err();
+        assert_eq!(e, "Real values: 5 in the blob, this FMU has 4");
+        let mut r = Reader {
+            bytes: &bytes,
+            at: 0,
+        };
+        assert_eq!(r.count("Real values", 5), Ok(5));
+    }
+}

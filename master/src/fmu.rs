@@ -84,8 +84,9 @@ fn kind_of(v: &ScalarVariable) -> Option<Kind> {
 pub const PLATFORM: &str = fmi_rs::fmi2::PLATFORM;
 
 impl Fmu {
-    /// Loads `path` and instantiates it as `name` (logging on, so failures explain
-    /// themselves).
+    /// Loads `path` and instantiates it as `name`. Debug logging stays off (a message
+    /// per call would cost more than the call); FMI errors and warnings are still logged by
+    /// these FMUs and captured, so a failure explains itself.
     pub fn load(name: &str, path: &Path) -> Result<Fmu, MasterError> {
         let fail = |why: String| MasterError(format!("{name} ({}): {why}", path.display()));
         if !path.is_file() {
@@ -134,7 +135,7 @@ impl Fmu {
             name,
             &model_description.guid,
             false,
-            true,
+            false,
             false,
             logger.clone(),
             !co_simulation.canNotUseMemoryManagementFunctions,
