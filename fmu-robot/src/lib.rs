@@ -5,8 +5,8 @@
 
 use contact_physics::arm::ArmParams;
 use contact_physics::plant::{
-    FrictionParams, PlantInputs, PlantParams, PlantState, SensorLocation, ToolKind, ToolParams,
-    substep_count,
+    FrictionParams, PlantInputs, PlantObservation, PlantParams, PlantState, SensorLocation,
+    ToolKind, ToolParams, substep_count,
 };
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
@@ -133,6 +133,10 @@ fmi_export::declare_variables! {
 pub struct Robot {
     params: PlantParams,
     max_substep: f64,
+    /// The state-only outputs of the last state they were computed for: a master reads
+    /// the tip before and the sensor after setting the contact force, and only the second
+    /// read depends on the new input.
+    observed: Option<(PlantState, PlantObservation)>,
 }
 
 impl Robot {
@@ -248,6 +252,7 @@ impl Model for Robot {
         Ok(Robot {
             params,
             max_substep,
+            observed: None,
         })
     }
 
@@ -264,21 +269,27 @@ impl Model for Robot {
         let state = state_of(v);
         let inputs = inputs_of(v);
         let p = &self.params;
-        let tip = p.tip_position(&state);
-        let tip_velocity = p.tip_velocity(&state);
+        let observation = match self.observed {
+            Some((seen, observation)) if seen == state => observation,
+            _ => {
+                let observation = p.observe(&state);
+                self.observed = Some((state, observation));
+                observation
+            }
+        };
         let sensor = p.sensor_force(&state, inputs.contact);
         let applied = p.applied_torque(inputs.tau);
-        v[TIP_X] = tip.x;
-        v[TIP_Y] = tip.y;
-        v[TIP_VX] = tip_velocity.x;
-        v[TIP_VY] = tip_velocity.y;
+        v[TIP_X] = observation.tip.x;
+        v[TIP_Y] = observation.tip.y;
+        v[TIP_VX] = observation.tip_velocity.x;
+        v[TIP_VY] = observation.tip_velocity.y;
         v[SENSOR_FX] = sensor.x;
         v[SENSOR_FY] = sensor.y;
         v[APPLIED_TAU1] = applied.x;
         v[APPLIED_TAU2] = applied.y;
         v[SATURATED] = applied != inputs.tau;
-        v[ENERGY_KINETIC] = p.kinetic_energy(&state);
-        v[ENERGY_POTENTIAL] = p.potential_energy(&state);
+        v[ENERGY_KINETIC] = observation.kinetic_energy;
+        v[ENERGY_POTENTIAL] = observation.potential_energy;
     }
 
     fn do_step(

@@ -20,7 +20,10 @@ fn values<M: Model>(settings: &[String]) -> Values {
     let mut values = Values::from_starts(&variables);
     for s in settings {
         let (name, value) = s.split_once('=').expect("VARIABLE=VALUE");
-        let v = variables.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"));
+        let v = variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"));
         let slot = v.value_reference as usize;
         match v.var_type {
             VarType::Real => values.reals[slot] = value.parse().unwrap(),
@@ -37,7 +40,11 @@ fn main() {
         panic!("usage: model_reference robot|controller INPUT.csv OUTPUT.csv [VARIABLE=VALUE]...");
     };
     let table = read(Path::new(input)).unwrap();
-    let col = |name: &str| table.column(name).unwrap_or_else(|| panic!("input table lacks {name}"));
+    let col = |name: &str| {
+        table
+            .column(name)
+            .unwrap_or_else(|| panic!("input table lacks {name}"))
+    };
     let n = table.time.len();
     match model.as_str() {
         "robot" => {
@@ -45,15 +52,38 @@ fn main() {
             let robot = robot::Robot::configure(&v).unwrap();
             let p = *robot.params();
             let mut state: PlantState = robot::Robot::initial_state(&v);
-            let names = ["q1", "q2", "qd1", "qd2", "tip.x", "tip.y", "tip.vx", "tip.vy", "sensor.fx", "sensor.fy", "passive.s", "passive.sd", "applied.tau1", "applied.tau2"];
+            let names = [
+                "q1",
+                "q2",
+                "qd1",
+                "qd2",
+                "tip.x",
+                "tip.y",
+                "tip.vx",
+                "tip.vy",
+                "sensor.fx",
+                "sensor.fy",
+                "passive.s",
+                "passive.sd",
+                "applied.tau1",
+                "applied.tau2",
+            ];
             let mut w = CsvWriter::create(Path::new(output), &names.map(String::from)).unwrap();
-            let (tau1, tau2, fx, fy) = (col("tau1"), col("tau2"), col("contact.fx"), col("contact.fy"));
+            let (tau1, tau2, fx, fy) = (
+                col("tau1"),
+                col("tau2"),
+                col("contact.fx"),
+                col("contact.fy"),
+            );
             let outputs = |s: &PlantState, u: &PlantInputs| -> Vec<f64> {
                 let tip = p.tip_position(s);
                 let tv = p.tip_velocity(s);
                 let f = p.sensor_force(s, u.contact);
                 let a = p.applied_torque(u.tau);
-                vec![s.q.x, s.q.y, s.qd.x, s.qd.y, tip.x, tip.y, tv.x, tv.y, f.x, f.y, s.s, s.sd, a.x, a.y]
+                vec![
+                    s.q.x, s.q.y, s.qd.x, s.qd.y, tip.x, tip.y, tv.x, tv.y, f.x, f.y, s.s, s.sd,
+                    a.x, a.y,
+                ]
             };
             for k in 0..n {
                 let u = PlantInputs {
@@ -65,7 +95,12 @@ fn main() {
                     w.row(table.time[0], &outputs(&state, &u)).unwrap();
                 }
                 if k + 1 < n {
-                    p.advance(&mut state, &u, table.time[k + 1] - table.time[k], robot.max_substep());
+                    p.advance(
+                        &mut state,
+                        &u,
+                        table.time[k + 1] - table.time[k],
+                        robot.max_substep(),
+                    );
                     w.row(table.time[k + 1], &outputs(&state, &u)).unwrap();
                 }
             }
@@ -75,9 +110,28 @@ fn main() {
             let v = values::<controller::Controller>(settings);
             let c = controller::Controller::configure(&v).unwrap();
             let (p, reference) = (*c.params(), *c.reference());
-            let names = ["tau1", "tau2", "ref.y", "ref.vy", "error.x", "error.y", "error.fx", "command.ax", "command.ay", "taskForce.fx", "taskForce.fy"];
+            let names = [
+                "tau1",
+                "tau2",
+                "ref.y",
+                "ref.vy",
+                "error.x",
+                "error.y",
+                "error.fx",
+                "command.ax",
+                "command.ay",
+                "taskForce.fx",
+                "taskForce.fy",
+            ];
             let mut w = CsvWriter::create(Path::new(output), &names.map(String::from)).unwrap();
-            let (q1, q2, qd1, qd2, fx, fy) = (col("q1"), col("q2"), col("qd1"), col("qd2"), col("force.fx"), col("force.fy"));
+            let (q1, q2, qd1, qd2, fx, fy) = (
+                col("q1"),
+                col("q2"),
+                col("qd1"),
+                col("qd2"),
+                col("force.fx"),
+                col("force.fy"),
+            );
             let mut filter = ForceRateFilter::new(fx[0]);
             let outputs = |t: f64, k: usize, filter: &ForceRateFilter| -> Vec<f64> {
                 let r = reference.eval(t);
@@ -90,15 +144,29 @@ fn main() {
                     ref_ay: r.acceleration,
                     measured_force_rate: filter.rate(fx[k], p.force_rate_tau),
                 });
-                vec![o.tau.x, o.tau.y, r.position, r.velocity, o.error_x, o.error_y, o.error_fx, o.command.x, o.command.y, o.task_force.x, o.task_force.y]
+                vec![
+                    o.tau.x,
+                    o.tau.y,
+                    r.position,
+                    r.velocity,
+                    o.error_x,
+                    o.error_y,
+                    o.error_fx,
+                    o.command.x,
+                    o.command.y,
+                    o.task_force.x,
+                    o.task_force.y,
+                ]
             };
             for k in 0..n {
                 if k == 0 {
-                    w.row(table.time[0], &outputs(table.time[0], 0, &filter)).unwrap();
+                    w.row(table.time[0], &outputs(table.time[0], 0, &filter))
+                        .unwrap();
                 }
                 if k + 1 < n {
                     filter.advance(fx[k], p.force_rate_tau, table.time[k + 1] - table.time[k]);
-                    w.row(table.time[k + 1], &outputs(table.time[k + 1], k, &filter)).unwrap();
+                    w.row(table.time[k + 1], &outputs(table.time[k + 1], k, &filter))
+                        .unwrap();
                 }
             }
             w.flush().unwrap();

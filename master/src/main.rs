@@ -235,9 +235,11 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
             scenario: s,
             step: step_of(o, s),
             csv: o.results.join(format!("{}.csv", s.name)),
-            halved_csv: o
-                .halving
-                .then(|| o.results.join("halved-step").join(format!("{}.csv", s.name))),
+            halved_csv: o.halving.then(|| {
+                o.results
+                    .join("halved-step")
+                    .join(format!("{}.csv", s.name))
+            }),
         })
         .collect();
     let written = write_report(

@@ -95,51 +95,55 @@ fn static_contact_settles_to_the_desired_force_for_each_tool() {
     }
 }
 
-/// The largest |co-simulation − continuous reference| of `signal` over the run.
-fn coupling_error(name: &str, signal: &str) -> (f64, f64) {
+/// The largest |co-simulation − continuous reference| of sensor.fx and of tau1 over the
+/// run (with the largest |reference| of each), at the scenario's default communication
+/// step, the reference integrated at a tenth of it.
+fn coupling_errors(name: &str) -> [(f64, f64); 2] {
     let s = scenario(name).unwrap();
+    let step = s.family.communication_step();
     let assignments = Assignment::of_scenario(s);
     let cosim = run(
         &SystemSpec::paper(&fmu_dir()),
         &assignments,
         s.stop_time,
-        1e-5,
+        step,
         1e-3,
     );
     let mut reference = cosim::monolithic::system(&assignments).unwrap();
-    let fine: f64 = 1e-6;
+    let fine = step / 10.0;
     let per_sample = (1e-3 / fine).round() as usize;
-    let ours = cosim.column(signal).unwrap();
-    let mut worst: f64 = 0.0;
-    let mut scale: f64 = 0.0;
-    for (i, &value) in ours.iter().enumerate() {
+    let fx = cosim.column("robot.sensor.fx").unwrap();
+    let tau1 = cosim.column("controller.tau1").unwrap();
+    let mut out = [(0.0f64, 0.0f64); 2];
+    for i in 0..fx.len() {
         let signals = reference.signals();
-        let expected = match signal {
-            "robot.sensor.fx" => signals.sensor.x,
-            "controller.tau1" => signals.control.tau.x,
-            _ => unreachable!(),
-        };
-        worst = worst.max((value - expected).abs());
-        scale = scale.max(expected.abs());
-        if i + 1 < ours.len() {
+        for (slot, (ours, expected)) in out
+            .iter_mut()
+            .zip([(fx[i], signals.sensor.x), (tau1[i], signals.control.tau.x)])
+        {
+            slot.0 = slot.0.max((ours - expected).abs());
+            slot.1 = slot.1.max(expected.abs());
+        }
+        if i + 1 < fx.len() {
             for _ in 0..per_sample {
                 reference.step_continuous(fine);
             }
         }
     }
-    (worst, scale)
+    out
 }
 
 #[test]
 fn coupling_error_of_the_fixed_scenarios_is_bounded() {
-    // The co-simulation holds every coupling signal over a 1e-5 s step; the reference
-    // integrates the three parts as one ODE at 1e-6 s. The bounds are what this sample
-    // and hold may cost at the default step (measured, with a margin of about 2).
-    for (name, fx_bound, tau_bound) in
-        [("fixed-rigid", 1.0, 2.0), ("fixed-spring-damper", 1.0, 2.0)]
-    {
-        let (fx_err, fx_scale) = coupling_error(name, "robot.sensor.fx");
-        let (tau_err, tau_scale) = coupling_error(name, "controller.tau1");
+    // The co-simulation holds every coupling signal over a step (1e-6 s for the fixed
+    // scenarios); the reference integrates the three parts as one ODE at a tenth of it.
+    // The error concentrates in the contact transient: the force loop (k_NP = 1e7,
+    // k_NV = 1e3) is a lightly damped 3.2 krad/s oscillator, the wall force changes by
+    // K_env v h within a step, and sample and hold delays every signal by half a step.
+    // Measured: fixed-rigid 0.056 N and 0.086 N.m, fixed-spring-damper 0.119 N and
+    // 0.141 N.m (of peaks of about 11 N and 132 N.m); the bounds leave about 40 %.
+    for (name, fx_bound, tau_bound) in BOUNDS {
+        let [(fx_err, fx_scale), (tau_err, tau_scale)] = coupling_errors(name);
         eprintln!(
             "{name}: |sensor.fx error| <= {fx_err:.4e} N (max |fx| {fx_scale:.3}), |tau1 error| <= {tau_err:.4e} N.m (max |tau1| {tau_scale:.3})"
         );
@@ -153,3 +157,9 @@ fn coupling_error_of_the_fixed_scenarios_is_bounded() {
         );
     }
 }
+
+/// (scenario, bound on |Δ sensor.fx| in N, bound on |Δ tau1| in N.m) at the default step.
+const BOUNDS: [(&str, f64, f64); 2] = [
+    ("fixed-rigid", 0.08, 0.12),
+    ("fixed-spring-damper", 0.17, 0.2),
+];

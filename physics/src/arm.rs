@@ -114,10 +114,13 @@ struct JointTrig {
 }
 
 impl JointTrig {
+    /// sin/cos of q1 + q2 by the addition theorem: two `sin_cos` calls instead of three
+    /// (they dominate the cost of an evaluation), exact to rounding.
     fn new(q: Vector2<f64>) -> Self {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let (s12, c12) = (q.x + q.y).sin_cos();
+        let s12 = s1 * c2 + c1 * s2;
+        let c12 = c1 * c2 - s1 * s2;
         Self {
             s1,
             c1,
@@ -127,6 +130,15 @@ impl JointTrig {
             c12,
         }
     }
+}
+
+/// What the robot outputs of the arm at one state: wrist motion and link energies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmObservation {
+    pub wrist: Vector2<f64>,
+    pub wrist_velocity: Vector2<f64>,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
 }
 
 /// The arm's kinematic and dynamic terms at one state (q, q̇), as used by the plant's
@@ -332,6 +344,19 @@ impl ArmParams {
             (self.m1 * self.lc1 + self.m2 * self.l1) * self.g * t.c1 + g2,
             g2,
         )
+    }
+
+    /// Wrist position and velocity and the links' kinetic and potential energy at once,
+    /// from one set of sines and cosines (what the robot reports at every output).
+    pub fn observe(&self, q: Vector2<f64>, qd: Vector2<f64>) -> ArmObservation {
+        let t = JointTrig::new(q);
+        ArmObservation {
+            wrist: self.wrist_at(&t),
+            wrist_velocity: self.jacobian_at(&t) * qd,
+            kinetic_energy: 0.5 * qd.dot(&(self.mass_matrix_at(&t) * qd)),
+            potential_energy: self.g
+                * (self.m1 * self.lc1 * t.s1 + self.m2 * (self.l1 * t.s1 + self.lc2 * t.s12)),
+        }
     }
 
     /// Kinetic energy ½ q̇ᵀ M q̇ of the two links.

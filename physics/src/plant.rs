@@ -17,6 +17,15 @@ pub const END_STOP_STIFFNESS: f64 = 1e7;
 /// Damping of the stroke end stops (N·s/m), so an impact on a stop loses energy.
 pub const END_STOP_DAMPING: f64 = 1e3;
 
+/// The state-dependent outputs of the plant (see [`PlantParams::observe`]).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct PlantObservation {
+    pub tip: Vector2<f64>,
+    pub tip_velocity: Vector2<f64>,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+}
+
 /// Default initial joint angles (rad) of MODEL.md §2.4: the tip 0.1351 m from the wall.
 pub const DEFAULT_INITIAL_Q: Vector2<f64> = Vector2::new(0.109190, 1.570883);
 
@@ -381,6 +390,29 @@ impl PlantParams {
         }
     }
 
+    /// Tip position and velocity and the plant's kinetic and potential energy at once (one
+    /// set of sines and cosines): everything the robot outputs that depends on the state
+    /// alone.
+    pub fn observe(&self, state: &PlantState) -> PlantObservation {
+        let arm = self.arm.observe(state.q, state.qd);
+        let (tip, tip_velocity) = if self.tool.kind.is_compliant() {
+            (
+                Vector2::new(arm.wrist.x - state.s, arm.wrist.y),
+                Vector2::new(arm.wrist_velocity.x - state.sd, arm.wrist_velocity.y),
+            )
+        } else {
+            (arm.wrist, arm.wrist_velocity)
+        };
+        PlantObservation {
+            tip,
+            tip_velocity,
+            kinetic_energy: arm.kinetic_energy + 0.5 * self.tool.mass * tip_velocity.norm_squared(),
+            potential_energy: arm.potential_energy
+                + self.tool.mass * self.arm.g * tip.y
+                + self.tool.stored_energy(state.s),
+        }
+    }
+
     /// Kinetic energy of the links plus the tool moving with the tip.
     pub fn kinetic_energy(&self, state: &PlantState) -> f64 {
         let v = self.tip_velocity(state);
@@ -472,6 +504,35 @@ fn solve_2x2(a: &Matrix2<f64>, b: &Vector2<f64>) -> Vector2<f64> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn observe_agrees_with_the_separate_outputs() {
+        for kind in [ToolKind::Rigid, ToolKind::Spring, ToolKind::SpringDamper] {
+            let p = PlantParams {
+                tool: ToolParams {
+                    kind,
+                    ..ToolParams::default()
+                },
+                ..PlantParams::default()
+            };
+            let state = PlantState {
+                q: Vector2::new(0.3, 1.1),
+                qd: Vector2::new(-0.4, 0.7),
+                s: 0.004,
+                sd: -0.02,
+            };
+            let o = p.observe(&state);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (1.0 + b.abs());
+            assert!(
+                close(o.tip.x, p.tip_position(&state).x)
+                    && close(o.tip.y, p.tip_position(&state).y)
+            );
+            assert!(close(o.tip_velocity.x, p.tip_velocity(&state).x));
+            assert!(close(o.tip_velocity.y, p.tip_velocity(&state).y));
+            assert!(close(o.kinetic_energy, p.kinetic_energy(&state)));
+            assert!(close(o.potential_energy, p.potential_energy(&state)));
+        }
+    }
 
     fn params(kind: ToolKind) -> PlantParams {
         let mut p = PlantParams::default();

@@ -661,7 +661,9 @@ fn steps_text(loaded: &[Loaded]) -> String {
             .filter(|l| l.scenario.family == family)
             .map(|l| l.step)
             .collect();
-        let Some(&first) = steps.first() else { continue };
+        let Some(&first) = steps.first() else {
+            continue;
+        };
         let text = if steps.iter().all(|&h| h == first) {
             format!("h = {first:e} s")
         } else {
