@@ -11,13 +11,13 @@ use fmi_rs::model_description::fmi2::Causality;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-/// Values moved from one FMU to another in one call pair.
+/// Values read from one FMU with one call and written to each destination with one call.
 struct Move {
     kind: Kind,
     from: usize,
     from_refs: Vec<u32>,
-    to: usize,
-    to_refs: Vec<u32>,
+    /// (destination, its value references, the range of `reals`/`ints` they take).
+    targets: Vec<(usize, Vec<u32>, std::ops::Range<usize>)>,
     reals: Vec<f64>,
     ints: Vec<i32>,
 }
@@ -158,28 +158,45 @@ impl System {
         let rounds = plan
             .iter()
             .map(|round| {
+                // One read per source and type, then one write per destination.
                 let mut moves: Vec<Move> = Vec::new();
+                let mut pairs: Vec<(usize, usize, Kind, Vec<(u32, u32)>)> = Vec::new();
                 for &i in round {
                     let (kind, from_ref, to_ref) = kinds[i];
                     let (from, to) = (links[i].from.0, links[i].to.0);
-                    match moves
+                    match pairs
                         .iter_mut()
-                        .find(|m| m.from == from && m.to == to && m.kind == kind)
+                        .find(|p| p.0 == from && p.1 == to && p.2 == kind)
                     {
-                        Some(m) => {
-                            m.from_refs.push(from_ref);
-                            m.to_refs.push(to_ref);
-                        }
-                        None => moves.push(Move {
-                            kind,
-                            from,
-                            from_refs: vec![from_ref],
-                            to,
-                            to_refs: vec![to_ref],
-                            reals: Vec::new(),
-                            ints: Vec::new(),
-                        }),
+                        Some(p) => p.3.push((from_ref, to_ref)),
+                        None => pairs.push((from, to, kind, vec![(from_ref, to_ref)])),
                     }
+                }
+                for (from, to, kind, refs) in pairs {
+                    let m = match moves
+                        .iter_mut()
+                        .position(|m| m.from == from && m.kind == kind)
+                    {
+                        Some(j) => &mut moves[j],
+                        None => {
+                            moves.push(Move {
+                                kind,
+                                from,
+                                from_refs: Vec::new(),
+                                targets: Vec::new(),
+                                reals: Vec::new(),
+                                ints: Vec::new(),
+                            });
+                            moves.last_mut().expect("just pushed")
+                        }
+                    };
+                    let start = m.from_refs.len();
+                    m.from_refs.extend(refs.iter().map(|r| r.0));
+                    m.targets.push((
+                        to,
+                        refs.iter().map(|r| r.1).collect(),
+                        start..m.from_refs.len(),
+                    ));
                 }
                 for m in &mut moves {
                     m.reals = vec![0.0; m.from_refs.len()];
@@ -230,49 +247,48 @@ impl System {
     fn settle(&mut self, time: f64) -> Result<(), MasterError> {
         for round in &mut self.rounds {
             for m in round.iter_mut() {
-                let (src, dst) = (&self.fmus[m.from], &self.fmus[m.to]);
+                let src = &self.fmus[m.from];
                 match m.kind {
-                    Kind::Real => {
-                        call(
-                            src,
-                            "fmi2GetReal",
-                            time,
-                            src.instance.getReal(&m.from_refs, &mut m.reals),
-                        )?;
-                        call(
+                    Kind::Real => call(
+                        src,
+                        "fmi2GetReal",
+                        time,
+                        src.instance.getReal(&m.from_refs, &mut m.reals),
+                    )?,
+                    Kind::Integer => call(
+                        src,
+                        "fmi2GetInteger",
+                        time,
+                        src.instance.getInteger(&m.from_refs, &mut m.ints),
+                    )?,
+                    Kind::Boolean => call(
+                        src,
+                        "fmi2GetBoolean",
+                        time,
+                        src.instance.getBoolean(&m.from_refs, &mut m.ints),
+                    )?,
+                }
+                for (to, refs, range) in &m.targets {
+                    let dst = &self.fmus[*to];
+                    match m.kind {
+                        Kind::Real => call(
                             dst,
                             "fmi2SetReal",
                             time,
-                            dst.instance.setReal(&m.to_refs, &m.reals),
-                        )?;
-                    }
-                    Kind::Integer => {
-                        call(
-                            src,
-                            "fmi2GetInteger",
-                            time,
-                            src.instance.getInteger(&m.from_refs, &mut m.ints),
-                        )?;
-                        call(
+                            dst.instance.setReal(refs, &m.reals[range.clone()]),
+                        )?,
+                        Kind::Integer => call(
                             dst,
                             "fmi2SetInteger",
                             time,
-                            dst.instance.setInteger(&m.to_refs, &m.ints),
-                        )?;
-                    }
-                    Kind::Boolean => {
-                        call(
-                            src,
-                            "fmi2GetBoolean",
-                            time,
-                            src.instance.getBoolean(&m.from_refs, &mut m.ints),
-                        )?;
-                        call(
+                            dst.instance.setInteger(refs, &m.ints[range.clone()]),
+                        )?,
+                        Kind::Boolean => call(
                             dst,
                             "fmi2SetBoolean",
                             time,
-                            dst.instance.setBoolean(&m.to_refs, &m.ints),
-                        )?;
+                            dst.instance.setBoolean(refs, &m.ints[range.clone()]),
+                        )?,
                     }
                 }
             }
