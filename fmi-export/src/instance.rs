@@ -162,6 +162,8 @@ pub(crate) struct Instance<M: Model> {
     /// Position in `variables` of each value reference, per type.
     by_reference: [Vec<usize>; 3],
     real_inputs: Vec<usize>,
+    /// Value references of the Real outputs and locals: what `update_outputs` computes.
+    real_results: Vec<usize>,
     starts: Values,
     /// Scratch copy of the values, so a failed step restores them without allocating.
     backup: Values,
@@ -192,12 +194,21 @@ impl<M: Model> Instance<M> {
             .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.value_reference as usize)
             .collect();
+        let real_results = variables
+            .iter()
+            .filter(|v| {
+                v.var_type == VarType::Real
+                    && matches!(v.causality, Causality::Output | Causality::Local)
+            })
+            .map(|v| v.value_reference as usize)
+            .collect();
         let starts = Values::from_starts(&variables);
         Instance {
             logger,
             guid,
             by_reference,
             real_inputs,
+            real_results,
             backup: starts.clone(),
             core: Core {
                 phase: Phase::Instantiated,
@@ -262,26 +273,34 @@ impl<M: Model> Instance<M> {
         })
     }
 
+    /// The first Real output or local that is NaN, by name.
+    fn nan_result(&self) -> Option<&'static str> {
+        self.real_results.iter().find_map(|&slot| {
+            self.core.values.reals[slot]
+                .is_nan()
+                .then(|| self.variables[self.by_reference[0][slot]].name)
+        })
+    }
+
     /// Brings calculated outputs up to date with the inputs and parameters.
     fn refresh_outputs(&mut self, function: &str) -> Result<Status, Status> {
         if !self.core.outputs_stale {
             return Ok(Status::Ok);
         }
         match self.core.phase {
-            Phase::InitializationMode => {
-                let mut model = M::configure(&self.core.values)
-                    .map_err(|e| self.error(function, format_args!("{e}")))?;
-                model.start(&mut self.core.values, self.core.time);
-                self.core.model = Some(model);
-            }
             // After fmi2Terminate (and a discarded step) the outputs are still those of
             // the current states and inputs: compute them if the master did not read
             // them before.
-            Phase::StepComplete | Phase::StepFailed | Phase::Terminated => {}
+            Phase::InitializationMode
+            | Phase::StepComplete
+            | Phase::StepFailed
+            | Phase::Terminated => {}
             // After an internal error the model may be inconsistent: the last computed
             // outputs are what is read.
             _ => return Ok(Status::Ok),
         }
+        // Every refusal leaves the instance as it was: the inputs are checked before the
+        // initial states are set, and the values are restored when the outputs fail.
         if let Some((name, value)) = self.non_finite_input() {
             return Err(self.error(
                 function,
@@ -290,19 +309,62 @@ impl<M: Model> Instance<M> {
                 ),
             ));
         }
+        if self.core.phase == Phase::InitializationMode {
+            let model = M::configure(&self.core.values)
+                .map_err(|e| self.error(function, format_args!("{e}")))?;
+            self.core.model = Some(model);
+        }
+        self.save_values();
         let time = self.core.time;
+        let initializing = self.core.phase == Phase::InitializationMode;
         let Core { values, model, .. } = &mut self.core;
         let model = model
             .as_mut()
             .expect("configured in initialization mode or later");
+        if initializing {
+            model.start(values, time);
+        }
         let mut log = Log::new(&self.logger);
         model.update_outputs(values, time, &mut log);
+        let warned = log.warned();
+        // Finite inputs with parameters far outside their physical range (a link of
+        // 1e300 m, a velocity of 1e300 rad/s) can overflow to inf - inf inside the model:
+        // a NaN is never handed out; the outputs stay stale, so every read says why.
+        if let Some(name) = self.nan_result() {
+            self.restore_values();
+            return Err(self.error(
+                function,
+                format_args!(
+                    "output `{name}` is NaN at t = {time} for finite inputs: an input or parameter is outside the range the model can compute (the outputs stay unavailable until it changes)"
+                ),
+            ));
+        }
         self.core.outputs_stale = false;
-        Ok(if log.warned() {
-            Status::Warning
-        } else {
-            Status::Ok
-        })
+        Ok(if warned { Status::Warning } else { Status::Ok })
+    }
+
+    /// Copies the values into the scratch backup (no allocation).
+    fn save_values(&mut self) {
+        self.backup.reals.copy_from_slice(&self.core.values.reals);
+        self.backup
+            .integers
+            .copy_from_slice(&self.core.values.integers);
+        self.backup
+            .booleans
+            .copy_from_slice(&self.core.values.booleans);
+    }
+
+    /// Puts the values saved by `save_values` back.
+    fn restore_values(&mut self) {
+        self.core.values.reals.copy_from_slice(&self.backup.reals);
+        self.core
+            .values
+            .integers
+            .copy_from_slice(&self.backup.integers);
+        self.core
+            .values
+            .booleans
+            .copy_from_slice(&self.backup.booleans);
     }
 
     pub(crate) fn get<T: Slot>(
@@ -541,13 +603,7 @@ impl<M: Model> Instance<M> {
         if self.info_enabled() {
             self.info(format_args!("{F}: t = {current}, h = {step}"));
         }
-        self.backup.reals.copy_from_slice(&self.core.values.reals);
-        self.backup
-            .integers
-            .copy_from_slice(&self.core.values.integers);
-        self.backup
-            .booleans
-            .copy_from_slice(&self.core.values.booleans);
+        self.save_values();
         let Core { values, model, .. } = &mut self.core;
         let model = model
             .as_mut()
@@ -563,15 +619,7 @@ impl<M: Model> Instance<M> {
                 if warned { Status::Warning } else { Status::Ok }
             }
             Err(e) => {
-                self.core.values.reals.copy_from_slice(&self.backup.reals);
-                self.core
-                    .values
-                    .integers
-                    .copy_from_slice(&self.backup.integers);
-                self.core
-                    .values
-                    .booleans
-                    .copy_from_slice(&self.backup.booleans);
+                self.restore_values();
                 self.core.phase = Phase::StepFailed;
                 self.logger.log(
                     Status::Discard,

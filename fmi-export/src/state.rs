@@ -137,6 +137,11 @@ pub(crate) fn deserialize<M: Model>(
     let phase_byte = r.take(1, "phase")?[0];
     let phase =
         Phase::from_byte(phase_byte).ok_or_else(|| format!("unknown phase {phase_byte}"))?;
+    if phase == Phase::Fatal {
+        // No instance of this layer ever enters the fatal state, so no state of one can be
+        // in it; restoring it would leave the instance refusing every call for good.
+        return Err("phase 'fatal': no FMU state of this layer is ever in it".to_owned());
+    }
     let time = r.f64("time")?;
     let start_time = r.f64("start time")?;
     let last_successful_time = r.f64("last successful time")?;

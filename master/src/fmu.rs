@@ -166,7 +166,7 @@ impl Fmu {
                 name: v.name.clone(),
                 value_reference: v.valueReference,
                 kind: kind_of(v),
-                causality: v.causality.clone(),
+                causality: v.causality,
             })
             .ok_or_else(|| MasterError(format!("{} has no variable `{variable}`", self.name)))
     }
@@ -181,7 +181,7 @@ impl Fmu {
                 name: v.name.clone(),
                 value_reference: v.valueReference,
                 kind: kind_of(v),
-                causality: v.causality.clone(),
+                causality: v.causality,
             })
             .collect()
     }

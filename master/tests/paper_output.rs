@@ -19,20 +19,41 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "paper failed:\n{stderr}");
     for s in SCENARIOS {
-        for csv in [results.join(format!("{}.csv", s.name)), results.join("halved-step").join(format!("{}.csv", s.name))] {
+        for csv in [
+            results.join(format!("{}.csv", s.name)),
+            results.join("halved-step").join(format!("{}.csv", s.name)),
+        ] {
             let table = cosim::csv::read(&csv).unwrap_or_else(|e| panic!("{e}"));
             let rows = (s.stop_time / 1e-3).round() as usize + 1;
             assert_eq!(table.time.len(), rows, "{}", csv.display());
             assert!(table.headers.iter().any(|h| h == "robot.sensor.fx"));
-            assert!(table.columns.iter().flatten().all(|x| x.is_finite()), "{} has a non-finite value", csv.display());
+            assert!(
+                table.columns.iter().flatten().all(|x| x.is_finite()),
+                "{} has a non-finite value",
+                csv.display()
+            );
         }
     }
     let report = std::fs::read_to_string(results.join("report.md")).unwrap();
-    for title in ["Table V", "Table VI", "Table VII", "Table VIII", "Table IX", "Table X", "Table XI", "Table XII", "Table XIII", "Communication step"] {
+    for title in [
+        "Table V",
+        "Table VI",
+        "Table VII",
+        "Table VIII",
+        "Table IX",
+        "Table X",
+        "Table XI",
+        "Table XII",
+        "Table XIII",
+        "Communication step",
+    ] {
         assert!(report.contains(title), "report lacks {title}");
     }
     // Every table row is filled: no empty cell, no NaN.
-    for line in report.lines().filter(|l| l.starts_with('|') && !l.starts_with("|---")) {
+    for line in report
+        .lines()
+        .filter(|l| l.starts_with('|') && !l.starts_with("|---"))
+    {
         let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
         assert!(cells.iter().all(|c| !c.is_empty()), "empty cell in: {line}");
         assert!(!line.contains("NaN"), "NaN in: {line}");
@@ -44,8 +65,15 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         assert!(size > 1000, "{} is missing or nearly empty", path.display());
         let svg = std::fs::read_to_string(&path).unwrap();
-        assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{} is not SVG", path.display());
+        assert!(
+            svg.starts_with("<svg") || svg.starts_with("<?xml"),
+            "{} is not SVG",
+            path.display()
+        );
         figures += 1;
     }
-    assert!(figures >= 16, "the report links {figures} figures, expected the 8 kinds of Figs. 3-18 for both families");
+    assert!(
+        figures >= 16,
+        "the report links {figures} figures, expected the 8 kinds of Figs. 3-18 for both families"
+    );
 }
