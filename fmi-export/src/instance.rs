@@ -314,9 +314,13 @@ impl<M: Model> Instance<M> {
                 .map_err(|e| self.error(function, format_args!("{e}")))?;
             self.core.model = Some(model);
         }
-        self.save_values();
         let time = self.core.time;
         let initializing = self.core.phase == Phase::InitializationMode;
+        // Only initialization writes states here (the initial ones); later a refresh
+        // writes outputs alone, which stay stale, and so are never read, if they fail.
+        if initializing {
+            self.save_values();
+        }
         let Core { values, model, .. } = &mut self.core;
         let model = model
             .as_mut()
@@ -331,7 +335,9 @@ impl<M: Model> Instance<M> {
         // 1e300 m, a velocity of 1e300 rad/s) can overflow to inf - inf inside the model:
         // a NaN is never handed out; the outputs stay stale, so every read says why.
         if let Some(name) = self.nan_result() {
-            self.restore_values();
+            if initializing {
+                self.restore_values();
+            }
             return Err(self.error(
                 function,
                 format_args!(
