@@ -90,6 +90,8 @@ pub(crate) struct Core<M> {
     pub(crate) values: Values,
     pub(crate) model: Option<M>,
     pub(crate) outputs_stale: bool,
+    /// Set when a Real input may have changed since the inputs were last found finite.
+    pub(crate) inputs_unchecked: bool,
 }
 
 /// A value type the FMI get/set functions move (Real, Integer, Boolean).
@@ -155,12 +157,59 @@ impl Slot for bool {
     }
 }
 
+/// How the layer may touch one variable: precomputed so that a get or set of a value
+/// reference costs one table lookup, not a walk through its declaration.
+#[derive(Clone, Copy, Debug)]
+struct Access {
+    /// Position in `variables`, or `u32::MAX` for a value reference no variable has.
+    index: u32,
+    /// An output or local: reading it needs the outputs up to date.
+    computed: bool,
+    /// A Real input: setting it may bring in a non-finite value.
+    real_input: bool,
+    /// A parameter (setting one after initialization reconfigures the model).
+    parameter: bool,
+    /// Settable before initialization ends / also after it.
+    settable_early: bool,
+    settable_late: bool,
+}
+
+const UNKNOWN: Access = Access {
+    index: u32::MAX,
+    computed: false,
+    real_input: false,
+    parameter: false,
+    settable_early: false,
+    settable_late: false,
+};
+
+impl Access {
+    fn of(index: usize, v: &Variable) -> Access {
+        let (early, late) = match (v.causality, v.variability) {
+            (Causality::Input, _) => (true, true),
+            (Causality::Parameter, Variability::Tunable) => (true, true),
+            (Causality::Parameter, Variability::Fixed) => (true, false),
+            _ => (false, false),
+        };
+        Access {
+            index: index as u32,
+            computed: matches!(v.causality, Causality::Output | Causality::Local),
+            real_input: v.causality == Causality::Input && v.var_type == VarType::Real,
+            parameter: v.causality == Causality::Parameter,
+            settable_early: early,
+            settable_late: late,
+        }
+    }
+}
+
 pub(crate) struct Instance<M: Model> {
     pub(crate) logger: Logger,
     pub(crate) guid: String,
     variables: Vec<Variable>,
     /// Position in `variables` of each value reference, per type.
     by_reference: [Vec<usize>; 3],
+    /// What each value reference may do, per type.
+    access: [Vec<Access>; 3],
     real_inputs: Vec<usize>,
     /// Value references of the Real outputs and locals: what `update_outputs` computes.
     real_results: Vec<usize>,
@@ -189,6 +238,16 @@ impl<M: Model> Instance<M> {
             }
             table[slot] = index;
         }
+        let access = [0, 1, 2].map(|t| {
+            by_reference[t]
+                .iter()
+                .map(|&index| {
+                    variables
+                        .get(index)
+                        .map_or(UNKNOWN, |v| Access::of(index, v))
+                })
+                .collect::<Vec<Access>>()
+        });
         let real_inputs = variables
             .iter()
             .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
@@ -207,6 +266,7 @@ impl<M: Model> Instance<M> {
             logger,
             guid,
             by_reference,
+            access,
             real_inputs,
             real_results,
             backup: starts.clone(),
@@ -219,6 +279,7 @@ impl<M: Model> Instance<M> {
                 values: starts.clone(),
                 model: None,
                 outputs_stale: true,
+                inputs_unchecked: true,
             },
             starts,
             variables,
@@ -257,20 +318,22 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn variable(&self, ty: VarType, vr: u32) -> Option<&Variable> {
-        let index = *self.by_reference[type_slot(ty)].get(vr as usize)?;
-        self.variables.get(index)
-    }
-
     /// The first Real input that is NaN or infinite, as (name, value).
-    fn non_finite_input(&self) -> Option<(&'static str, f64)> {
-        self.real_inputs.iter().find_map(|&slot| {
+    ///
+    /// Scans only when an input was written since the last scan found them all finite.
+    fn non_finite_input(&mut self) -> Option<(&'static str, f64)> {
+        if !self.core.inputs_unchecked {
+            return None;
+        }
+        let found = self.real_inputs.iter().find_map(|&slot| {
             let x = self.core.values.reals[slot];
             (!x.is_finite()).then(|| {
                 let index = self.by_reference[0][slot];
                 (self.variables[index].name, x)
             })
-        })
+        });
+        self.core.inputs_unchecked = found.is_some();
+        found
     }
 
     /// The first Real output or local that is NaN, by name.
@@ -383,9 +446,11 @@ impl<M: Model> Instance<M> {
             return status;
         }
         let mut needs_outputs = false;
+        let table = &self.access[type_slot(T::TYPE)];
         for &vr in refs {
-            match self.variable(T::TYPE, vr) {
-                None => {
+            match table.get(vr as usize) {
+                Some(a) if a.index != u32::MAX => needs_outputs |= a.computed,
+                _ => {
                     return self.error(
                         function,
                         format_args!(
@@ -393,9 +458,6 @@ impl<M: Model> Instance<M> {
                             T::TYPE.as_str()
                         ),
                     );
-                }
-                Some(v) => {
-                    needs_outputs |= matches!(v.causality, Causality::Output | Causality::Local);
                 }
             }
         }
@@ -444,20 +506,38 @@ impl<M: Model> Instance<M> {
             return status;
         }
         let mut tunable_changed = false;
+        let mut input_changed = false;
+        let late = self.core.phase == Phase::StepComplete;
+        let table = &self.access[type_slot(T::TYPE)];
         for &vr in refs {
-            let Some(v) = self.variable(T::TYPE, vr) else {
-                return self.error(
-                    function,
-                    format_args!(
-                        "unknown value reference {vr} (no {} variable has it)",
-                        T::TYPE.as_str()
-                    ),
-                );
+            let a = match table.get(vr as usize) {
+                Some(a) if a.index != u32::MAX => *a,
+                _ => {
+                    return self.error(
+                        function,
+                        format_args!(
+                            "unknown value reference {vr} (no {} variable has it)",
+                            T::TYPE.as_str()
+                        ),
+                    );
+                }
             };
-            if let Some(reason) = self.set_refusal(v) {
+            if !(if late {
+                a.settable_late
+            } else {
+                a.settable_early
+            }) {
+                let v = &self.variables[a.index as usize];
+                let reason = self.set_refusal(v).unwrap_or_else(|| {
+                    format!("`{}` cannot be set in state '{}'", v.name, self.core.phase)
+                });
                 return self.error(function, format_args!("{reason}"));
             }
-            tunable_changed |= v.causality == Causality::Parameter;
+            tunable_changed |= a.parameter;
+            input_changed |= a.real_input;
+        }
+        if input_changed {
+            self.core.inputs_unchecked = true;
         }
         let reconfigure = tunable_changed && self.core.phase == Phase::StepComplete;
         if reconfigure {
@@ -609,7 +689,8 @@ impl<M: Model> Instance<M> {
         if self.info_enabled() {
             self.info(format_args!("{F}: t = {current}, h = {step}"));
         }
-        self.save_values();
+        // No copy of the values here: `Model::do_step` leaves them as they were when it
+        // fails (the robot writes its new state only once it is known to be finite).
         let Core { values, model, .. } = &mut self.core;
         let model = model
             .as_mut()
@@ -625,7 +706,6 @@ impl<M: Model> Instance<M> {
                 if warned { Status::Warning } else { Status::Ok }
             }
             Err(e) => {
-                self.restore_values();
                 self.core.phase = Phase::StepFailed;
                 self.logger.log(
                     Status::Discard,
@@ -659,6 +739,7 @@ impl<M: Model> Instance<M> {
             values: self.starts.clone(),
             model: None,
             outputs_stale: true,
+            inputs_unchecked: true,
         };
         Status::Ok
     }

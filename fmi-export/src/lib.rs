@@ -87,8 +87,9 @@ pub trait Model: Sized + Clone + Send + 'static {
     /// Computes every output from the states and the current inputs at `time`.
     fn update_outputs(&mut self, values: &mut Values, time: f64, log: &mut Log);
 
-    /// Advances the states from `time` to `time + step`, inputs held. On error the layer
-    /// restores the values it had before the call.
+    /// Advances the states from `time` to `time + step`, inputs held. On error it must
+    /// leave `values` as they were (compute the new state aside, write it once it is
+    /// known to be good): the step is discarded and the FMU keeps its state.
     fn do_step(
         &mut self,
         values: &mut Values,

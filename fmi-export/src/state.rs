@@ -184,6 +184,7 @@ pub(crate) fn deserialize<M: Model>(
         values,
         model: None,
         outputs_stale: true,
+        inputs_unchecked: true,
     };
     instance.rebuild_model(&mut core)?;
     Ok(core)

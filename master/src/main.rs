@@ -15,7 +15,7 @@ use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use cosim::report::{ReportInputs, ScenarioResult, write_report};
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::{SCENARIOS, Scenario, scenario};
+use fmu_packer::system::{Family, SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -131,6 +131,13 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
     Ok(o)
 }
 
+/// Whether `paper` also runs `scenario` at half its step. The published-gains runs never
+/// reach the wall (MODEL.md §9 item 7): they are smooth free-space runs at the variable
+/// family's step, whose halving the variable runs already show, so they are not repeated.
+fn halved(o: &Options, scenario: &Scenario) -> bool {
+    o.halving && scenario.family != Family::VariablePublishedGains
+}
+
 /// The communication step of `scenario`: `--step` if given, else its family's.
 fn step_of(o: &Options, scenario: &Scenario) -> f64 {
     o.step.unwrap_or(scenario.family.communication_step())
@@ -187,7 +194,7 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
         })
         .collect();
     if o.halving {
-        jobs.extend(SCENARIOS.iter().map(|s| {
+        jobs.extend(SCENARIOS.iter().filter(|s| halved(o, s)).map(|s| {
             Job {
                 scenario: s,
                 step: step_of(o, s) / 2.0,
@@ -235,7 +242,7 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
             scenario: s,
             step: step_of(o, s),
             csv: o.results.join(format!("{}.csv", s.name)),
-            halved_csv: o.halving.then(|| {
+            halved_csv: halved(o, s).then(|| {
                 o.results
                     .join("halved-step")
                     .join(format!("{}.csv", s.name))
