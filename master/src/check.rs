@@ -70,7 +70,8 @@ pub fn compare(
             let (value, reference_value) = (ours[row], expected[i]);
             let allowed = tolerance.absolute * range + tolerance.relative * reference_value.abs();
             let deviation = (value - reference_value).abs();
-            let outside = !(deviation <= allowed); // NaN counts as outside
+            // NaN counts as outside.
+            let outside = deviation.is_nan() || deviation > allowed;
             if outside {
                 let d = drift.get_or_insert(Drift {
                     signal: name.clone(),

@@ -22,6 +22,10 @@ struct Move {
     ints: Vec<i32>,
 }
 
+/// The connections of a round between one source and one destination: (from, to, type,
+/// (source value reference, destination value reference) of each).
+type Pair = (usize, usize, Kind, Vec<(u32, u32)>);
+
 /// The outputs of one FMU that go into the result file.
 struct Recorded {
     fmu: usize,
@@ -160,7 +164,7 @@ impl System {
             .map(|round| {
                 // One read per source and type, then one write per destination.
                 let mut moves: Vec<Move> = Vec::new();
-                let mut pairs: Vec<(usize, usize, Kind, Vec<(u32, u32)>)> = Vec::new();
+                let mut pairs: Vec<Pair> = Vec::new();
                 for &i in round {
                     let (kind, from_ref, to_ref) = kinds[i];
                     let (from, to) = (links[i].from.0, links[i].to.0);
