@@ -158,13 +158,11 @@ fn main() {
                     o.task_force.y,
                 ]
             };
-            for k in 0..n {
-                if k == 0 {
-                    w.row(table.time[0], &outputs(table.time[0], 0, &filter))
-                        .unwrap();
-                }
+            w.row(table.time[0], &outputs(table.time[0], 0, &filter))
+                .unwrap();
+            for (k, &fx_k) in fx.iter().enumerate() {
                 if k + 1 < n {
-                    filter.advance(fx[k], p.force_rate_tau, table.time[k + 1] - table.time[k]);
+                    filter.advance(fx_k, p.force_rate_tau, table.time[k + 1] - table.time[k]);
                     w.row(table.time[k + 1], &outputs(table.time[k + 1], k, &filter))
                         .unwrap();
                 }
