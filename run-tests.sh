@@ -16,6 +16,12 @@ cargo run --release --locked -q -p fmu-packer -- --out dist
 echo "== cargo test"
 cargo test --workspace --locked --release
 
+# --- robustness suite (tests/robustness): memcheck of each FMU's life cycle and of a
+# short master run; no invalid read or write, 0 bytes definitely lost.
+echo "== valgrind"
+tests/robustness/valgrind.sh
+# --- end of the robustness block
+
 echo "== FMPy checks"
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv

@@ -67,10 +67,13 @@ class Component:
     def outputs(self):
         return [v for v in self.md.modelVariables if v.causality == "output"]
 
-    def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.unzipped, ignore_errors=True)
+    def close(self, terminate=True):
+        try:
+            if terminate:
+                self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
+            shutil.rmtree(self.unzipped, ignore_errors=True)
 
 
 def simulate(fmu_dir, scenario, stop, step, output_interval=1e-3):
@@ -93,40 +96,46 @@ def simulate(fmu_dir, scenario, stop, step, output_interval=1e-3):
             for src, dst, outs, ins in round_:
                 dst.fmu.setReal(ins, src.fmu.getReal(outs))
 
-    for n, c in comps.items():
-        c.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-        for k, v in settings[n].items():
-            c.set(k, v)
-    for c in comps.values():
-        c.fmu.enterInitializationMode()
-    settle()
-    for c in comps.values():
-        c.fmu.exitInitializationMode()
-
-    columns = [(c, v) for n in names for c in [comps[n]] for v in c.outputs()]
-    headers = [f"{c.name}.{v.name}" for c, v in columns]
-    steps = int(round(stop / step))
-    every = int(round(output_interval / step))
-    rows = []
-    for k in range(steps + 1):
-        t = k * step
-        settle()
-        if k % every == 0:
-            row = [t]
-            for c, v in columns:
-                if v.type == "Real":
-                    row.append(c.fmu.getReal([v.valueReference])[0])
-                elif v.type == "Integer":
-                    row.append(float(c.fmu.getInteger([v.valueReference])[0]))
-                else:
-                    row.append(float(c.fmu.getBoolean([v.valueReference])[0]))
-            rows.append(row)
-        if k == steps:
-            break
+    # On a failure (FMPy raises on fmi2Error), the instances are still freed and the
+    # unzipped FMUs removed; terminate only after a complete run.
+    finished = False
+    try:
+        for n, c in comps.items():
+            c.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+            for k, v in settings[n].items():
+                c.set(k, v)
         for c in comps.values():
-            c.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-    for c in comps.values():
-        c.close()
+            c.fmu.enterInitializationMode()
+        settle()
+        for c in comps.values():
+            c.fmu.exitInitializationMode()
+
+        columns = [(c, v) for n in names for c in [comps[n]] for v in c.outputs()]
+        headers = [f"{c.name}.{v.name}" for c, v in columns]
+        steps = int(round(stop / step))
+        every = int(round(output_interval / step))
+        rows = []
+        for k in range(steps + 1):
+            t = k * step
+            settle()
+            if k % every == 0:
+                row = [t]
+                for c, v in columns:
+                    if v.type == "Real":
+                        row.append(c.fmu.getReal([v.valueReference])[0])
+                    elif v.type == "Integer":
+                        row.append(float(c.fmu.getInteger([v.valueReference])[0]))
+                    else:
+                        row.append(float(c.fmu.getBoolean([v.valueReference])[0]))
+                rows.append(row)
+            if k == steps:
+                break
+            for c in comps.values():
+                c.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        finished = True
+    finally:
+        for c in comps.values():
+            c.close(terminate=finished)
     return headers, rows
 
 

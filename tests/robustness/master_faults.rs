@@ -1,0 +1,303 @@
+//! The master when an FMU fails: a step discarded or refused mid-run, outputs that cannot
+//! be read, an FMU without a binary for this platform, an FMU whose binary does not accept
+//! its own modelDescription's GUID. The master (`cosim::run::System`, and the `cosim run`
+//! command) names the FMU, the time, the function and its status and the FMU's logged
+//! messages, and keeps the CSV rows written before the failure.
+//!
+//! The failures mid-run come from the test-only fault FMU (tests/fault-fmu), built and
+//! packaged by the test, in the environment's place: it has the environment's interface.
+
+use cosim::run::{RunOptions, System};
+use cosim::system::{Assignment, SystemSpec};
+use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const STEP: f64 = 1e-5;
+const INTERVAL: f64 = 1e-3;
+/// The fault strikes in the step from t = 0.01 (k = 1000): rows at 0, 1, ..., 10 ms exist.
+const FAULT_TIME: f64 = 0.010005;
+const ROWS_BEFORE: usize = 11;
+
+/// The paper's system with the fault FMU as the environment.
+fn faulty_system() -> SystemSpec {
+    let mut spec = SystemSpec::paper(&robustness::dist());
+    let env = spec
+        .components
+        .iter_mut()
+        .find(|(name, _)| name == "environment")
+        .expect("an environment component");
+    env.1 = fault_fmu();
+    spec
+}
+
+fn fault(kind: i32) -> Vec<Assignment> {
+    [
+        format!("environment.fault.kind={kind}"),
+        format!("environment.fault.time={FAULT_TIME}"),
+    ]
+    .iter()
+    .map(|s| Assignment::parse(s).expect("valid assignment"))
+    .collect()
+}
+
+fn options(csv: &Path) -> RunOptions {
+    RunOptions {
+        start_time: 0.0,
+        stop_time: 0.05,
+        step: STEP,
+        output_interval: INTERVAL,
+        csv: Some(csv.to_path_buf()),
+        progress: None,
+    }
+}
+
+/// The time of communication point k, computed as the master computes it.
+fn point(k: u32) -> f64 {
+    0.0 + f64::from(k) * STEP
+}
+
+#[track_caller]
+fn assert_rows_kept(csv: &Path, rows: usize) {
+    let table = cosim::csv::read(csv).expect("the CSV of the failed run reads back");
+    assert_eq!(
+        table.time.len(),
+        rows,
+        "rows kept in {}: {:?}",
+        csv.display(),
+        table.time
+    );
+    for (i, &t) in table.time.iter().enumerate() {
+        assert!(
+            (t - i as f64 * INTERVAL).abs() < 1e-12,
+            "row {i} at t = {t}"
+        );
+    }
+    let tip = table.column("robot.tip.x").expect("robot columns");
+    assert!(tip.iter().all(|x| x.is_finite()), "the kept rows are data");
+}
+
+#[track_caller]
+fn run_error(kind: i32, csv: &Path) -> String {
+    let mut system = System::load(&faulty_system()).expect("the system loads");
+    match system.run(&fault(kind), &options(csv)) {
+        Ok(summary) => panic!("the run went through: {summary:?}"),
+        Err(e) => e.0,
+    }
+}
+
+#[test]
+fn a_discarded_step_is_reported_with_time_fmu_and_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("discard.csv");
+    let e = run_error(1, &csv);
+    let t = point(1000);
+    for needle in [
+        format!("environment failed at t = {t}: fmi2DoStep returned fmi2Discard"),
+        format!("(last successful time {t})"),
+        format!(
+            "(the {ROWS_BEFORE} rows computed before the failure are in {})",
+            csv.display()
+        ),
+    ] {
+        assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
+    }
+    // The master instantiates with debug logging off, so the FMU keeps its reason for the
+    // discard to itself (only error and fatal messages are sent then): the report says so
+    // rather than showing someone else's messages.
+    assert!(e.contains("(the FMU logged nothing)"), "{e}");
+    assert_rows_kept(&csv, ROWS_BEFORE);
+}
+
+#[test]
+fn an_error_in_a_step_is_reported_with_the_fmu_message() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("error.csv");
+    let e = run_error(2, &csv);
+    let t = point(1000);
+    for needle in [
+        format!("environment failed at t = {t}: fmi2DoStep returned fmi2Error"),
+        "[fmi2Error] [logStatusError] internal error: injected panic in the step from t = 0.01"
+            .to_owned(),
+        "the instance is now in the error state".to_owned(),
+        format!("(the {ROWS_BEFORE} rows computed before the failure are in"),
+    ] {
+        assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
+    }
+    assert_rows_kept(&csv, ROWS_BEFORE);
+}
+
+#[test]
+fn outputs_that_fail_are_reported_at_the_read() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("outputs.csv");
+    let e = run_error(3, &csv);
+    // The first point at or after fault.time is k = 1001; its settling reads the force.
+    let t = point(1001);
+    for needle in [
+        format!("environment failed at t = {t}: fmi2GetReal returned fmi2Error"),
+        "internal error: injected panic computing the outputs".to_owned(),
+        format!("(the {ROWS_BEFORE} rows computed before the failure are in"),
+    ] {
+        assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
+    }
+    assert_rows_kept(&csv, ROWS_BEFORE);
+}
+
+#[test]
+fn the_fault_fmu_runs_clean_without_a_fault() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("clean.csv");
+    let mut system = System::load(&faulty_system()).expect("the system loads");
+    let mut o = options(&csv);
+    o.stop_time = 0.02;
+    let summary = system.run(&fault(0), &o).expect("no fault, no failure");
+    assert_eq!(summary.rows, 21);
+    assert_rows_kept(&csv, 21);
+}
+
+/// A directory with the three FMUs as `cosim run --fmu-dir` wants them, the environment
+/// being the fault FMU.
+fn fmu_dir_with_fault(dir: &Path) -> PathBuf {
+    let fmus = dir.join("fmus");
+    std::fs::create_dir_all(&fmus).expect("fmu dir");
+    for id in ["robot", "controller"] {
+        std::fs::copy(fmu_tests::fmu_file(id), fmus.join(format!("{id}.fmu"))).expect("copy");
+    }
+    std::fs::copy(fault_fmu(), fmus.join("environment.fmu")).expect("copy");
+    fmus
+}
+
+#[test]
+fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let fmus = fmu_dir_with_fault(dir.path());
+    let csv = dir.path().join("cli.csv");
+    let output = Command::new(robustness::cosim_binary())
+        .arg("run")
+        .arg("--fmu-dir")
+        .arg(&fmus)
+        .args(["--stop", "0.05", "--step", "1e-5", "--quiet"])
+        .args(["--set", "environment.fault.kind=1"])
+        .args(["--set", &format!("environment.fault.time={FAULT_TIME}")])
+        .arg("--out")
+        .arg(&csv)
+        .output()
+        .expect("running cosim");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    let t = point(1000);
+    for needle in [
+        format!("cosim: environment failed at t = {t}: fmi2DoStep returned fmi2Discard"),
+        format!("(last successful time {t})"),
+        format!("(the {ROWS_BEFORE} rows computed before the failure are in"),
+    ] {
+        assert!(stderr.contains(&needle), "missing {needle:?} in:\n{stderr}");
+    }
+    assert_rows_kept(&csv, ROWS_BEFORE);
+}
+
+#[test]
+fn an_fmu_without_a_binary_for_this_platform_is_named() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let robot = dir.path().join("robot.fmu");
+    // The linux64 library moved to another platform's folder: the archive is otherwise
+    // complete.
+    repackage(&fmu_tests::fmu_file("robot"), &robot, |name, bytes| {
+        Some(match name {
+            "binaries/linux64/robot.so" => return None,
+            _ => bytes,
+        })
+    });
+    let mut entries = read_archive(&robot);
+    entries.push(("binaries/win64/robot.dll".to_owned(), b"MZ".to_vec()));
+    robustness::package::write_archive(&robot, &entries);
+    let mut spec = SystemSpec::paper(&robustness::dist());
+    spec.components[0].1 = robot.clone();
+    let e = System::load(&spec).err().expect("refused").0;
+    for needle in [
+        format!(
+            "robot ({}): no binary for platform linux64",
+            robot.display()
+        ),
+        "binaries/linux64/robot.so".to_owned(),
+        "the FMU has: win64".to_owned(),
+    ] {
+        assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
+    }
+    // And through the command, which names the file as well.
+    let fmus = dir.path().join("fmus");
+    std::fs::create_dir_all(&fmus).expect("dir");
+    std::fs::copy(&robot, fmus.join("robot.fmu")).expect("copy");
+    for id in ["controller", "environment"] {
+        std::fs::copy(fmu_tests::fmu_file(id), fmus.join(format!("{id}.fmu"))).expect("copy");
+    }
+    let output = Command::new(robustness::cosim_binary())
+        .args([
+            "run",
+            "--scenario",
+            "fixed-rigid",
+            "--stop",
+            "0.001",
+            "--quiet",
+        ])
+        .arg("--fmu-dir")
+        .arg(&fmus)
+        .arg("--out")
+        .arg(dir.path().join("never.csv"))
+        .output()
+        .expect("running cosim");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no binary for platform linux64") && stderr.contains("robot.fmu"),
+        "{stderr}"
+    );
+    assert!(
+        !dir.path().join("never.csv").exists(),
+        "no CSV without a run"
+    );
+}
+
+#[test]
+fn an_fmu_whose_guid_does_not_match_its_binary_is_named() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let controller = dir.path().join("controller.fmu");
+    let original = fmu_tests::Fmu::open("controller");
+    let guid = original.guid().to_owned();
+    let mut edited = guid.clone().into_bytes();
+    edited[1] = if edited[1] == b'0' { b'1' } else { b'0' };
+    let edited = String::from_utf8(edited).expect("ASCII");
+    repackage(
+        &fmu_tests::fmu_file("controller"),
+        &controller,
+        |name, bytes| {
+            Some(if name == "modelDescription.xml" {
+                let xml = String::from_utf8(bytes).expect("UTF-8");
+                assert_eq!(guid_of_xml(&xml), guid);
+                xml.replacen(
+                    &format!("guid=\"{guid}\""),
+                    &format!("guid=\"{edited}\""),
+                    1,
+                )
+                .into_bytes()
+            } else {
+                bytes
+            })
+        },
+    );
+    let mut spec = SystemSpec::paper(&robustness::dist());
+    spec.components[2].1 = controller.clone();
+    let e = System::load(&spec).err().expect("refused").0;
+    for needle in [
+        format!(
+            "controller ({}): fmi2Instantiate failed",
+            controller.display()
+        ),
+        format!(
+            "fmi2Instantiate: fmuGUID {edited} does not match this binary's {guid}: the modelDescription.xml and the binary come from different builds"
+        ),
+    ] {
+        assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
+    }
+}
