@@ -19,10 +19,12 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "paper failed:\n{stderr}");
     for s in SCENARIOS {
-        for csv in [
-            results.join(format!("{}.csv", s.name)),
-            results.join("halved-step").join(format!("{}.csv", s.name)),
-        ] {
+        // The published-gains runs never touch the wall and get no half-step run.
+        let mut csvs = vec![results.join(format!("{}.csv", s.name))];
+        if s.family != fmu_packer::system::Family::VariablePublishedGains {
+            csvs.push(results.join("halved-step").join(format!("{}.csv", s.name)));
+        }
+        for csv in csvs {
             let table = cosim::csv::read(&csv).unwrap_or_else(|e| panic!("{e}"));
             let rows = (s.stop_time / 1e-3).round() as usize + 1;
             assert_eq!(table.time.len(), rows, "{}", csv.display());
