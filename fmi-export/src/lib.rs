@@ -65,6 +65,12 @@ impl std::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+/// An enumeration-like Integer parameter as its Rust enum, or the error naming the
+/// parameter, its value and the rule (`rule` lists the allowed values).
+pub fn choice<T: TryFrom<i32>>(value: i32, name: &str, rule: &str) -> Result<T, ModelError> {
+    T::try_from(value).map_err(|_| ModelError(format!("parameter `{name}` = {value}: {rule}")))
+}
+
 /// A model that the layer turns into an FMI 2.0 Co-Simulation FMU.
 ///
 /// Every dynamic quantity of the model (states, filter memories, anything a step changes)

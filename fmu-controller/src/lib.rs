@@ -162,11 +162,11 @@ impl Model for Controller {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let force_rate_source = ForceRateSource::try_from(v[FORCE_RATE_SOURCE]).map_err(|bad| {
-            ModelError(format!(
-                "parameter `forceRate.source` = {bad}: must be 0 (model) or 1 (measured)"
-            ))
-        })?;
+        let force_rate_source: ForceRateSource = fmi_export::choice(
+            v[FORCE_RATE_SOURCE],
+            "forceRate.source",
+            "must be 0 (model) or 1 (measured)",
+        )?;
         let params = ControllerParams {
             model: ArmParams {
                 l1: v[MODEL_L1],

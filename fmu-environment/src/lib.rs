@@ -78,10 +78,6 @@ pub struct Environment {
     params: EnvironmentParams,
 }
 
-fn integer_choice<T: TryFrom<i32>>(value: i32, name: &str, rule: &str) -> Result<T, ModelError> {
-    T::try_from(value).map_err(|_| ModelError(format!("parameter `{name}` = {value}: {rule}")))
-}
-
 impl Environment {
     /// The wall parameters this configuration checked.
     pub fn params(&self) -> &EnvironmentParams {
@@ -104,7 +100,7 @@ impl Model for Environment {
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
         let params = EnvironmentParams {
-            model: integer_choice::<WallModel>(
+            model: fmi_export::choice::<WallModel>(
                 v[WALL_MODEL],
                 "wall.model",
                 "must be 0 (none), 1 (elastic), 2 (kelvin-voigt) or 3 (hunt-crossley)",
@@ -120,7 +116,7 @@ impl Model for Environment {
                 offset: v[DISTURBANCE_B],
                 period: v[DISTURBANCE_T],
                 phase: v[DISTURBANCE_PHI],
-                gating: integer_choice::<DisturbanceGating>(
+                gating: fmi_export::choice::<DisturbanceGating>(
                     v[DISTURBANCE_GATING],
                     "disturbance.gating",
                     "must be 0 (only while in contact) or 1 (always)",

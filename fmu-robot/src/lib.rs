@@ -192,16 +192,16 @@ impl Model for Robot {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let kind = ToolKind::try_from(v[TOOL_KIND]).map_err(|bad| {
-            ModelError(format!(
-                "parameter `tool.kind` = {bad}: must be 0 (rigid), 1 (spring) or 2 (spring-damper)"
-            ))
-        })?;
-        let sensor_location = SensorLocation::try_from(v[SENSOR_LOCATION]).map_err(|bad| {
-            ModelError(format!(
-                "parameter `sensor.location` = {bad}: must be 0 (tool tip) or 1 (wrist)"
-            ))
-        })?;
+        let kind: ToolKind = fmi_export::choice(
+            v[TOOL_KIND],
+            "tool.kind",
+            "must be 0 (rigid), 1 (spring) or 2 (spring-damper)",
+        )?;
+        let sensor_location: SensorLocation = fmi_export::choice(
+            v[SENSOR_LOCATION],
+            "sensor.location",
+            "must be 0 (tool tip) or 1 (wrist)",
+        )?;
         let params = PlantParams {
             arm: ArmParams {
                 l1: v[L1],
