@@ -1002,20 +1002,20 @@ fn debug_logging_categories() {
             &inst.log,
             &["fmi2SetDebugLogging", "unknown log category '(null)'"],
         );
-        // loggingOn = false with no categories: everything but errors off.
+        // loggingOn = false with no categories: everything but discards and errors off.
         // SAFETY: n = 0, no list.
         let s = unsafe { (inst.f().set_debug_logging)(inst.c, 0, 0, std::ptr::null()) };
         assert_eq!(status(s), fmi2Status::Ok);
-        assert_eq!(probe(&inst), ["logStatusError"]);
+        assert_eq!(probe(&inst), ["logStatusDiscard", "logStatusError"]);
         // loggingOn = true with no categories: everything on.
         // SAFETY: n = 0, no list.
         let s = unsafe { (inst.f().set_debug_logging)(inst.c, 1, 0, std::ptr::null()) };
         assert_eq!(status(s), fmi2Status::Ok);
         assert_eq!(probe(&inst), all);
-        // Instantiated with loggingOn = false: only errors.
+        // Instantiated with loggingOn = false: only discards and errors.
         let quiet = lib.instantiate(&fmu, "quiet", false);
         quiet.init();
-        assert_eq!(probe(&quiet), ["logStatusError"]);
+        assert_eq!(probe(&quiet), ["logStatusDiscard", "logStatusError"]);
         // Debug logging can be changed before initialization as well.
         let early = lib.instantiate(&fmu, "early", false);
         assert_eq!(set_categories(&early, true, &["logAll"]), fmi2Status::Ok);

@@ -69,11 +69,14 @@ impl Logger {
         logger
     }
 
-    /// `loggingOn = false` keeps errors and fatal errors reported: an importer that did
-    /// not ask for debug logging still needs to learn why a call failed.
+    /// `loggingOn = false` keeps discards, errors and fatal errors reported: they are not
+    /// debug logging but the reason for a status other than OK, which an importer that
+    /// did not ask for debug logging still needs to learn (warnings, which can repeat
+    /// every step, stay off).
     pub(crate) fn set_all(&mut self, on: bool) {
         self.enabled = [on; crate::LOG_CATEGORIES.len()];
         if !on {
+            self.enabled[Status::Discard.category()] = true;
             self.enabled[Status::Error.category()] = true;
             self.enabled[Status::Fatal.category()] = true;
         }

@@ -1201,7 +1201,7 @@ fn set_all(on: bool) -> [bool; 5] {
     if on {
         [true; 5]
     } else {
-        [false, false, true, true, false]
+        [false, true, true, true, false]
     }
 }
 

@@ -102,10 +102,11 @@ fn a_discarded_step_is_reported_with_time_fmu_and_status() {
     ] {
         assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
     }
-    // The master instantiates with debug logging off, so the FMU keeps its reason for the
-    // discard to itself (only error and fatal messages are sent then): the report says so
-    // rather than showing someone else's messages.
-    assert!(e.contains("(the FMU logged nothing)"), "{e}");
+    // The master instantiates with debug logging off; the layer still sends the reason for
+    // a discard (it is not debug logging), and the report shows it.
+    let reason = format!("fmi2DoStep: step from t = {t} by 0.00001 discarded: injected fault: the step passes fault.time = {FAULT_TIME}");
+    assert!(e.contains(&reason), "missing {reason:?} in:\n{e}");
+    assert!(!e.contains("(the FMU logged nothing)"), "{e}");
     assert_rows_kept(&csv, ROWS_BEFORE);
 }
 
@@ -191,6 +192,7 @@ fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
         format!("cosim: environment failed at t = {t}: fmi2DoStep returned fmi2Discard"),
         format!("(last successful time {t})"),
         format!("(the {ROWS_BEFORE} rows computed before the failure are in"),
+        "injected fault: the step passes fault.time".to_owned(),
     ] {
         assert!(stderr.contains(&needle), "missing {needle:?} in:\n{stderr}");
     }
