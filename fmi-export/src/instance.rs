@@ -103,6 +103,10 @@ pub trait Slot: Copy {
     fn from_c(c: Self::C) -> Self;
     fn store(values: &Values) -> &[Self];
     fn store_mut(values: &mut Values) -> &mut [Self];
+    /// Whether a value the importer passes is finite (always, but for a Real).
+    fn is_finite_c(_c: Self::C) -> bool {
+        true
+    }
 }
 
 impl Slot for f64 {
@@ -113,6 +117,9 @@ impl Slot for f64 {
     }
     fn from_c(c: f64) -> f64 {
         c
+    }
+    fn is_finite_c(c: f64) -> bool {
+        c.is_finite()
     }
     fn store(values: &Values) -> &[f64] {
         &values.reals
@@ -174,6 +181,32 @@ struct Access {
     settable_late: bool,
 }
 
+/// The bits of `Instance::flags`: an `Access` in one byte, so that the loop over the value
+/// references of a get or set is a load and an `or` per value.
+mod flag {
+    pub const KNOWN: u8 = 1;
+    pub const COMPUTED: u8 = 2;
+    pub const REAL_INPUT: u8 = 4;
+    pub const PARAMETER: u8 = 8;
+    pub const SETTABLE_EARLY: u8 = 16;
+    pub const SETTABLE_LATE: u8 = 32;
+}
+
+impl Access {
+    fn flags(&self) -> u8 {
+        if self.index == u32::MAX {
+            return 0;
+        }
+        let bit = |on: bool, b: u8| if on { b } else { 0 };
+        flag::KNOWN
+            | bit(self.computed, flag::COMPUTED)
+            | bit(self.real_input, flag::REAL_INPUT)
+            | bit(self.parameter, flag::PARAMETER)
+            | bit(self.settable_early, flag::SETTABLE_EARLY)
+            | bit(self.settable_late, flag::SETTABLE_LATE)
+    }
+}
+
 const UNKNOWN: Access = Access {
     index: u32::MAX,
     computed: false,
@@ -210,6 +243,10 @@ pub(crate) struct Instance<M: Model> {
     by_reference: [Vec<usize>; 3],
     /// What each value reference may do, per type.
     access: [Vec<Access>; 3],
+    /// The same as bits (see `flag`), per type.
+    flags: [Vec<u8>; 3],
+    /// The smallest range of Real slots holding every output and local.
+    results_span: std::ops::Range<usize>,
     real_inputs: Vec<usize>,
     /// Value references of the Real outputs and locals: what `update_outputs` computes.
     real_results: Vec<usize>,
@@ -253,7 +290,7 @@ impl<M: Model> Instance<M> {
             .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.value_reference as usize)
             .collect();
-        let real_results = variables
+        let real_results: Vec<usize> = variables
             .iter()
             .filter(|v| {
                 v.var_type == VarType::Real
@@ -261,8 +298,15 @@ impl<M: Model> Instance<M> {
             })
             .map(|v| v.value_reference as usize)
             .collect();
+        let flags = [0, 1, 2].map(|t| access[t].iter().map(Access::flags).collect::<Vec<u8>>());
+        let results_span = match (real_results.iter().min(), real_results.iter().max()) {
+            (Some(&lo), Some(&hi)) => lo..hi + 1,
+            _ => 0..0,
+        };
         let starts = Values::from_starts(&variables);
         Instance {
+            flags,
+            results_span,
             logger,
             guid,
             by_reference,
@@ -302,29 +346,68 @@ impl<M: Model> Instance<M> {
     }
 
     /// Refuses a call that the state machine does not allow in the current phase.
+    #[inline(always)]
     pub(crate) fn require(&self, function: &str, allowed: &[Phase]) -> Result<(), Status> {
         if allowed.contains(&self.core.phase) {
             Ok(())
         } else {
-            let list: Vec<String> = allowed.iter().map(|p| p.to_string()).collect();
-            Err(self.error(
-                function,
-                format_args!(
-                    "not allowed in state '{}' (allowed in: {})",
-                    self.core.phase,
-                    list.join(", ")
-                ),
-            ))
+            Err(self.refuse_in_phase(function, allowed))
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_in_phase(&self, function: &str, allowed: &[Phase]) -> Status {
+        let list: Vec<String> = allowed.iter().map(|p| p.to_string()).collect();
+        self.error(
+            function,
+            format_args!(
+                "not allowed in state '{}' (allowed in: {})",
+                self.core.phase,
+                list.join(", ")
+            ),
+        )
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_unknown_reference(&self, function: &str, refs: &[u32], ty: VarType) -> Status {
+        let table = &self.flags[type_slot(ty)];
+        let vr = refs
+            .iter()
+            .copied()
+            .find(|&vr| table.get(vr as usize).copied().unwrap_or(0) & flag::KNOWN == 0)
+            .expect("called with an unknown reference");
+        self.unknown_reference(function, vr, ty)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn unknown_reference(&self, function: &str, vr: u32, ty: VarType) -> Status {
+        self.error(
+            function,
+            format_args!(
+                "unknown value reference {vr} (no {} variable has it)",
+                ty.as_str()
+            ),
+        )
     }
 
     /// The first Real input that is NaN or infinite, as (name, value).
     ///
-    /// Scans only when an input was written since the last scan found them all finite.
+    /// Scans only when a non-finite value may have been written to an input since the
+    /// last scan found them all finite.
+    #[inline(always)]
     fn non_finite_input(&mut self) -> Option<(&'static str, f64)> {
         if !self.core.inputs_unchecked {
             return None;
         }
+        self.scan_inputs()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn scan_inputs(&mut self) -> Option<(&'static str, f64)> {
         let found = self.real_inputs.iter().find_map(|&slot| {
             let x = self.core.values.reals[slot];
             (!x.is_finite()).then(|| {
@@ -337,7 +420,23 @@ impl<M: Model> Instance<M> {
     }
 
     /// The first Real output or local that is NaN, by name.
+    #[inline(always)]
     fn nan_result(&self) -> Option<&'static str> {
+        // One pass over all Real values (no branch, no lookup) finds none in the normal
+        // case; only then the outputs are searched one by one.
+        let any_nan = self.core.values.reals[self.results_span.clone()]
+            .iter()
+            .fold(false, |nan, x| nan | x.is_nan());
+        if any_nan {
+            self.first_nan_result()
+        } else {
+            None
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_nan_result(&self) -> Option<&'static str> {
         self.real_results.iter().find_map(|&slot| {
             self.core.values.reals[slot]
                 .is_nan()
@@ -445,23 +544,18 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.require(function, READABLE) {
             return status;
         }
-        let mut needs_outputs = false;
-        let table = &self.access[type_slot(T::TYPE)];
+        let table = &self.flags[type_slot(T::TYPE)];
+        // Branch-free over the references: every one known, and whether any is computed.
+        let (mut all, mut any) = (flag::KNOWN, 0);
         for &vr in refs {
-            match table.get(vr as usize) {
-                Some(a) if a.index != u32::MAX => needs_outputs |= a.computed,
-                _ => {
-                    return self.error(
-                        function,
-                        format_args!(
-                            "unknown value reference {vr} (no {} variable has it)",
-                            T::TYPE.as_str()
-                        ),
-                    );
-                }
-            }
+            let f = table.get(vr as usize).copied().unwrap_or(0);
+            all &= f;
+            any |= f;
         }
-        let status = if needs_outputs {
+        if all & flag::KNOWN == 0 {
+            return self.first_unknown_reference(function, refs, T::TYPE);
+        }
+        let status = if any & flag::COMPUTED != 0 {
             match self.refresh_outputs(function) {
                 Ok(status) => status,
                 Err(status) => return status,
@@ -474,6 +568,33 @@ impl<M: Model> Instance<M> {
             *slot = store[vr as usize].to_c();
         }
         status
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_refused_set(&self, function: &str, refs: &[u32], ty: VarType, settable: u8) -> Status {
+        let table = &self.access[type_slot(ty)];
+        for &vr in refs {
+            match table.get(vr as usize) {
+                Some(a) if a.index != u32::MAX => {
+                    if a.flags() & settable == 0 {
+                        return self.refuse_set(function, a.index as usize);
+                    }
+                }
+                _ => return self.unknown_reference(function, vr, ty),
+            }
+        }
+        unreachable!("called with a reference that cannot be set")
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_set(&self, function: &str, index: usize) -> Status {
+        let v = &self.variables[index];
+        let reason = self.set_refusal(v).unwrap_or_else(|| {
+            format!("`{}` cannot be set in state '{}'", v.name, self.core.phase)
+        });
+        self.error(function, format_args!("{reason}"))
     }
 
     /// Why `v` may not be set in the current phase, if it may not.
@@ -505,38 +626,29 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.require(function, WRITABLE) {
             return status;
         }
-        let mut tunable_changed = false;
-        let mut input_changed = false;
         let late = self.core.phase == Phase::StepComplete;
-        let table = &self.access[type_slot(T::TYPE)];
+        let settable = if late {
+            flag::SETTABLE_LATE
+        } else {
+            flag::SETTABLE_EARLY
+        };
+        let table = &self.flags[type_slot(T::TYPE)];
+        // Branch-free over the references; the first offending one is looked up again
+        // only when there is one.
+        let (mut all, mut any) = (flag::KNOWN | settable, 0);
         for &vr in refs {
-            let a = match table.get(vr as usize) {
-                Some(a) if a.index != u32::MAX => *a,
-                _ => {
-                    return self.error(
-                        function,
-                        format_args!(
-                            "unknown value reference {vr} (no {} variable has it)",
-                            T::TYPE.as_str()
-                        ),
-                    );
-                }
-            };
-            if !(if late {
-                a.settable_late
-            } else {
-                a.settable_early
-            }) {
-                let v = &self.variables[a.index as usize];
-                let reason = self.set_refusal(v).unwrap_or_else(|| {
-                    format!("`{}` cannot be set in state '{}'", v.name, self.core.phase)
-                });
-                return self.error(function, format_args!("{reason}"));
-            }
-            tunable_changed |= a.parameter;
-            input_changed |= a.real_input;
+            let f = table.get(vr as usize).copied().unwrap_or(0);
+            all &= f;
+            any |= f;
         }
-        if input_changed {
+        if all != flag::KNOWN | settable {
+            return self.first_refused_set(function, refs, T::TYPE, settable);
+        }
+        let tunable_changed = any & flag::PARAMETER != 0;
+        let input_changed = any & flag::REAL_INPUT != 0;
+        // Only a non-finite value can make the inputs unfit to compute with (a finite
+        // value over a non-finite one is found by the scan, which clears the flag).
+        if input_changed && values.iter().any(|&x| !T::is_finite_c(x)) {
             self.core.inputs_unchecked = true;
         }
         let reconfigure = tunable_changed && self.core.phase == Phase::StepComplete;

@@ -11,15 +11,99 @@ use fmi_rs::model_description::fmi2::Causality;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-/// Values read from one FMU with one call and written to each destination with one call.
+/// Values read from one FMU with one call and written to each destination.
 struct Move {
     kind: Kind,
     from: usize,
     from_refs: Vec<u32>,
-    /// (destination, its value references, the range of `reals`/`ints` they take).
+    /// (destination, its value references, the range of `from_refs` they take).
     targets: Vec<(usize, Vec<u32>, std::ops::Range<usize>)>,
-    reals: Vec<f64>,
-    ints: Vec<i32>,
+}
+
+/// One call of the settling sequence, with its value references and buffer positions
+/// fixed when the system is loaded, so a communication point only makes the calls.
+enum Op {
+    /// Read `refs` of `fmu` into the shared buffer of `kind` at `at..at + refs.len()`.
+    Get {
+        fmu: usize,
+        kind: Kind,
+        refs: Vec<u32>,
+        at: usize,
+    },
+    /// Write `refs` of `fmu` from the buffer positions `from` (a contiguous run in the
+    /// usual case, else gathered through `gathered`).
+    Set {
+        fmu: usize,
+        kind: Kind,
+        refs: Vec<u32>,
+        from: Vec<usize>,
+        contiguous: Option<std::ops::Range<usize>>,
+        gathered: Vec<f64>,
+        gathered_ints: Vec<i32>,
+    },
+}
+
+/// The rounds as a call sequence: one get per source and type and round; the writes to
+/// a destination are deferred until just before it is read again or the step, so each
+/// FMU takes all its inputs of a communication point in as few calls as the dependencies
+/// allow (the controller's joint values and force in one `fmi2SetReal`).
+fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
+    let mut ops = Vec::new();
+    let (mut real_len, mut int_len) = (0, 0);
+    // Pending writes per (destination, type): (value references, buffer positions).
+    let kinds = [Kind::Real, Kind::Integer, Kind::Boolean];
+    let mut pending: Vec<(Vec<u32>, Vec<usize>)> = vec![(Vec::new(), Vec::new()); fmu_count * 3];
+    let slot =
+        |fmu: usize, kind: Kind| fmu * 3 + kinds.iter().position(|k| *k == kind).expect("a kind");
+    let flush = |ops: &mut Vec<Op>, pending: &mut Vec<(Vec<u32>, Vec<usize>)>, fmu: usize| {
+        for kind in kinds {
+            let (refs, from) = std::mem::take(&mut pending[slot(fmu, kind)]);
+            if refs.is_empty() {
+                continue;
+            }
+            let contiguous = from
+                .windows(2)
+                .all(|w| w[1] == w[0] + 1)
+                .then(|| from[0]..from[0] + from.len());
+            let n = refs.len();
+            ops.push(Op::Set {
+                fmu,
+                kind,
+                refs,
+                from,
+                contiguous,
+                gathered: vec![0.0; n],
+                gathered_ints: vec![0; n],
+            });
+        }
+    };
+    for round in rounds {
+        for m in round {
+            flush(&mut ops, &mut pending, m.from);
+            let len = if m.kind == Kind::Real {
+                &mut real_len
+            } else {
+                &mut int_len
+            };
+            let at = *len;
+            *len += m.from_refs.len();
+            ops.push(Op::Get {
+                fmu: m.from,
+                kind: m.kind,
+                refs: m.from_refs.clone(),
+                at,
+            });
+            for (to, refs, range) in &m.targets {
+                let p = &mut pending[slot(*to, m.kind)];
+                p.0.extend_from_slice(refs);
+                p.1.extend(range.clone().map(|i| at + i));
+            }
+        }
+    }
+    for fmu in 0..fmu_count {
+        flush(&mut ops, &mut pending, fmu);
+    }
+    (ops, real_len, int_len)
 }
 
 /// The connections of a round between one source and one destination: (from, to, type,
@@ -39,8 +123,11 @@ struct Recorded {
 /// A loaded, connected system ready to run.
 pub struct System {
     pub fmus: Vec<Fmu>,
-    /// Moves grouped in rounds (see [`order::rounds`]).
-    rounds: Vec<Vec<Move>>,
+    /// The settling calls of a communication point (see [`order::rounds`] and [`compile`]).
+    plan: Vec<Op>,
+    /// The values read by `plan`, per type.
+    reals: Vec<f64>,
+    ints: Vec<i32>,
     recorded: Vec<Recorded>,
     /// "<component>.<output>" for every recorded column.
     pub headers: Vec<String>,
@@ -67,12 +154,26 @@ pub struct RunSummary {
     pub stop_time: f64,
 }
 
-fn call(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
+/// The hot path of every FMI call of a run: nothing but the status test.
+#[inline(always)]
+fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
     if ok(status) {
-        return Ok(());
+        Ok(())
+    } else {
+        Err(failure(fmu, function, time, status))
     }
+}
+
+fn call(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
+    check(fmu, function, time, status)
+}
+
+/// What the run reports when an FMU call fails: time, FMU, status and its messages.
+#[cold]
+#[inline(never)]
+fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
     let messages = fmu.messages();
-    Err(MasterError(format!(
+    MasterError(format!(
         "{} failed at t = {time}: {function} returned {status:?}{}\n{}",
         fmu.name,
         fmu.last_successful_time()
@@ -90,7 +191,7 @@ fn call(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), 
                 .collect::<Vec<_>>()
                 .join("\n")
         }
-    )))
+    ))
 }
 
 impl System {
@@ -188,8 +289,6 @@ impl System {
                                 from,
                                 from_refs: Vec::new(),
                                 targets: Vec::new(),
-                                reals: Vec::new(),
-                                ints: Vec::new(),
                             });
                             moves.last_mut().expect("just pushed")
                         }
@@ -202,13 +301,10 @@ impl System {
                         start..m.from_refs.len(),
                     ));
                 }
-                for m in &mut moves {
-                    m.reals = vec![0.0; m.from_refs.len()];
-                    m.ints = vec![0; m.from_refs.len()];
-                }
                 moves
             })
-            .collect();
+            .collect::<Vec<Vec<Move>>>();
+        let (plan, real_len, int_len) = compile(&rounds, fmus.len());
         let mut headers = Vec::new();
         let mut recorded = Vec::new();
         for (i, fmu) in fmus.iter().enumerate() {
@@ -241,7 +337,9 @@ impl System {
         }
         Ok(System {
             fmus,
-            rounds,
+            plan,
+            reals: vec![0.0; real_len],
+            ints: vec![0; int_len],
             recorded,
             headers,
         })
@@ -249,50 +347,93 @@ impl System {
 
     /// Transfers every connected value, round after round.
     fn settle(&mut self, time: f64) -> Result<(), MasterError> {
-        for round in &mut self.rounds {
-            for m in round.iter_mut() {
-                let src = &self.fmus[m.from];
-                match m.kind {
-                    Kind::Real => call(
-                        src,
-                        "fmi2GetReal",
-                        time,
-                        src.instance.getReal(&m.from_refs, &mut m.reals),
-                    )?,
-                    Kind::Integer => call(
-                        src,
-                        "fmi2GetInteger",
-                        time,
-                        src.instance.getInteger(&m.from_refs, &mut m.ints),
-                    )?,
-                    Kind::Boolean => call(
-                        src,
-                        "fmi2GetBoolean",
-                        time,
-                        src.instance.getBoolean(&m.from_refs, &mut m.ints),
-                    )?,
+        let System {
+            fmus,
+            plan,
+            reals,
+            ints,
+            ..
+        } = self;
+        for op in plan.iter_mut() {
+            match op {
+                Op::Get {
+                    fmu,
+                    kind,
+                    refs,
+                    at,
+                } => {
+                    let src = &fmus[*fmu];
+                    let n = refs.len();
+                    match kind {
+                        Kind::Real => check(
+                            src,
+                            "fmi2GetReal",
+                            time,
+                            src.instance.getReal(refs, &mut reals[*at..*at + n]),
+                        )?,
+                        Kind::Integer => check(
+                            src,
+                            "fmi2GetInteger",
+                            time,
+                            src.instance.getInteger(refs, &mut ints[*at..*at + n]),
+                        )?,
+                        Kind::Boolean => check(
+                            src,
+                            "fmi2GetBoolean",
+                            time,
+                            src.instance.getBoolean(refs, &mut ints[*at..*at + n]),
+                        )?,
+                    }
                 }
-                for (to, refs, range) in &m.targets {
-                    let dst = &self.fmus[*to];
-                    match m.kind {
-                        Kind::Real => call(
-                            dst,
-                            "fmi2SetReal",
-                            time,
-                            dst.instance.setReal(refs, &m.reals[range.clone()]),
-                        )?,
-                        Kind::Integer => call(
-                            dst,
-                            "fmi2SetInteger",
-                            time,
-                            dst.instance.setInteger(refs, &m.ints[range.clone()]),
-                        )?,
-                        Kind::Boolean => call(
-                            dst,
-                            "fmi2SetBoolean",
-                            time,
-                            dst.instance.setBoolean(refs, &m.ints[range.clone()]),
-                        )?,
+                Op::Set {
+                    fmu,
+                    kind,
+                    refs,
+                    from,
+                    contiguous,
+                    gathered,
+                    gathered_ints,
+                } => {
+                    let dst = &fmus[*fmu];
+                    match kind {
+                        Kind::Real => {
+                            let values: &[f64] = match contiguous {
+                                Some(r) => &reals[r.clone()],
+                                None => {
+                                    for (g, &i) in gathered.iter_mut().zip(from.iter()) {
+                                        *g = reals[i];
+                                    }
+                                    gathered
+                                }
+                            };
+                            check(dst, "fmi2SetReal", time, dst.instance.setReal(refs, values))?
+                        }
+                        Kind::Integer | Kind::Boolean => {
+                            let values: &[i32] = match contiguous {
+                                Some(r) => &ints[r.clone()],
+                                None => {
+                                    for (g, &i) in gathered_ints.iter_mut().zip(from.iter()) {
+                                        *g = ints[i];
+                                    }
+                                    gathered_ints
+                                }
+                            };
+                            if *kind == Kind::Integer {
+                                check(
+                                    dst,
+                                    "fmi2SetInteger",
+                                    time,
+                                    dst.instance.setInteger(refs, values),
+                                )?
+                            } else {
+                                check(
+                                    dst,
+                                    "fmi2SetBoolean",
+                                    time,
+                                    dst.instance.setBoolean(refs, values),
+                                )?
+                            }
+                        }
                     }
                 }
             }
@@ -445,7 +586,7 @@ impl System {
                     );
                 }
                 for fmu in &self.fmus {
-                    call(fmu, "fmi2DoStep", time, fmu.instance.doStep(time, step, 1))?;
+                    check(fmu, "fmi2DoStep", time, fmu.instance.doStep(time, step, 1))?;
                 }
             }
             Ok(())

@@ -5,7 +5,7 @@
 //! Generalized coordinates are (q1, q2, s), s being the compression of the passive
 //! element, so the tip is T = W(q) − (s, 0). For the rigid tool s ≡ 0.
 
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Vector2};
 
 use crate::arm::{
     ArmParams, ParamError, check_non_negative, check_positive, check_torque_limit, clip_torque,
@@ -327,7 +327,6 @@ impl PlantParams {
         let jt = j.transpose();
         let mt = self.tool.mass;
         let jy_t = Vector2::new(j[(1, 0)], j[(1, 1)]);
-        let mass_q = dyn_.mass + mt * jt * j;
         // Every joint-space term except the inertia and the s̈ coupling.
         let rhs_q = self.applied_torque(inputs.tau) + jt * inputs.contact
             - dyn_.coriolis_qd
@@ -337,26 +336,21 @@ impl PlantParams {
             - self.friction.torque(state.qd)
             - inputs.tau_dist;
         if !self.tool.kind.is_compliant() {
+            let mass_q = dyn_.mass + mt * jt * j;
             return (solve_2x2(&mass_q, &rhs_q), 0.0);
         }
+        // The coupled system is [M + mt JᵀJ, −mt jx; −mt jxᵀ, mt] (q̈, s̈) = (rhs_q, rhs_s).
+        // Its last row gives s̈ = rhs_s / mt + jxᵀ q̈; putting that into the first leaves the
+        // Schur complement M + mt JᵀJ − mt jx jxᵀ = M + mt jy jyᵀ, positive definite like
+        // M: one 2×2 solve instead of a 3×3 Cholesky factorization (three square roots
+        // and a chain of divisions, the slowest part of a step). NaN or inf comes out only
+        // for rejected parameters or a non-finite state, and the robot refuses those steps.
         let jx_t = Vector2::new(j[(0, 0)], j[(0, 1)]);
-        let coupling = -mt * jx_t;
-        #[rustfmt::skip]
-        let mass = Matrix3::new(
-            mass_q[(0, 0)], mass_q[(0, 1)], coupling.x,
-            mass_q[(1, 0)], mass_q[(1, 1)], coupling.y,
-            coupling.x,     coupling.y,     mt,
-        );
         let rhs_s = -inputs.contact.x + mt * dyn_.jacobian_dot_qd.x
             - self.tool.element_force(state.s, state.sd);
-        let rhs = Vector3::new(rhs_q.x, rhs_q.y, rhs_s);
-        // The generalized mass matrix is the Hessian of a positive-definite kinetic
-        // energy for every parameter set `validate` accepts, so Cholesky applies; NaN
-        // is returned only for rejected parameters or a non-finite state.
-        let acc = mass
-            .cholesky()
-            .map_or(Vector3::repeat(f64::NAN), |c| c.solve(&rhs));
-        (Vector2::new(acc.x, acc.y), acc.z)
+        let schur = dyn_.mass + mt * (jy_t * jy_t.transpose());
+        let qdd = solve_2x2(&schur, &(rhs_q + jx_t * rhs_s));
+        (qdd, rhs_s / mt + jx_t.dot(&qdd))
     }
 
     /// Tool tip position T = W − (s, 0) (T = W for the rigid tool).
@@ -503,6 +497,7 @@ fn solve_2x2(a: &Matrix2<f64>, b: &Vector2<f64>) -> Vector2<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix3, Vector3};
     use proptest::prelude::*;
 
     #[test]

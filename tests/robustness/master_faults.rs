@@ -104,7 +104,9 @@ fn a_discarded_step_is_reported_with_time_fmu_and_status() {
     }
     // The master instantiates with debug logging off; the layer still sends the reason for
     // a discard (it is not debug logging), and the report shows it.
-    let reason = format!("fmi2DoStep: step from t = {t} by 0.00001 discarded: injected fault: the step passes fault.time = {FAULT_TIME}");
+    let reason = format!(
+        "fmi2DoStep: step from t = {t} by 0.00001 discarded: injected fault: the step passes fault.time = {FAULT_TIME}"
+    );
     assert!(e.contains(&reason), "missing {reason:?} in:\n{e}");
     assert!(!e.contains("(the FMU logged nothing)"), "{e}");
     assert_rows_kept(&csv, ROWS_BEFORE);

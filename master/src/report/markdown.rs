@@ -713,15 +713,23 @@ fn step_section(o: &mut String, loaded: &[Loaded]) {
                     o,
                     "The tip hits the wall at about {v:.3} m/s, so within one step the wall \
                      force K_env v h changes by up to {:.2} N (K_env = {k_env:.0e} N/m), and \
-                     at h/2 the contact begins at a different point of a step. The impact \
-                     peak and what follows from it (max fx, the min of the force error, the \
-                     torque and velocity peaks of the impact, and for the spring tool, which \
-                     bounces, the bounces) are therefore resolved to about that and are where \
-                     the changes over {STEP_TARGET} % are; the approach, the tangential snap \
-                     and the steady contact change far less. A force error's extremum is f_D \
-                     minus the force's, so its relative change is that of the small overshoot \
-                     above f_D, a larger percentage of a smaller number.\n",
-                    k_env * v * l.step
+                     at h/2 the contact begins at a different point of a step. The changes \
+                     over {STEP_TARGET} % are in the impact transient: the largest 1 ms sample \
+                     of fx (and so the min of the force error) falls on the flank of the \
+                     force loop's ringing after the impact (a period of a few ms), where the \
+                     force moves by newtons per millisecond, so a shift of the transient by a \
+                     fraction of a microsecond moves that sample by hundredths of a newton. \
+                     Most of the shift is the controller's torque held over each step (a \
+                     delay of h inside a force loop with k_NP = {k_np:.0e}), less the held wall \
+                     force: `cargo run --release -p cosim --example step_sensitivity -- \
+                     SCENARIO H` runs the loop in-process with the torque held, the wall force \
+                     held, both and neither, and shows that some of the change remains even \
+                     as one ODE with nothing held. The approach, the tangential snap and the \
+                     steady contact change far less. A force error's extremum is f_D minus \
+                     the force's, so its relative change is that of the small overshoot above \
+                     f_D, a larger percentage of a smaller number.\n",
+                    k_env * v * l.step,
+                    k_np = setting(l.scenario, "controller", "gain.kNP", 1e7)
                 );
             }
         } else if runs.iter().any(|l| l.facts.onsets > 0) {
