@@ -301,8 +301,14 @@ impl Model for Robot {
     ) -> Result<(), ModelError> {
         let mut state = state_of(v);
         let inputs = inputs_of(v);
+        // The outputs read before this step were computed at this very state: their sines
+        // and cosines serve the first RK4 stage.
+        let trig = match self.observed {
+            Some((seen, observation)) if seen == state => Some(observation.trig),
+            _ => None,
+        };
         self.params
-            .advance(&mut state, &inputs, step, self.max_substep);
+            .advance_from(&mut state, &inputs, step, self.max_substep, trig);
         let finite = state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite())
             && state.s.is_finite()
             && state.sd.is_finite();

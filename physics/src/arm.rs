@@ -102,9 +102,10 @@ pub fn clip_torque(tau: Vector2<f64>, limits: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(clip(tau.x, limits.x), clip(tau.y, limits.y))
 }
 
-/// Sines and cosines of the joint angles, computed once per evaluation.
-#[derive(Clone, Copy, Debug)]
-struct JointTrig {
+/// Sines and cosines of the joint angles, computed once per evaluation (and kept by the
+/// robot between its outputs and the first stage of its next step, at the same q).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointTrig {
     s1: f64,
     c1: f64,
     s2: f64,
@@ -113,10 +114,17 @@ struct JointTrig {
     c12: f64,
 }
 
+/// Those of q = 0, so that a default value is still consistent.
+impl Default for JointTrig {
+    fn default() -> Self {
+        JointTrig::new(Vector2::zeros())
+    }
+}
+
 impl JointTrig {
     /// sin/cos of q1 + q2 by the addition theorem: two `sin_cos` calls instead of three
     /// (they dominate the cost of an evaluation), exact to rounding.
-    fn new(q: Vector2<f64>) -> Self {
+    pub fn new(q: Vector2<f64>) -> Self {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
         let s12 = s1 * c2 + c1 * s2;
@@ -135,6 +143,8 @@ impl JointTrig {
 /// What the robot outputs of the arm at one state: wrist motion and link energies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmObservation {
+    /// The sines and cosines of q it was computed from.
+    pub trig: JointTrig,
     pub wrist: Vector2<f64>,
     pub wrist_velocity: Vector2<f64>,
     pub kinetic_energy: f64,
@@ -283,7 +293,14 @@ impl ArmParams {
     /// Every configuration-dependent term at once, sharing one set of sines and
     /// cosines: the plant and the controller evaluate all of them at every call.
     pub fn dynamics(&self, q: Vector2<f64>, qd: Vector2<f64>) -> ArmDynamics {
-        let t = JointTrig::new(q);
+        self.dynamics_at(&JointTrig::new(q), qd)
+    }
+
+    /// [`Self::dynamics`] from the sines and cosines of q already at hand (inlined, so
+    /// that a caller not using every term does not compute it).
+    #[inline]
+    pub fn dynamics_at(&self, t: &JointTrig, qd: Vector2<f64>) -> ArmDynamics {
+        let t = *t;
         let jacobian = self.jacobian_at(&t);
         ArmDynamics {
             wrist: self.wrist_at(&t),
@@ -351,6 +368,7 @@ impl ArmParams {
     pub fn observe(&self, q: Vector2<f64>, qd: Vector2<f64>) -> ArmObservation {
         let t = JointTrig::new(q);
         ArmObservation {
+            trig: t,
             wrist: self.wrist_at(&t),
             wrist_velocity: self.jacobian_at(&t) * qd,
             kinetic_energy: 0.5 * qd.dot(&(self.mass_matrix_at(&t) * qd)),

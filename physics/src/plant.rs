@@ -8,7 +8,8 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::arm::{
-    ArmParams, ParamError, check_non_negative, check_positive, check_torque_limit, clip_torque,
+    ArmParams, JointTrig, ParamError, check_non_negative, check_positive, check_torque_limit,
+    clip_torque,
 };
 
 /// Stiffness of the stroke end stops (N/m), stiff enough that the stroke is respected
@@ -20,6 +21,8 @@ pub const END_STOP_DAMPING: f64 = 1e3;
 /// The state-dependent outputs of the plant (see [`PlantParams::observe`]).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PlantObservation {
+    /// The sines and cosines of q (for [`PlantParams::advance_from`]).
+    pub trig: JointTrig,
     pub tip: Vector2<f64>,
     pub tip_velocity: Vector2<f64>,
     pub kinetic_energy: f64,
@@ -322,7 +325,17 @@ impl PlantParams {
     /// Joint accelerations q̈ and passive acceleration s̈ from the coupled equations of
     /// MODEL.md §2.2 (s̈ = 0 for the rigid tool, whose mass rides at the wrist).
     pub fn accelerations(&self, state: &PlantState, inputs: &PlantInputs) -> (Vector2<f64>, f64) {
-        let dyn_ = self.arm.dynamics(state.q, state.qd);
+        self.accelerations_at(&JointTrig::new(state.q), state, inputs)
+    }
+
+    /// [`Self::accelerations`] from the sines and cosines of `state.q` already at hand.
+    pub fn accelerations_at(
+        &self,
+        trig: &JointTrig,
+        state: &PlantState,
+        inputs: &PlantInputs,
+    ) -> (Vector2<f64>, f64) {
+        let dyn_ = self.arm.dynamics_at(trig, state.qd);
         let j = dyn_.jacobian;
         let jt = j.transpose();
         let mt = self.tool.mass;
@@ -398,6 +411,7 @@ impl PlantParams {
             (arm.wrist, arm.wrist_velocity)
         };
         PlantObservation {
+            trig: arm.trig,
             tip,
             tip_velocity,
             kinetic_energy: arm.kinetic_energy + 0.5 * self.tool.mass * tip_velocity.norm_squared(),
@@ -424,7 +438,16 @@ impl PlantParams {
 
     /// Time derivative of the state, with the passive rates zeroed for the rigid tool.
     fn state_rate(&self, state: &PlantState, inputs: &PlantInputs) -> PlantState {
-        let (qdd, sdd) = self.accelerations(state, inputs);
+        self.state_rate_at(&JointTrig::new(state.q), state, inputs)
+    }
+
+    fn state_rate_at(
+        &self,
+        trig: &JointTrig,
+        state: &PlantState,
+        inputs: &PlantInputs,
+    ) -> PlantState {
+        let (qdd, sdd) = self.accelerations_at(trig, state, inputs);
         PlantState {
             q: state.qd,
             qd: qdd,
@@ -439,7 +462,18 @@ impl PlantParams {
 
     /// One classic fourth-order Runge–Kutta step of length `h` with the inputs held.
     pub fn rk4_step(&self, state: &mut PlantState, inputs: &PlantInputs, h: f64) {
-        let k1 = self.state_rate(state, inputs);
+        self.rk4_step_from(state, inputs, h, &JointTrig::new(state.q));
+    }
+
+    /// [`Self::rk4_step`] with the sines and cosines of `state.q` already at hand.
+    fn rk4_step_from(
+        &self,
+        state: &mut PlantState,
+        inputs: &PlantInputs,
+        h: f64,
+        trig: &JointTrig,
+    ) {
+        let k1 = self.state_rate_at(trig, state, inputs);
         let k2 = self.state_rate(&state.displaced(&k1, 0.5 * h), inputs);
         let k3 = self.state_rate(&state.displaced(&k2, 0.5 * h), inputs);
         let k4 = self.state_rate(&state.displaced(&k3, h), inputs);
@@ -465,10 +499,28 @@ impl PlantParams {
         h: f64,
         max_step: f64,
     ) -> usize {
+        self.advance_from(state, inputs, h, max_step, None)
+    }
+
+    /// [`Self::advance`] with the sines and cosines of `state.q` already at hand when
+    /// `trig` is given (the robot has them from its outputs at the same state); the
+    /// result is bit-identical, one pair of `sin_cos` calls cheaper.
+    pub fn advance_from(
+        &self,
+        state: &mut PlantState,
+        inputs: &PlantInputs,
+        h: f64,
+        max_step: f64,
+        trig: Option<JointTrig>,
+    ) -> usize {
+        debug_assert!(trig.is_none_or(|t| t == JointTrig::new(state.q)));
         let n = substep_count(h, max_step);
         let sub = h / n as f64;
-        for _ in 0..n {
-            self.rk4_step(state, inputs, sub);
+        for i in 0..n {
+            match trig {
+                Some(t) if i == 0 => self.rk4_step_from(state, inputs, sub, &t),
+                _ => self.rk4_step(state, inputs, sub),
+            }
         }
         n
     }
@@ -1007,6 +1059,26 @@ mod tests {
         // 1 m/s into 1e7 N/m with 0.1 kg overshoots by at most v·sqrt(m/k) = 0.1 mm.
         assert!(peak < 0.005 + 1e-4, "peak {peak}");
         assert!(peak > 0.005, "the stop should have been reached");
+    }
+
+    #[test]
+    fn advancing_from_the_observed_trig_is_bit_identical() {
+        for kind in [ToolKind::Rigid, ToolKind::Spring, ToolKind::SpringDamper] {
+            let p = params(kind);
+            let inputs = PlantInputs {
+                tau: Vector2::new(3.0, -1.0),
+                contact: Vector2::new(-2.0, 0.5),
+                tau_dist: Vector2::zeros(),
+            };
+            for (h, max_step) in [(1e-5, 1e-5), (1e-4, 1e-5)] {
+                let mut plain = moving_state();
+                let mut cached = moving_state();
+                let trig = p.observe(&cached).trig;
+                p.advance(&mut plain, &inputs, h, max_step);
+                p.advance_from(&mut cached, &inputs, h, max_step, Some(trig));
+                assert_eq!(plain, cached, "{kind:?}, h = {h}");
+            }
+        }
     }
 
     #[test]

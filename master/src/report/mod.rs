@@ -119,20 +119,42 @@ pub(crate) fn family_title(family: Family) -> &'static str {
 /// Writes `report.md` and `figures/*.svg` into `out_dir` (created if needed) and
 /// returns the paths written.
 pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf>, String> {
+    // Reading back the CSVs (about 130 MB for the paper's runs) is most of the report's
+    // time: one thread per run file, joined in order.
+    let loads: Vec<Result<(data::Run, Option<data::Run>), String>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = inputs
+            .results
+            .iter()
+            .map(|r| {
+                scope.spawn(move || {
+                    let run = data::Run::load(&r.csv)?;
+                    let halved = r
+                        .halved_csv
+                        .as_ref()
+                        .map(|p| data::Run::load(p))
+                        .transpose()?;
+                    Ok((run, halved))
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err("reading a result file panicked".to_owned()))
+            })
+            .collect()
+    });
     let mut loaded = Vec::with_capacity(inputs.results.len());
-    for r in &inputs.results {
-        let run = data::Run::load(&r.csv)?;
-        let halved = match &r.halved_csv {
-            Some(p) => Some((p.clone(), data::Run::load(p)?)),
-            None => None,
-        };
+    for (r, load) in inputs.results.iter().zip(loads) {
+        let (run, halved) = load?;
         loaded.push(Loaded {
             scenario: r.scenario,
             step: r.step,
             csv: r.csv.clone(),
             facts: facts::Facts::of(&run),
             run,
-            halved,
+            halved: r.halved_csv.clone().zip(halved),
         });
     }
     let figure_dir = out_dir.join("figures");
