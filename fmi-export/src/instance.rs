@@ -164,75 +164,43 @@ impl Slot for bool {
     }
 }
 
-/// How the layer may touch one variable: precomputed so that a get or set of a value
-/// reference costs one table lookup, not a walk through its declaration.
-#[derive(Clone, Copy, Debug)]
-struct Access {
-    /// Position in `variables`, or `u32::MAX` for a value reference no variable has.
-    index: u32,
-    /// An output or local: reading it needs the outputs up to date.
-    computed: bool,
-    /// A Real input: setting it may bring in a non-finite value.
-    real_input: bool,
-    /// A parameter (setting one after initialization reconfigures the model).
-    parameter: bool,
-    /// Settable before initialization ends / also after it.
-    settable_early: bool,
-    settable_late: bool,
-}
-
-/// The bits of `Instance::flags`: an `Access` in one byte, so that the loop over the value
-/// references of a get or set is a load and an `or` per value.
+/// How the layer may touch one value reference, as bits of one byte (`Instance::flags`),
+/// so that the loop over the references of a get or set is a load and an `or` per value
+/// instead of a walk through the declaration.
 mod flag {
+    /// Some variable has this value reference.
     pub const KNOWN: u8 = 1;
+    /// An output or local: reading it needs the outputs up to date.
     pub const COMPUTED: u8 = 2;
+    /// A Real input: setting it may bring in a non-finite value.
     pub const REAL_INPUT: u8 = 4;
+    /// A parameter (setting one after initialization reconfigures the model).
     pub const PARAMETER: u8 = 8;
+    /// Settable before initialization ends / also after it.
     pub const SETTABLE_EARLY: u8 = 16;
     pub const SETTABLE_LATE: u8 = 32;
 }
 
-impl Access {
-    fn flags(&self) -> u8 {
-        if self.index == u32::MAX {
-            return 0;
-        }
-        let bit = |on: bool, b: u8| if on { b } else { 0 };
-        flag::KNOWN
-            | bit(self.computed, flag::COMPUTED)
-            | bit(self.real_input, flag::REAL_INPUT)
-            | bit(self.parameter, flag::PARAMETER)
-            | bit(self.settable_early, flag::SETTABLE_EARLY)
-            | bit(self.settable_late, flag::SETTABLE_LATE)
-    }
-}
-
-const UNKNOWN: Access = Access {
-    index: u32::MAX,
-    computed: false,
-    real_input: false,
-    parameter: false,
-    settable_early: false,
-    settable_late: false,
-};
-
-impl Access {
-    fn of(index: usize, v: &Variable) -> Access {
-        let (early, late) = match (v.causality, v.variability) {
-            (Causality::Input, _) => (true, true),
-            (Causality::Parameter, Variability::Tunable) => (true, true),
-            (Causality::Parameter, Variability::Fixed) => (true, false),
-            _ => (false, false),
-        };
-        Access {
-            index: index as u32,
-            computed: matches!(v.causality, Causality::Output | Causality::Local),
-            real_input: v.causality == Causality::Input && v.var_type == VarType::Real,
-            parameter: v.causality == Causality::Parameter,
-            settable_early: early,
-            settable_late: late,
-        }
-    }
+fn flags_of(v: &Variable) -> u8 {
+    let bit = |on: bool, b: u8| if on { b } else { 0 };
+    let (early, late) = match (v.causality, v.variability) {
+        (Causality::Input, _) => (true, true),
+        (Causality::Parameter, Variability::Tunable) => (true, true),
+        (Causality::Parameter, Variability::Fixed) => (true, false),
+        _ => (false, false),
+    };
+    flag::KNOWN
+        | bit(
+            matches!(v.causality, Causality::Output | Causality::Local),
+            flag::COMPUTED,
+        )
+        | bit(
+            v.causality == Causality::Input && v.var_type == VarType::Real,
+            flag::REAL_INPUT,
+        )
+        | bit(v.causality == Causality::Parameter, flag::PARAMETER)
+        | bit(early, flag::SETTABLE_EARLY)
+        | bit(late, flag::SETTABLE_LATE)
 }
 
 pub(crate) struct Instance<M: Model> {
@@ -241,9 +209,7 @@ pub(crate) struct Instance<M: Model> {
     variables: Vec<Variable>,
     /// Position in `variables` of each value reference, per type.
     by_reference: [Vec<usize>; 3],
-    /// What each value reference may do, per type.
-    access: [Vec<Access>; 3],
-    /// The same as bits (see `flag`), per type.
+    /// What each value reference may do (see `flag`), per type; 0 for an unknown one.
     flags: [Vec<u8>; 3],
     /// The smallest range of Real slots holding every output and local.
     results_span: std::ops::Range<usize>,
@@ -275,15 +241,11 @@ impl<M: Model> Instance<M> {
             }
             table[slot] = index;
         }
-        let access = [0, 1, 2].map(|t| {
+        let flags = [0, 1, 2].map(|t| {
             by_reference[t]
                 .iter()
-                .map(|&index| {
-                    variables
-                        .get(index)
-                        .map_or(UNKNOWN, |v| Access::of(index, v))
-                })
-                .collect::<Vec<Access>>()
+                .map(|&index| variables.get(index).map_or(0, flags_of))
+                .collect::<Vec<u8>>()
         });
         let real_inputs = variables
             .iter()
@@ -298,7 +260,6 @@ impl<M: Model> Instance<M> {
             })
             .map(|v| v.value_reference as usize)
             .collect();
-        let flags = [0, 1, 2].map(|t| access[t].iter().map(Access::flags).collect::<Vec<u8>>());
         let results_span = match (real_results.iter().min(), real_results.iter().max()) {
             (Some(&lo), Some(&hi)) => lo..hi + 1,
             _ => 0..0,
@@ -310,7 +271,6 @@ impl<M: Model> Instance<M> {
             logger,
             guid,
             by_reference,
-            access,
             real_inputs,
             real_results,
             backup: starts.clone(),
@@ -422,8 +382,8 @@ impl<M: Model> Instance<M> {
     /// The first Real output or local that is NaN, by name.
     #[inline(always)]
     fn nan_result(&self) -> Option<&'static str> {
-        // One pass over all Real values (no branch, no lookup) finds none in the normal
-        // case; only then the outputs are searched one by one.
+        // One pass over the slots that hold the outputs (no branch, no lookup) finds none
+        // in the normal case; only then the outputs are searched one by one.
         let any_nan = self.core.values.reals[self.results_span.clone()]
             .iter()
             .fold(false, |nan, x| nan | x.is_nan());
@@ -573,15 +533,14 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn first_refused_set(&self, function: &str, refs: &[u32], ty: VarType, settable: u8) -> Status {
-        let table = &self.access[type_slot(ty)];
+        let t = type_slot(ty);
         for &vr in refs {
-            match table.get(vr as usize) {
-                Some(a) if a.index != u32::MAX => {
-                    if a.flags() & settable == 0 {
-                        return self.refuse_set(function, a.index as usize);
-                    }
-                }
-                _ => return self.unknown_reference(function, vr, ty),
+            let f = self.flags[t].get(vr as usize).copied().unwrap_or(0);
+            if f & flag::KNOWN == 0 {
+                return self.unknown_reference(function, vr, ty);
+            }
+            if f & settable == 0 {
+                return self.refuse_set(function, self.by_reference[t][vr as usize]);
             }
         }
         unreachable!("called with a reference that cannot be set")
@@ -651,7 +610,7 @@ impl<M: Model> Instance<M> {
         if input_changed && values.iter().any(|&x| !T::is_finite_c(x)) {
             self.core.inputs_unchecked = true;
         }
-        let reconfigure = tunable_changed && self.core.phase == Phase::StepComplete;
+        let reconfigure = tunable_changed && late;
         if reconfigure {
             let store = T::store(&self.core.values);
             let backup = T::store_mut(&mut self.backup);
