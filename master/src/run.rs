@@ -65,15 +65,21 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
                 .windows(2)
                 .all(|w| w[1] == w[0] + 1)
                 .then(|| from[0]..from[0] + from.len());
-            let n = refs.len();
+            // Scratch for a gathered write, of the kind's own type.
+            let scratch = if contiguous.is_some() { 0 } else { refs.len() };
+            let (gathered, gathered_ints) = if kind == Kind::Real {
+                (vec![0.0; scratch], Vec::new())
+            } else {
+                (Vec::new(), vec![0; scratch])
+            };
             ops.push(Op::Set {
                 fmu,
                 kind,
                 refs,
                 from,
                 contiguous,
-                gathered: vec![0.0; n],
-                gathered_ints: vec![0; n],
+                gathered,
+                gathered_ints,
             });
         }
     };
@@ -162,10 +168,6 @@ fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(),
     } else {
         Err(failure(fmu, function, time, status))
     }
-}
-
-fn call(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
-    check(fmu, function, time, status)
 }
 
 /// What the run reports when an FMU call fails: time, FMU, status and its messages.
@@ -452,7 +454,7 @@ impl System {
             let fmu = &self.fmus[r.fmu];
             let mut column = r.columns.iter();
             reals.resize(r.real_refs.len(), 0.0);
-            call(
+            check(
                 fmu,
                 "fmi2GetReal",
                 time,
@@ -462,7 +464,7 @@ impl System {
                 row[*column.next().expect("one column per value")] = x;
             }
             ints.resize(r.int_refs.len(), 0);
-            call(
+            check(
                 fmu,
                 "fmi2GetInteger",
                 time,
@@ -472,7 +474,7 @@ impl System {
                 row[*column.next().expect("one column per value")] = f64::from(x);
             }
             ints.resize(r.bool_refs.len(), 0);
-            call(
+            check(
                 fmu,
                 "fmi2GetBoolean",
                 time,
@@ -525,7 +527,7 @@ impl System {
         }
         let (steps, every) = (steps as u64, every as u64);
         for fmu in &self.fmus {
-            call(
+            check(
                 fmu,
                 "fmi2SetupExperiment",
                 start_time,
@@ -535,7 +537,7 @@ impl System {
         }
         apply(&self.fmus, assignments)?;
         for fmu in &self.fmus {
-            call(
+            check(
                 fmu,
                 "fmi2EnterInitializationMode",
                 start_time,
@@ -544,7 +546,7 @@ impl System {
         }
         self.settle(start_time)?;
         for fmu in &self.fmus {
-            call(
+            check(
                 fmu,
                 "fmi2ExitInitializationMode",
                 start_time,
@@ -602,7 +604,7 @@ impl System {
             None => e,
         })?;
         for fmu in &self.fmus {
-            call(fmu, "fmi2Terminate", stop_time, fmu.instance.terminate())?;
+            check(fmu, "fmi2Terminate", stop_time, fmu.instance.terminate())?;
         }
         Ok(RunSummary {
             steps,
