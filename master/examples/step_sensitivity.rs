@@ -16,7 +16,6 @@
 //! step-size dependence comes from. The filter of `forceRate.source` = 1 is not modelled
 //! here (the paper's scenarios use source 0).
 
-use contact_physics::controller::ControllerInputs;
 use contact_physics::plant::{PlantInputs, PlantState};
 use contact_physics::system::SystemParams;
 use cosim::system::Assignment;
@@ -30,23 +29,11 @@ enum Coupling {
     OneOde,
 }
 
-/// Wall force on the tool, measured force and controller torque at one instant.
+/// Wall force on the tool, measured force and controller torque at one instant (the
+/// force-rate filter is not modelled: source 0 does not use it).
 fn loop_signals(p: &SystemParams, t: f64, state: &PlantState) -> [Vector2<f64>; 3] {
-    let tip = p.plant.tip_position(state);
-    let tip_velocity = p.plant.tip_velocity(state);
-    let contact = p.environment.contact(t, tip, tip_velocity);
-    let sensor = p.plant.sensor_force(state, contact.force);
-    let reference = p.reference.eval(t);
-    let control = p.controller.control(&ControllerInputs {
-        q: state.q,
-        qd: state.qd,
-        force: sensor,
-        ref_y: reference.position,
-        ref_vy: reference.velocity,
-        ref_ay: reference.acceleration,
-        measured_force_rate: 0.0,
-    });
-    [contact.force, sensor, control.tau]
+    let s = p.signals_at(t, state, 0.0);
+    [s.contact.force, s.sensor, s.control.tau]
 }
 
 fn displaced(s: &PlantState, rate: &PlantState, h: f64) -> PlantState {

@@ -171,6 +171,14 @@ impl Flat {
     }
 }
 
+impl SystemParams {
+    /// Every signal of the loop at `time`, `state` and force-rate filter memory, settled in
+    /// the order of MODEL.md §6 (what the FMUs output at a communication point).
+    pub fn signals_at(&self, time: f64, state: &PlantState, filter_state: f64) -> Signals {
+        evaluate(self, time, state, filter_state)
+    }
+}
+
 fn evaluate(p: &SystemParams, time: f64, state: &PlantState, filter_state: f64) -> Signals {
     let tip = p.plant.tip_position(state);
     let tip_velocity = p.plant.tip_velocity(state);
