@@ -127,17 +127,55 @@ impl JointTrig {
     pub fn new(q: Vector2<f64>) -> Self {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let s12 = s1 * c2 + c1 * s2;
-        let c12 = c1 * c2 - s1 * s2;
+        Self::of_joints(s1, c1, s2, c2)
+    }
+
+    fn of_joints(s1: f64, c1: f64, s2: f64, c2: f64) -> Self {
         Self {
             s1,
             c1,
             s2,
             c2,
-            s12,
-            c12,
+            s12: s1 * c2 + c1 * s2,
+            c12: c1 * c2 - s1 * s2,
         }
     }
+
+    /// Those of `to`, given that these are those of `from`. An RK4 stage moves the
+    /// joints by h q̇ / 2 or h q̇, microradians at the paper's steps: rotating these by
+    /// the small angle (its sine and cosine as short Taylor series) is exact to rounding
+    /// and costs a few flops instead of two `sin_cos` calls. A larger move is computed
+    /// afresh.
+    #[inline]
+    pub fn moved(&self, from: Vector2<f64>, to: Vector2<f64>) -> Self {
+        // Exact: `to` is `from` plus a small increment, so the difference is representable.
+        let d = to - from;
+        if d.x.abs() > SMALL_ANGLE || d.y.abs() > SMALL_ANGLE {
+            return Self::new(to);
+        }
+        let (sd1, cm1) = small_sin_cos_m1(d.x);
+        let (sd2, cm2) = small_sin_cos_m1(d.y);
+        Self::of_joints(
+            self.s1 + (self.s1 * cm1 + self.c1 * sd1),
+            self.c1 + (self.c1 * cm1 - self.s1 * sd1),
+            self.s2 + (self.s2 * cm2 + self.c2 * sd2),
+            self.c2 + (self.c2 * cm2 - self.s2 * sd2),
+        )
+    }
+}
+
+/// Below this angle (rad) the series of [`small_sin_cos_m1`] are exact to rounding: the
+/// first omitted terms, x⁷/5040 and x⁶/720, are under 1e-21 of 1.
+const SMALL_ANGLE: f64 = 1e-3;
+
+/// (sin x, cos x − 1) for |x| ≤ [`SMALL_ANGLE`]; cos x − 1 rather than cos x keeps the
+/// tiny correction's digits when it is added to a cosine.
+#[inline]
+fn small_sin_cos_m1(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    let sin = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0)));
+    let cos_m1 = -0.5 * x2 * (1.0 - x2 * (1.0 / 12.0));
+    (sin, cos_m1)
 }
 
 /// What the robot outputs of the arm at one state: wrist motion and link energies.
@@ -733,5 +771,36 @@ mod tests {
             e.to_string(),
             "parameter `model.L1` = -1: must be finite and > 0"
         );
+    }
+
+    fn trig_values(t: &JointTrig) -> [f64; 6] {
+        [t.s1, t.c1, t.s2, t.c2, t.s12, t.c12]
+    }
+
+    proptest::proptest! {
+        /// Moving the sines and cosines by a small angle agrees with `sin_cos` of the
+        /// moved angles to rounding (a few 1e-16), over whole turns and every small move.
+        #[test]
+        fn moving_the_trig_by_a_small_angle_equals_computing_it(
+            q1 in -7.0f64..7.0,
+            q2 in -7.0f64..7.0,
+            d1 in -1e-3f64..1e-3,
+            d2 in -1e-3f64..1e-3,
+        ) {
+            let from = Vector2::new(q1, q2);
+            let to = from + Vector2::new(d1, d2);
+            let moved = JointTrig::new(from).moved(from, to);
+            let direct = JointTrig::new(to);
+            for (m, d) in trig_values(&moved).iter().zip(trig_values(&direct)) {
+                proptest::prop_assert!((m - d).abs() <= 5e-16, "{m:e} vs {d:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_large_move_is_computed_afresh() {
+        let from = Vector2::new(0.3, -1.2);
+        let to = from + Vector2::new(0.5, 2e-3);
+        assert_eq!(JointTrig::new(from).moved(from, to), JointTrig::new(to));
     }
 }

@@ -437,10 +437,6 @@ impl PlantParams {
     }
 
     /// Time derivative of the state, with the passive rates zeroed for the rigid tool.
-    fn state_rate(&self, state: &PlantState, inputs: &PlantInputs) -> PlantState {
-        self.state_rate_at(&JointTrig::new(state.q), state, inputs)
-    }
-
     fn state_rate_at(
         &self,
         trig: &JointTrig,
@@ -473,10 +469,16 @@ impl PlantParams {
         h: f64,
         trig: &JointTrig,
     ) {
+        // The stages' sines and cosines come from those at the step's start (computed
+        // with `sin_cos`, so no rounding accumulates from one step to the next).
+        let stage = |rate: &PlantState, dt: f64| {
+            let at = state.displaced(rate, dt);
+            self.state_rate_at(&trig.moved(state.q, at.q), &at, inputs)
+        };
         let k1 = self.state_rate_at(trig, state, inputs);
-        let k2 = self.state_rate(&state.displaced(&k1, 0.5 * h), inputs);
-        let k3 = self.state_rate(&state.displaced(&k2, 0.5 * h), inputs);
-        let k4 = self.state_rate(&state.displaced(&k3, h), inputs);
+        let k2 = stage(&k1, 0.5 * h);
+        let k3 = stage(&k2, 0.5 * h);
+        let k4 = stage(&k3, h);
         let sixth = h / 6.0;
         state.q += (k1.q + 2.0 * (k2.q + k3.q) + k4.q) * sixth;
         state.qd += (k1.qd + 2.0 * (k2.qd + k3.qd) + k4.qd) * sixth;
