@@ -478,7 +478,7 @@ fn master_step(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let steps: u64 = if cfg.quick { 50_000 } else { 200_000 };
     for name in ["fixed-rigid", "variable-rigid"] {
         let sc = scenario_named(name)?;
-        let h = sc.family.communication_step();
+        let h = sc.communication_step;
         // One unmeasured run of each as warm-up.
         cosim_run(cfg, sc, steps as f64 * h, h)?;
         monolithic_run(sc, steps, h)?;
@@ -524,7 +524,7 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let reps = 3;
     let out = tempfile::tempdir().map_err(|e| e.to_string())?;
     for (sc, stop) in list {
-        let h = sc.family.communication_step();
+        let h = sc.communication_step;
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
             let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;
@@ -598,7 +598,7 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     }
     let name = "fixed-rigid";
     let sc = scenario_named(name)?;
-    let h = sc.family.communication_step();
+    let h = sc.communication_step;
     let (short, long) = if cfg.quick {
         (0.002, 0.01)
     } else {
@@ -791,7 +791,7 @@ enum Probe {
 /// every heap allocation, FMU libraries included) or to perf/callgrind (BENCHMARKS.md).
 fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool) -> Res<()> {
     let sc = scenario_named(name)?;
-    let h = sc.family.communication_step();
+    let h = sc.communication_step;
     match what {
         Probe::Cosim => {
             let out = tempfile::tempdir().map_err(|e| e.to_string())?;

@@ -532,10 +532,7 @@ fn controller_steady_state_step_allocates_nothing() {
         "variable-rigid",
         "variable-published-gains-spring",
     ] {
-        let h = scenario(name)
-            .expect("scenario")
-            .family
-            .communication_step();
+        let h = scenario(name).expect("scenario").communication_step;
         steady_state::<controller::Controller>("controller", name, &[], h, inputs);
     }
     steady_state::<controller::Controller>(
@@ -557,7 +554,7 @@ fn controller_steady_state_step_allocates_nothing() {
 fn closed_loop_through_the_c_abi_allocates_nothing() {
     for name in ["fixed-spring-damper", "variable-rigid"] {
         let sc = scenario(name).expect("scenario");
-        let h = sc.family.communication_step();
+        let h = sc.communication_step;
         let robot = Raw::<robot::Robot>::instantiate("robot");
         let environment = Raw::<environment::Environment>::instantiate("environment");
         let controller = Raw::<controller::Controller>::instantiate("controller");
@@ -693,7 +690,7 @@ fn master_run(
     FRESH.call_once(|| cosim::paper::ensure_fmus(&dist).expect("FMUs in dist/"));
     let mut system = System::load(&SystemSpec::paper(&dist)).expect("load");
     let assignments = Assignment::of_scenario(sc);
-    let h = sc.family.communication_step();
+    let h = sc.communication_step;
     let options = RunOptions {
         start_time: 0.0,
         stop_time: steps as f64 * h,

@@ -138,9 +138,9 @@ fn halved(o: &Options, scenario: &Scenario) -> bool {
     o.halving && scenario.family != Family::VariablePublishedGains
 }
 
-/// The communication step of `scenario`: `--step` if given, else its family's.
+/// The communication step of `scenario`: `--step` if given, else its own.
 fn step_of(o: &Options, scenario: &Scenario) -> f64 {
-    o.step.unwrap_or(scenario.family.communication_step())
+    o.step.unwrap_or(scenario.communication_step)
 }
 
 fn run(o: &Options) -> Result<ExitCode, MasterError> {
@@ -161,7 +161,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
             stop_time: stop,
             step: o
                 .step
-                .or(o.scenario.map(|s| s.family.communication_step()))
+                .or(o.scenario.map(|s| s.communication_step))
                 .unwrap_or(DEFAULT_STEP),
             output_interval: o.output_interval,
             csv: Some(out.clone()),

@@ -100,7 +100,7 @@ fn static_contact_settles_to_the_desired_force_for_each_tool() {
 /// step, the reference integrated at a tenth of it.
 fn coupling_errors(name: &str) -> [(f64, f64); 2] {
     let s = scenario(name).unwrap();
-    let step = s.family.communication_step();
+    let step = s.communication_step;
     let assignments = Assignment::of_scenario(s);
     let cosim = run(
         &SystemSpec::paper(&fmu_dir()),
@@ -135,12 +135,12 @@ fn coupling_errors(name: &str) -> [(f64, f64); 2] {
 
 #[test]
 fn coupling_error_of_the_fixed_scenarios_is_bounded() {
-    // The co-simulation holds every coupling signal over a step (1e-6 s for the fixed
-    // scenarios); the reference integrates the three parts as one ODE at a tenth of it.
+    // The co-simulation holds every coupling signal over a step (5e-7 s for fixed-rigid,
+    // 1e-6 s for fixed-spring-damper); the reference integrates the three parts as one ODE at a tenth of it.
     // The error concentrates in the contact transient: the force loop (k_NP = 1e7,
     // k_NV = 1e3) is a lightly damped 3.2 krad/s oscillator, the wall force changes by
     // K_env v h within a step, and sample and hold delays every signal by half a step.
-    // Measured: fixed-rigid 0.056 N and 0.086 N.m, fixed-spring-damper 0.119 N and
+    // Measured: fixed-rigid 0.027 N and 0.040 N.m, fixed-spring-damper 0.119 N and
     // 0.141 N.m (of peaks of about 11 N and 132 N.m); the bounds leave about 40 %.
     for (name, fx_bound, tau_bound) in BOUNDS {
         let [(fx_err, fx_scale), (tau_err, tau_scale)] = coupling_errors(name);
@@ -160,6 +160,6 @@ fn coupling_error_of_the_fixed_scenarios_is_bounded() {
 
 /// (scenario, bound on |Δ sensor.fx| in N, bound on |Δ tau1| in N.m) at the default step.
 const BOUNDS: [(&str, f64, f64); 2] = [
-    ("fixed-rigid", 0.08, 0.12),
+    ("fixed-rigid", 0.04, 0.06),
     ("fixed-spring-damper", 0.17, 0.2),
 ];

@@ -114,20 +114,6 @@ pub enum Family {
     VariablePublishedGains,
 }
 
-impl Family {
-    /// The communication step of the family's runs. The fixed runs resolve one impact
-    /// whose peak depends on where in a step the contact begins (the wall force changes by
-    /// K_env v h within a step): 1e-6 s keeps every reported statistic within about 1 %
-    /// when the step is halved (the report shows it). The variable runs chatter at the
-    /// wall, so their statistics are averages over many bounces: 1e-5 s.
-    pub const fn communication_step(self) -> f64 {
-        match self {
-            Family::Fixed => 1e-6,
-            Family::Variable | Family::VariablePublishedGains => 1e-5,
-        }
-    }
-}
-
 /// One of the paper's runs (MODEL.md §7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scenario {
@@ -136,6 +122,15 @@ pub struct Scenario {
     /// 0 rigid, 1 spring, 2 spring-damper.
     pub tool_kind: i32,
     pub stop_time: f64,
+    /// The communication step of the run: the largest step at which halving it changes
+    /// no reported statistic of a fixed run by more than 1 % where one exists (the report
+    /// shows it). The fixed runs resolve one stiff impact, so they need steps near 1e-6 s:
+    /// the wall force changes by K_env v h within a step and the controller's torque is
+    /// held over it. The rigid tool, whose sampled peak sits on the flank just after the
+    /// impact, needs 5e-7 s (1.4 % at 1e-6 s); the spring-damper's sampled overshoot does
+    /// not meet 1 % at any step that finishes in time (see the report). The variable runs
+    /// chatter at the wall, so their statistics are averages over many bounces: 1e-5 s.
+    pub communication_step: f64,
     pub settings: &'static [Setting],
 }
 
@@ -189,6 +184,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 0,
         stop_time: 2.0,
+        communication_step: 5e-7,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -206,6 +202,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 1,
         stop_time: 2.0,
+        communication_step: 1e-6,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -225,6 +222,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 2,
         stop_time: 2.0,
+        communication_step: 1e-6,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -244,6 +242,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 0,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -266,6 +265,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 1,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -290,6 +290,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 2,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -314,6 +315,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 0,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -336,6 +338,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 1,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -360,6 +363,7 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 2,
         stop_time: 22.5,
+        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],

@@ -21,7 +21,7 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
             &RunOptions {
                 start_time: 0.0,
                 stop_time: STOP,
-                step: s.family.communication_step(),
+                step: s.communication_step,
                 output_interval: 1e-3,
                 csv: Some(csv.to_path_buf()),
                 progress: None,

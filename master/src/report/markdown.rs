@@ -652,27 +652,38 @@ fn step_changes(l: &Loaded, half: &super::data::Run) -> Vec<Vec<Change>> {
     table
 }
 
-/// "h = 1e-6 s for the fixed runs, 1e-5 s for the variable runs" from the runs' steps.
+/// "h = 5e-7 s (fixed-rigid), 1e-6 s (fixed-spring, fixed-spring-damper) for the fixed
+/// runs, h = 1e-5 s for the variable runs" from the runs' steps.
 fn steps_text(loaded: &[Loaded]) -> String {
     let mut parts: Vec<String> = Vec::new();
     for family in FAMILIES {
-        let steps: Vec<f64> = loaded
+        let runs: Vec<&Loaded> = loaded
             .iter()
             .filter(|l| l.scenario.family == family)
-            .map(|l| l.step)
             .collect();
-        let Some(&first) = steps.first() else {
+        let Some(first) = runs.first() else {
             continue;
         };
-        let text = if steps.iter().all(|&h| h == first) {
-            format!("h = {first:e} s")
+        let text = if runs.iter().all(|l| l.step == first.step) {
+            format!("h = {:e} s", first.step)
         } else {
-            let list: Vec<String> = steps.iter().map(|h| format!("{h:e}")).collect();
-            format!("h = {} s", list.join(" / "))
+            // Group the runs by step, in the order the steps first appear.
+            let mut groups: Vec<(f64, Vec<&str>)> = Vec::new();
+            for l in &runs {
+                match groups.iter_mut().find(|(h, _)| *h == l.step) {
+                    Some((_, names)) => names.push(l.scenario.name),
+                    None => groups.push((l.step, vec![l.scenario.name])),
+                }
+            }
+            let list: Vec<String> = groups
+                .iter()
+                .map(|(h, names)| format!("{h:e} s ({})", names.join(", ")))
+                .collect();
+            format!("h = {}", list.join(", "))
         };
         parts.push(format!("{text} for the {} runs", family_title(family)));
     }
-    parts.join(", ")
+    parts.join("; ")
 }
 
 fn step_section(o: &mut String, loaded: &[Loaded]) {
@@ -713,23 +724,36 @@ fn step_section(o: &mut String, loaded: &[Loaded]) {
                     o,
                     "The tip hits the wall at about {v:.3} m/s, so within one step the wall \
                      force K_env v h changes by up to {:.2} N (K_env = {k_env:.0e} N/m), and \
-                     at h/2 the contact begins at a different point of a step. The changes \
-                     over {STEP_TARGET} % are in the impact transient: the largest 1 ms sample \
-                     of fx (and so the min of the force error) falls on the flank of the \
-                     force loop's ringing after the impact (a period of a few ms), where the \
-                     force moves by newtons per millisecond, so a shift of the transient by a \
-                     fraction of a microsecond moves that sample by hundredths of a newton. \
-                     Most of the shift is the controller's torque held over each step (a \
-                     delay of h inside a force loop with k_NP = {k_np:.0e}), less the held wall \
-                     force: `cargo run --release -p cosim --example step_sensitivity -- \
-                     SCENARIO H` runs the loop in-process with the torque held, the wall force \
-                     held, both and neither, and shows that some of the change remains even \
-                     as one ODE with nothing held. The approach, the tangential snap and the \
-                     steady contact change far less. A force error's extremum is f_D minus \
-                     the force's, so its relative change is that of the small overshoot above \
-                     f_D, a larger percentage of a smaller number.\n",
-                    k_env * v * l.step,
-                    k_np = setting(l.scenario, "controller", "gain.kNP", 1e7)
+                     at h/2 the contact begins at a different point of a step. The impact \
+                     lasts less than a millisecond: its peak falls between two 1 ms samples, \
+                     and the largest sample of fx (and so the min of the force error) lies on \
+                     its flank, where the force moves by tens of newtons per millisecond, so \
+                     a shift of the transient by a fraction of a microsecond moves that sample \
+                     by hundredths of a newton. The shift shrinks only in proportion to h. \
+                     Most of it is the controller's torque held over each step (a delay of h \
+                     inside a force loop with k_NP = {k_np:.0e}), less the held wall force: \
+                     `cargo run --release -p cosim --example step_sensitivity -- SCENARIO H` \
+                     runs the loop in-process with the torque held, the wall force held, both \
+                     and neither, and shows that about 1 % of change remains for the \
+                     spring-damper tool even as one ODE with nothing held. By default each \
+                     fixed scenario runs at the largest step that meets the {STEP_TARGET} % \
+                     target where one within the run-time budget does ({defaults}); the \
+                     spring-damper's sampled overshoot above f_D, a difference of two \
+                     numbers near 10 N, does not meet it at any such step, and its change is \
+                     stated. The approach, the tangential snap and the steady contact change \
+                     far less. A force error's extremum is f_D minus the force's, so its \
+                     relative change is that of the small overshoot above f_D, a larger \
+                     percentage of a smaller number.\n",
+                    k_env * v * runs.iter().map(|r| r.step).fold(0.0, f64::max),
+                    k_np = setting(l.scenario, "controller", "gain.kNP", 1e7),
+                    defaults = runs
+                        .iter()
+                        .map(|r| format!(
+                            "{} {:e} s",
+                            r.scenario.name, r.scenario.communication_step
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 );
             }
         } else if runs.iter().any(|l| l.facts.onsets > 0) {
