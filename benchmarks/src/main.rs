@@ -55,7 +55,7 @@ const SECTIONS: &[(&str, &str)] = &[
     ),
     (
         "fmpy",
-        "FMPy's simulate_ssp on dist/robot-contact.ssp against our master, fixed-rigid at 1e-6 s",
+        "FMPy's simulate_ssp on dist/robot-contact.ssp against our master, fixed-rigid at its communication step",
     ),
     (
         "paper-command",
@@ -205,6 +205,25 @@ fn fmi_calls(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let mut v8 = [0.0; 8];
     check(&robot, "fmi2GetReal", r.getReal(&out8, &mut v8))?;
     let fresh = "outputs up to date (no input set in between): the cost of the call through fmi-rs, the C ABI and the export layer's checks";
+
+    // The fixed cost every call pays whatever it moves: the floor under the 11 calls of a
+    // master step (see the co-simulation / monolithic ratio).
+    let stats = per_op(cfg.reps, cfg.target, |n| {
+        let mut bad = false;
+        let mut v: [f64; 0] = [];
+        for _ in 0..n {
+            bad |= r.getReal(black_box(&[]), black_box(&mut v)) != fmi2Status::Ok;
+        }
+        all_ok(bad, "fmi2GetReal");
+    });
+    rows.push(row(
+        S,
+        "fmi2GetReal, 0 values (a call's fixed cost)",
+        "ns/call",
+        stats.scaled(1e9),
+        None,
+        "nvr = 0: fmi-rs's wrapper, the C ABI call, the panic guard and the instance and state checks, nothing moved",
+    ));
 
     let stats = per_op(cfg.reps, cfg.target, |n| {
         let mut bad = false;

@@ -736,11 +736,11 @@ fn step_section(o: &mut String, loaded: &[Loaded]) {
                      runs the loop in-process with the torque held, the wall force held, both \
                      and neither, and shows that about 1 % of change remains for the \
                      spring-damper tool even as one ODE with nothing held. By default each \
-                     fixed scenario runs at the largest step that meets the {STEP_TARGET} % \
-                     target where one within the run-time budget does ({defaults}); the \
-                     spring-damper's sampled overshoot above f_D, a difference of two \
-                     numbers near 10 N, does not meet it at any such step, and its change is \
-                     stated. The approach, the tangential snap and the steady contact change \
+                     fixed scenario runs at the largest of 2e-6, 1e-6 and 5e-7 s that meets \
+                     the {STEP_TARGET} % target ({defaults}); the spring-damper's sampled \
+                     overshoot above f_D, a difference of two numbers near 10 N, meets it at \
+                     none of them (nor at 2.5e-7 s), so it runs at the spring's step and its \
+                     change is stated. The approach, the tangential snap and the steady contact change \
                      far less. A force error's extremum is f_D minus the force's, so its \
                      relative change is that of the small overshoot above f_D, a larger \
                      percentage of a smaller number.\n",
