@@ -51,6 +51,24 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     ] {
         assert!(report.contains(title), "report lacks {title}");
     }
+    // The halving rule for the fixed scenarios at their default steps: fixed-rigid and
+    // fixed-spring keep every statistic within 1 %; fixed-spring-damper's sampled impact
+    // overshoot is the one statistic that does not meet it at any affordable step, and
+    // the report says so (a second failing statistic would show up here).
+    for (name, over) in [
+        ("fixed-rigid", "0 of 72"),
+        ("fixed-spring", "0 of 72"),
+        ("fixed-spring-damper", "1 of 72"),
+    ] {
+        let line = report
+            .lines()
+            .find(|l| l.starts_with(&format!("**{name}**: largest change")))
+            .unwrap_or_else(|| panic!("no step-halving summary for {name}"));
+        assert!(
+            line.contains(&format!("{over} statistics change by more than 1 %")),
+            "{line}"
+        );
+    }
     // Every table row is filled: no empty cell, no NaN.
     for line in report
         .lines()
