@@ -122,14 +122,15 @@ pub struct Scenario {
     /// 0 rigid, 1 spring, 2 spring-damper.
     pub tool_kind: i32,
     pub stop_time: f64,
-    /// The communication step of the run: the largest step at which halving it changes
-    /// no reported statistic of a fixed run by more than 1 % where one exists (the report
-    /// shows it). The fixed runs resolve one stiff impact, so they need steps near 1e-6 s:
+    /// The communication step of the run. For a fixed run, the largest of 2e-6, 1e-6 and
+    /// 5e-7 s at which halving it changes no reported statistic by more than 1 %, where
+    /// one of them does (the report shows it). The fixed runs resolve one stiff impact:
     /// the wall force changes by K_env v h within a step and the controller's torque is
     /// held over it. The rigid tool, whose sampled peak sits on the flank just after the
-    /// impact, needs 5e-7 s (1.4 % at 1e-6 s); the spring-damper's sampled overshoot does
-    /// not meet 1 % at any step that finishes in time (see the report). The variable runs
-    /// chatter at the wall, so their statistics are averages over many bounces: 1e-5 s.
+    /// impact, needs 5e-7 s (1.4 % at 1e-6 s); the spring tool meets it at 1e-6 s (1.9 %
+    /// at 2e-6 s); the spring-damper's sampled overshoot meets it at none of them and runs
+    /// at 1e-6 s. The variable runs chatter at the wall, so their statistics are averages
+    /// over many bounces: 1e-5 s.
     pub communication_step: f64,
     pub settings: &'static [Setting],
 }
