@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
 
-/// The communication step of the paper runs (see the report for the halving check).
+/// The communication step of a `run` without a scenario; a scenario brings its own
+/// (`Scenario::communication_step`, chosen by the report's halving check).
 pub const DEFAULT_STEP: f64 = 1e-5;
 /// Sampling of the result files and the statistics (MODEL.md §8).
 pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;

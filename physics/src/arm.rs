@@ -148,7 +148,8 @@ impl JointTrig {
     /// afresh.
     #[inline]
     pub fn moved(&self, from: Vector2<f64>, to: Vector2<f64>) -> Self {
-        // Exact: `to` is `from` plus a small increment, so the difference is representable.
+        // Exact when `to` and `from` are within a factor of two (Sterbenz), else off by at
+        // most half an ulp of `to`: far below the rounding of the sines themselves.
         let d = to - from;
         if d.x.abs() > SMALL_ANGLE || d.y.abs() > SMALL_ANGLE {
             return Self::new(to);
