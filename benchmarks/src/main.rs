@@ -206,8 +206,8 @@ fn fmi_calls(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     check(&robot, "fmi2GetReal", r.getReal(&out8, &mut v8))?;
     let fresh = "outputs up to date (no input set in between): the cost of the call through fmi-rs, the C ABI and the export layer's checks";
 
-    // The fixed cost every call pays whatever it moves: the floor under the 11 calls of a
-    // master step (see the co-simulation / monolithic ratio).
+    // What every call pays on entry: a call that moves values adds the array checks, the
+    // flag test and its loops (BENCHMARKS.md, Profiles, counts them per call).
     let stats = per_op(cfg.reps, cfg.target, |n| {
         let mut bad = false;
         let mut v: [f64; 0] = [];
@@ -218,11 +218,11 @@ fn fmi_calls(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     });
     rows.push(row(
         S,
-        "fmi2GetReal, 0 values (a call's fixed cost)",
+        "fmi2GetReal, 0 values (entry and state checks only)",
         "ns/call",
         stats.scaled(1e9),
         None,
-        "nvr = 0: fmi-rs's wrapper, the C ABI call, the panic guard and the instance and state checks, nothing moved",
+        "nvr = 0: fmi-rs's wrapper, the C ABI call, the panic guard and the instance and state checks; nothing moved, so no array check, flag test or loop",
     ));
 
     let stats = per_op(cfg.reps, cfg.target, |n| {
