@@ -22,7 +22,7 @@ echo "== valgrind"
 tests/robustness/valgrind.sh
 # --- end of the robustness block
 
-echo "== FMPy checks"
+echo "== FMPy and libcosim checks"
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi

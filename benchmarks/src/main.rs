@@ -58,6 +58,10 @@ const SECTIONS: &[(&str, &str)] = &[
         "FMPy's simulate_ssp on dist/robot-contact.ssp against our master, fixed-rigid at its communication step",
     ),
     (
+        "libcosim",
+        "libcosim (the Open Simulation Platform's master, libcosimpy) on dist/robot-contact.ssp against our master, fixed-rigid at its communication step",
+    ),
+    (
         "paper-command",
         "the README's main command `cosim paper` (full and --no-halving), build excluded; not with --quick",
     ),
@@ -603,10 +607,53 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     Ok(())
 }
 
+/// Another master that runs `dist/robot-contact.ssp`, timed by a Python script printing
+/// "stop steps wall" per stop time (benchmarks/fmpy_ssp.py, benchmarks/libcosim_ssp.py).
+struct Peer {
+    section: &'static str,
+    /// How the rows name it, in full and in the ratios.
+    label: &'static str,
+    short: &'static str,
+    script: &'static str,
+    /// What its whole call does, for the notes ("{}" stands for the steps).
+    whole_call: &'static str,
+    /// The budget on "peer / our master" (FMPy's, from the benchmark issue), if any.
+    budget: Option<Budget>,
+}
+
 fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
-    const S: &str = "fmpy";
+    peer(
+        cfg,
+        rows,
+        &Peer {
+            section: "fmpy",
+            label: "FMPy simulate_ssp",
+            short: "FMPy",
+            script: "benchmarks/fmpy_ssp.py",
+            whole_call: "simulate_ssp (read_ssd, unzip, instantiate, {} steps, result array)",
+            budget: Budget::at_least(20.0),
+        },
+    )
+}
+
+fn libcosim(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
+    peer(
+        cfg,
+        rows,
+        &Peer {
+            section: "libcosim",
+            label: "libcosim",
+            short: "libcosim",
+            script: "benchmarks/libcosim_ssp.py",
+            whole_call: "from_ssp_file (unzip, load), the parameter set, {} steps",
+            budget: None,
+        },
+    )
+}
+
+fn peer(cfg: &Config, rows: &mut Vec<Row>, p: &Peer) -> Res<()> {
     let python = cfg.root.join(".venv/bin/python");
-    let script = cfg.root.join("benchmarks/fmpy_ssp.py");
+    let script = cfg.root.join(p.script);
     let ssp = cfg.dist.join("robot-contact.ssp");
     if !python.is_file() {
         eprintln!(
@@ -634,7 +681,8 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         .map_err(|e| format!("{}: {e}", python.display()))?;
     if !output.status.success() {
         return Err(format!(
-            "fmpy_ssp.py failed ({}): {}",
+            "{} failed ({}): {}",
+            p.script,
             output.status,
             String::from_utf8_lossy(&output.stderr)
         ));
@@ -655,13 +703,14 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         runs.iter()
             .find(|r| (r.0 - stop).abs() < 1e-12)
             .copied()
-            .ok_or_else(|| format!("fmpy_ssp.py printed no run for stop {stop}: {text}"))
+            .ok_or_else(|| format!("{} printed no run for stop {stop}: {text}", p.script))
     };
     let (fs, fl) = (find(short)?, find(long)?);
-    let fmpy_step = (fl.2 - fs.2) / (fl.1 - fs.1);
+    let peer_step = (fl.2 - fs.2) / (fl.1 - fs.1);
 
-    // Our master, same scenario, step and stop times, no CSV (FMPy writes no file either:
-    // it keeps every step's row in memory). Whole call = load + run.
+    // Our master, same scenario, step and stop times, no CSV (neither peer writes a file:
+    // FMPy keeps every step's row in memory, libcosim runs without an observer). Whole
+    // call = load + run.
     let ours = |stop: f64| -> Res<(f64, f64, u64)> {
         let (mut whole, mut run) = (Vec::new(), Vec::new());
         let mut steps = 0;
@@ -680,19 +729,20 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let what = format!(
         "per step = (wall({long} s) - wall({short} s)) / (steps({long} s) - steps({short} s)): setup cancels"
     );
+    let (label, short) = (p.label, p.short);
     rows.push(row(
-        S,
-        format!("FMPy simulate_ssp, {name}, h = {h:e} s, per step"),
+        p.section,
+        format!("{label}, {name}, h = {h:e} s, per step"),
         "ns/step",
-        Stats::of(vec![fmpy_step * 1e9], (fl.1 - fs.1) as u64),
+        Stats::of(vec![peer_step * 1e9], (fl.1 - fs.1) as u64),
         None,
         format!(
-            "{what}; FMPy {} and {} rows in {:.2} s and {:.2} s (1 run each)",
+            "{what}; {label}: {} and {} steps in {:.2} s and {:.2} s (1 run each)",
             fs.1, fl.1, fs.2, fl.2
         ),
     ));
     rows.push(row(
-        S,
+        p.section,
         format!("our master (System::run, no CSV), {name}, h = {h:e} s, per step"),
         "ns/step",
         Stats::of(vec![our_step * 1e9], ol.2 - os.2),
@@ -700,22 +750,24 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         format!("{what}; System::run walls, min of 3 runs each"),
     ));
     rows.push(row(
-        S,
-        format!("FMPy / our master, per step, {name}, h = {h:e} s"),
+        p.section,
+        format!("{short} / our master, per step, {name}, h = {h:e} s"),
         "ratio",
-        Stats::of(vec![fmpy_step / our_step], 1),
-        Budget::at_least(20.0),
+        Stats::of(vec![peer_step / our_step], 1),
+        p.budget.clone(),
         "",
     ));
     rows.push(row(
-        S,
-        format!("FMPy / our master, whole call, {name}, stop {long} s"),
+        p.section,
+        format!("{short} / our master, whole call, {name}, stop {long} s"),
         "ratio",
         Stats::of(vec![fl.2 / ol.0], 1),
-        Budget::at_least(20.0),
+        p.budget.clone(),
         format!(
-            "simulate_ssp (read_ssd, unzip, instantiate, {} steps, result array) {:.2} s vs System::load + System::run {:.3} s",
-            fl.1, fl.2, ol.0
+            "{} {:.2} s vs System::load + System::run {:.3} s",
+            p.whole_call.replace("{}", &fl.1.to_string()),
+            fl.2,
+            ol.0
         ),
     ));
     Ok(())
@@ -994,13 +1046,14 @@ fn main() -> ExitCode {
         if quick { " --quick" } else { "" }
     );
     type Section = fn(&Config, &mut Vec<Row>) -> Res<()>;
-    let sections: [(&str, Section); 7] = [
+    let sections: [(&str, Section); 8] = [
         ("fmi-calls", fmi_calls),
         ("robot-step", robot_step),
         ("controller", controller),
         ("master-step", master_step),
         ("scenarios", scenarios),
         ("fmpy", fmpy),
+        ("libcosim", libcosim),
         ("paper-command", paper_command),
     ];
     let started = std::time::Instant::now();

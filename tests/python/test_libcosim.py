@@ -1,0 +1,140 @@
+"""libcosim (Open Simulation Platform, package libcosimpy) runs dist/robot-contact.ssp.
+
+A second, independent co-simulation master, in C++, loads the SSP archive (its SSD, the
+three FMUs through the FMI Library, the 14 connections) and steps the FMUs from its own
+worker threads. examples/libcosim_ssp.py applies the scenario's parameter set (libcosim
+applies only component-level bindings; the SSD binds the scenario on the system) and
+records every Real output every millisecond.
+
+Both masters run fixed-spring-damper at a communication step of 1e-5 s for 1.6 s: the
+approach along the double-S profile, the impact on the wall (the first sample in contact
+is 1.352 s in both) and 0.2 s of steady contact. At its default step of 1e-6 s the run
+would take 2.5 min in libcosim (about 0.1 ms per step against 0.4 µs in `cosim`).
+
+libcosim's fixed-step algorithm steps every FMU and then copies outputs to inputs, so every
+connection, direct feedthrough included, lags one step behind `cosim`, which settles them
+at the communication point (MODEL.md section 6). The two runs therefore differ most in the
+first 50 ms, where the torque command rises fastest, and at the impact: the tip strikes
+the wall at 0.1 m/s, bounces off and chatters for about 20 ms before it settles, and the
+lags change the phase of that chatter (the robot's sensor, one more link down the chain,
+reads 0 N at 1.352 s in libcosim). The bounds:
+
+- outside the impact window (1.345 s to 1.40 s), every Real output agrees within 5e-3 of
+  the column's range over the run (measured: 1.6e-3, robot.applied.tau1 at 1 ms), and
+  within 1e-3 of it after the first 50 ms (measured: 1.2e-4, robot.energy.kinetic);
+- inside it, both runs come into contact, their first samples with a wall force at most
+  2 ms apart (measured: the same sample).
+"""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+DIST = ROOT / "dist"
+SSP = DIST / "robot-contact.ssp"
+COSIM = ROOT / "target" / "release" / "cosim"
+PACKER = "cargo run --release -q -p fmu-packer -- --out dist"
+sys.path.insert(0, str(ROOT / "examples"))
+
+from libcosim_ssp import Run  # noqa: E402  (the example is the code under test)
+
+SCENARIO = "fixed-spring-damper"
+STEP = 1e-5
+STOP = 1.6
+OUTPUT_INTERVAL = 1e-3
+IMPACT = (1.345, 1.40)
+START = 0.05
+REL_OF_RANGE = 5e-3
+REL_OF_RANGE_AFTER_START = 1e-3
+CONTACT_TIME_GAP = 2e-3
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(x) for x in row] for row in rows[1:] if row]
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    if not SSP.is_file():
+        pytest.fail(f"{SSP} is missing: package the FMUs with `{PACKER}`")
+    subprocess.run(["cargo", "build", "--release", "--locked", "-q", "-p", "cosim"],
+                   cwd=ROOT, check=True)
+    out = tmp_path_factory.mktemp("libcosim")
+    cosim_csv = out / "cosim.csv"
+    # cosim first: it repackages dist/ when the FMUs are older than their sources.
+    subprocess.run([str(COSIM), "run", "--fmu-dir", str(DIST), "--scenario", SCENARIO,
+                    "--stop", str(STOP), "--step", str(STEP), "--out", str(cosim_csv),
+                    "--quiet"], cwd=ROOT, check=True)
+    run = Run(SSP, SCENARIO, STEP)
+    headers, rows = run.record(STOP, OUTPUT_INTERVAL)
+    tool_kind = run.integer("robot", "tool.kind")
+    return tool_kind, (headers, rows), read(cosim_csv)
+
+
+def column(headers, rows, name):
+    j = headers.index(name)
+    return [r[j] for r in rows]
+
+
+def test_libcosim_applies_the_scenario(runs):
+    tool_kind, (headers, rows), _ = runs
+    # The FMU's default is 0 (rigid): the parameter set reached the robot ...
+    assert tool_kind == 2
+    # ... and the spring-damper deflects once in contact (a rigid tool keeps s at 0).
+    assert max(abs(s) for s in column(headers, rows, "robot.passive.s")) > 1e-4
+
+
+def test_libcosim_records_the_outputs_cosim_records(runs):
+    _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
+    assert lib_headers[0] == "time"
+    # Every Real output; cosim also records the Boolean ones.
+    assert set(lib_headers) <= set(cosim_headers)
+    assert set(cosim_headers) - set(lib_headers) == {
+        "robot.applied.saturated", "environment.inContact", "controller.singular"}
+    assert len(lib_rows) == round(STOP / OUTPUT_INTERVAL)
+    assert len(cosim_rows) == len(lib_rows) + 1, "cosim also writes the row at t = 0"
+    for lib, ours in zip(lib_rows, cosim_rows[1:]):
+        assert lib[0] == pytest.approx(ours[0], abs=1e-9)
+    for row in lib_rows:
+        assert all(x == x and abs(x) != float("inf") for x in row)
+
+
+def test_libcosim_agrees_with_cosim_outside_the_impact(runs):
+    _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
+    ours = cosim_rows[1:]
+    failures = []
+    for j, name in enumerate(lib_headers[1:], start=1):
+        i = cosim_headers.index(name)
+        values = [r[i] for r in cosim_rows]
+        span = max(values) - min(values)
+        for lib, our in zip(lib_rows, ours):
+            t = our[0]
+            if IMPACT[0] <= t <= IMPACT[1]:
+                continue
+            bound = (REL_OF_RANGE if t <= START else REL_OF_RANGE_AFTER_START) * span
+            if abs(lib[j] - our[i]) > bound:
+                failures.append(f"{name} at t = {t}: libcosim {lib[j]}, cosim {our[i]} "
+                                f"(bound {bound:.3g})")
+                break
+    assert not failures, "\n".join(failures)
+
+
+def test_both_runs_come_into_contact_at_the_impact(runs):
+    _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
+
+    def first_contact(headers, rows):
+        t = column(headers, rows, "time")
+        force = column(headers, rows, "environment.force.normal")
+        return next((ti for ti, f in zip(t, force) if f > 0.0), None)
+
+    ours = first_contact(cosim_headers, cosim_rows)
+    lib = first_contact(lib_headers, lib_rows)
+    assert ours is not None and IMPACT[0] < ours < IMPACT[1]
+    assert lib is not None and IMPACT[0] < lib < IMPACT[1]
+    assert abs(lib - ours) <= CONTACT_TIME_GAP
