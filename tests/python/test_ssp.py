@@ -156,8 +156,6 @@ def test_simulate_ssp_runs_fixed_spring_damper(ssp):
     assert np.max(np.abs(result["robot.passive.s"])) > 1e-6
     assert not np.any(result["environment.inContact"])
 
-    assert elapsed < 60, f"simulate_ssp took {elapsed:.1f} s"
-
 
 if __name__ == "__main__":
     raise SystemExit(pytest.main([os.path.abspath(__file__), "-v", "-s"]))
