@@ -22,7 +22,7 @@ echo "== valgrind"
 tests/robustness/valgrind.sh
 # --- end of the robustness block
 
-echo "== FMPy and libcosim checks"
+echo "== FMPy, libcosim and FMU Manipulation Toolbox checks"
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi

@@ -20,7 +20,7 @@ lags change the phase of that chatter (the robot's sensor, one more link down th
 reads 0 N at 1.352 s in libcosim). The bounds:
 
 - outside the impact window (1.345 s to 1.40 s), every Real output agrees within 5e-3 of
-  the column's range over the run (measured: 1.6e-3, robot.applied.tau1 at 1 ms), and
+  the column's range over the run (measured: 2.5e-3, robot.passive.sd at 1 ms), and
   within 1e-3 of it after the first 50 ms (measured: 1.2e-4, robot.energy.kinetic);
 - inside it, both runs come into contact, their first samples with a wall force at most
   2 ms apart (measured: the same sample).
