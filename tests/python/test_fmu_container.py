@@ -13,10 +13,10 @@ FMUs and packs the SSP into one container FMU, which FMPy then runs.
 The container applies no parameter set of the SSP: the FMUs run with their defaults,
 which are the fixed-rigid scenario's values (`cosim run --scenario fixed-rigid` writes
 the same file as `cosim run` without one). Its runtime steps the three FMUs and then
-copies outputs to inputs, so, as in libcosim (test_libcosim.py), every
-connection lags one step behind `cosim`; its row at t = 0 holds what it computed before
-the connections carried any value (the controller's torque for q = 0) and is not
-compared. Bounds, against `cosim run --scenario fixed-rigid --step 1e-5` over 1.6 s:
+copies outputs to inputs, so the bounds of peer_bounds.py apply, as for libcosim; its row
+at t = 0 holds what it computed before the connections carried any value (the
+controller's torque for q = 0) and is not compared. Against `cosim run --scenario
+fixed-rigid --step 1e-5` over 1.6 s:
 
 - outside the impact window (1.345 s to 1.40 s), every connected signal agrees within
   5e-3 of its range over the run (measured: 2.7e-3, robot.tip.vx at 1 ms), and within
@@ -35,6 +35,8 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
+from peer_bounds import IMPACT, OUTPUT_INTERVAL, STEP, STOP, disagreements
+
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
 SSP = DIST / "robot-contact.ssp"
@@ -42,13 +44,6 @@ COSIM = ROOT / "target" / "release" / "cosim"
 PACKER = "cargo run --release -q -p fmu-packer -- --out dist"
 BIN = Path(sys.executable).parent
 
-STEP = 1e-5
-STOP = 1.6
-OUTPUT_INTERVAL = 1e-3
-IMPACT = (1.345, 1.40)
-START = 0.05
-REL_OF_RANGE = 5e-3
-REL_OF_RANGE_AFTER_START = 1e-3
 SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
 
 
@@ -116,22 +111,9 @@ def test_the_container_agrees_with_cosim_outside_the_impact(runs):
     names, result, cosim = runs
     headers, rows = cosim["headers"], cosim["rows"]
     assert len(rows) == len(result)
-    failures = []
-    for name in names:
-        i = headers.index(name)
-        ours = [r[i] for r in rows]
-        span = max(ours) - min(ours)
-        for k in range(1, len(rows)):
-            t = rows[k][0]
-            assert result["time"][k] == pytest.approx(t, abs=1e-9)
-            if IMPACT[0] <= t <= IMPACT[1]:
-                continue
-            bound = (REL_OF_RANGE if t <= START else REL_OF_RANGE_AFTER_START) * span
-            theirs = float(result[name][k])
-            if not abs(theirs - ours[k]) <= bound:
-                failures.append(f"{name} at t = {t}: container {theirs}, cosim {ours[k]} "
-                                f"(bound {bound:.3g})")
-                break
+    for k, row in enumerate(rows):
+        assert result["time"][k] == pytest.approx(row[0], abs=1e-9)
+    failures = disagreements(names, headers, rows, lambda name, k: float(result[name][k]))
     assert not failures, "\n".join(failures)
 
 

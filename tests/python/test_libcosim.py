@@ -11,13 +11,9 @@ approach along the double-S profile, the impact on the wall (the first sample in
 is 1.352 s in both) and 0.2 s of steady contact. At its default step of 1e-6 s the run
 would take 2.5 min in libcosim (about 0.1 ms per step against 0.4 µs in `cosim`).
 
-libcosim's fixed-step algorithm steps every FMU and then copies outputs to inputs, so every
-connection, direct feedthrough included, lags one step behind `cosim`, which settles them
-at the communication point (MODEL.md section 6). The two runs therefore differ most in the
-first 50 ms, where the torque command rises fastest, and at the impact: the tip strikes
-the wall at 0.1 m/s, bounces off and chatters for about 20 ms before it settles, and the
-lags change the phase of that chatter (the robot's sensor, one more link down the chain,
-reads 0 N at 1.352 s in libcosim). The bounds:
+libcosim's fixed-step algorithm steps every FMU and then copies outputs to inputs, so the
+bounds of peer_bounds.py apply (the robot's sensor, one more link down the chain than the
+wall force, still reads 0 N at 1.352 s in libcosim):
 
 - outside the impact window (1.345 s to 1.40 s), every Real output agrees within 5e-3 of
   the column's range over the run (measured: 2.5e-3, robot.passive.sd at 1 ms), and
@@ -42,14 +38,9 @@ sys.path.insert(0, str(ROOT / "examples"))
 
 from libcosim_ssp import Run  # noqa: E402  (the example is the code under test)
 
+from peer_bounds import IMPACT, OUTPUT_INTERVAL, STEP, STOP, disagreements  # noqa: E402
+
 SCENARIO = "fixed-spring-damper"
-STEP = 1e-5
-STOP = 1.6
-OUTPUT_INTERVAL = 1e-3
-IMPACT = (1.345, 1.40)
-START = 0.05
-REL_OF_RANGE = 5e-3
-REL_OF_RANGE_AFTER_START = 1e-3
 CONTACT_TIME_GAP = 2e-3
 
 
@@ -107,21 +98,12 @@ def test_libcosim_records_the_outputs_cosim_records(runs):
 
 def test_libcosim_agrees_with_cosim_outside_the_impact(runs):
     _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
-    ours = cosim_rows[1:]
-    failures = []
-    for j, name in enumerate(lib_headers[1:], start=1):
-        i = cosim_headers.index(name)
-        values = [r[i] for r in cosim_rows]
-        span = max(values) - min(values)
-        for lib, our in zip(lib_rows, ours):
-            t = our[0]
-            if IMPACT[0] <= t <= IMPACT[1]:
-                continue
-            bound = (REL_OF_RANGE if t <= START else REL_OF_RANGE_AFTER_START) * span
-            if abs(lib[j] - our[i]) > bound:
-                failures.append(f"{name} at t = {t}: libcosim {lib[j]}, cosim {our[i]} "
-                                f"(bound {bound:.3g})")
-                break
+
+    def value_of(name, k):
+        # libcosim's rows start one output interval in: its row k - 1 is cosim's row k.
+        return lib_rows[k - 1][lib_headers.index(name)]
+
+    failures = disagreements(lib_headers[1:], cosim_headers, cosim_rows, value_of)
     assert not failures, "\n".join(failures)
 
 
