@@ -619,6 +619,8 @@ struct Peer {
     whole_call: &'static str,
     /// The budget on "peer / our master" (FMPy's, from the benchmark issue), if any.
     budget: Option<Budget>,
+    /// Run it under `taskset -c 0`: all its threads on one core.
+    one_core: bool,
 }
 
 fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
@@ -632,23 +634,38 @@ fn fmpy(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             script: "benchmarks/fmpy_ssp.py",
             whole_call: "simulate_ssp (read_ssd, unzip, instantiate, {} steps, result array)",
             budget: Budget::at_least(20.0),
+            one_core: false,
         },
     )
 }
 
 fn libcosim(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
-    peer(
-        cfg,
-        rows,
-        &Peer {
-            section: "libcosim",
-            label: "libcosim",
-            short: "libcosim",
-            script: "benchmarks/libcosim_ssp.py",
-            whole_call: "from_ssp_file (unzip, load), the parameter set, {} steps",
-            budget: None,
-        },
-    )
+    // As a user runs it, and with its worker thread on the caller's core: on this VM
+    // handing each step's three FMU steps to a worker on the other core and waiting for
+    // them costs more than the steps.
+    for (label, short, one_core) in [
+        ("libcosim", "libcosim", false),
+        (
+            "libcosim on one core (taskset -c 0)",
+            "libcosim on one core",
+            true,
+        ),
+    ] {
+        peer(
+            cfg,
+            rows,
+            &Peer {
+                section: "libcosim",
+                label,
+                short,
+                script: "benchmarks/libcosim_ssp.py",
+                whole_call: "from_ssp_file (unzip, load), the parameter set, {} steps",
+                budget: None,
+                one_core,
+            },
+        )?;
+    }
+    Ok(())
 }
 
 fn peer(cfg: &Config, rows: &mut Vec<Row>, p: &Peer) -> Res<()> {
@@ -670,7 +687,14 @@ fn peer(cfg: &Config, rows: &mut Vec<Row>, p: &Peer) -> Res<()> {
     } else {
         (0.005, 0.05)
     };
-    let output = Command::new(&python)
+    let mut command = if p.one_core {
+        let mut c = Command::new("taskset");
+        c.args(["-c", "0"]).arg(&python);
+        c
+    } else {
+        Command::new(&python)
+    };
+    let output = command
         .arg(&script)
         .arg(&ssp)
         .arg(name)
