@@ -40,6 +40,11 @@ SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
 def scenario_values(ssp, scenario):
     """(component, variable, type, text) for every parameter of the scenario's .ssv."""
     with zipfile.ZipFile(ssp) as archive:
+        sets = sorted(n[len("resources/"):-len(".ssv")] for n in archive.namelist()
+                      if n.startswith("resources/") and n.endswith(".ssv"))
+        if scenario not in sets:
+            raise ValueError(f"scenario {scenario!r}: {ssp} has no resources/{scenario}.ssv "
+                             f"(its parameter sets: {', '.join(sets)})")
         root = ET.fromstring(archive.read(f"resources/{scenario}.ssv"))
     for parameter in root.iter(f"{SSV}Parameter"):
         component, variable = parameter.get("name").split(".", 1)

@@ -120,3 +120,13 @@ def test_both_runs_come_into_contact_at_the_impact(runs):
     assert ours is not None and IMPACT[0] < ours < IMPACT[1]
     assert lib is not None and IMPACT[0] < lib < IMPACT[1]
     assert abs(lib - ours) <= CONTACT_TIME_GAP
+
+
+def test_the_example_names_a_bad_scenario_and_a_bad_step():
+    if not SSP.is_file():
+        pytest.fail(f"{SSP} is missing: package the FMUs with `{PACKER}`")
+    with pytest.raises(ValueError, match=r"scenario 'fixed-rigd': .* has no resources/fixed-rigd.ssv "
+                                         r"\(its parameter sets: fixed-rigid, "):
+        Run(SSP, "fixed-rigd", STEP)
+    with pytest.raises(ValueError, match=r"step 1e-10 s is not a whole number of nanoseconds"):
+        Run(SSP, SCENARIO, 1e-10)
