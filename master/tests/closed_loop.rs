@@ -136,7 +136,8 @@ fn coupling_errors(name: &str) -> [(f64, f64); 2] {
 #[test]
 fn coupling_error_of_the_fixed_scenarios_is_bounded() {
     // The co-simulation holds every coupling signal over a step (5e-7 s for fixed-rigid,
-    // 1e-6 s for fixed-spring-damper); the reference integrates the three parts as one ODE at a tenth of it.
+    // 1e-6 s for fixed-spring-damper); the reference integrates the three parts as one
+    // ODE at a tenth of it.
     // The error concentrates in the contact transient: the force loop (k_NP = 1e7,
     // k_NV = 1e3) is a lightly damped 3.2 krad/s oscillator, the wall force changes by
     // K_env v h within a step, and sample and hold delays every signal by half a step.
