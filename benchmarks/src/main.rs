@@ -59,7 +59,7 @@ const SECTIONS: &[(&str, &str)] = &[
     ),
     (
         "libcosim",
-        "libcosim (the Open Simulation Platform's master, libcosimpy) on dist/robot-contact.ssp against our master, fixed-rigid at its communication step",
+        "libcosim (the Open Simulation Platform's master, libcosimpy) on dist/robot-contact.ssp against our master, fixed-rigid at its communication step, as installed and on one core (taskset -c 0)",
     ),
     (
         "paper-command",
