@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Contact environment" guid="{53acd6f2-bcf6-ae92-dfa0-0952a775e28d}" description="A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Contact environment" guid="{1b6431cf-b0c2-1177-f1f7-1613806221f2}" description="A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="environment" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -122,12 +122,12 @@
       <Unknown index="23" dependencies="1"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="23"/>
+      <Unknown index="5" dependencies="1 3 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
+      <Unknown index="6" dependencies="1 3 4 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
+      <Unknown index="7" dependencies="1 3 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
+      <Unknown index="8" dependencies="1 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
+      <Unknown index="9" dependencies="1 3 4 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
+      <Unknown index="23" dependencies="1 10 11 12 13 14 15 16 17 18 19 20 21 22 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -165,19 +165,139 @@ fn variables_and_model_structure_follow_the_declaration() {
                 );
             }
         }
-        // InitialUnknowns: the outputs (and calculated parameters), ascending.
+        // InitialUnknowns: exactly the outputs, ascending, each depending on the inputs
+        // its Outputs entry names and on the parameters (which set the start states),
+        // never on an unlisted "every known".
         let initial: Vec<u32> = md.initialUnknowns.iter().map(|u| u.index).collect();
-        let mut sorted = initial.clone();
-        sorted.sort_unstable();
-        assert_eq!(initial, sorted);
-        for o in &outputs {
-            assert!(
-                initial.contains(o),
-                "{}: output {o} is an initial unknown",
-                fmu.id
-            );
+        assert_eq!(
+            initial, outputs,
+            "{}: ModelStructure/InitialUnknowns",
+            fmu.id
+        );
+        let parameters: BTreeSet<u32> = md
+            .modelVariables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Parameter)
+            .map(|(i, _)| i as u32 + 1)
+            .collect();
+        for (unknown, output) in md.initialUnknowns.iter().zip(&md.outputs) {
+            let name = &md.modelVariables[unknown.index as usize - 1].name;
+            let got: BTreeSet<u32> = unknown
+                .dependencies
+                .as_ref()
+                .unwrap_or_else(|| panic!("{}: initial `dependencies` of {name}", fmu.id))
+                .iter()
+                .copied()
+                .collect();
+            let mut want: BTreeSet<u32> = output.dependencies.iter().flatten().copied().collect();
+            want.extend(&parameters);
+            assert_eq!(got, want, "{}: initial dependencies of {name}", fmu.id);
         }
         assert!(md.derivatives.is_empty());
+    }
+}
+
+/// The variables of the connected system (component, variable) that feed `node` directly:
+/// for an input, the output connected to it; for an output, the inputs that its entry in
+/// ModelStructure names (InitialUnknowns during initialization, else Outputs).
+fn feeders(fmus: &[Fmu], node: &(String, String), initialization: bool) -> Vec<(String, String)> {
+    use fmu_packer::system::{COMPONENTS, CONNECTIONS};
+    let (component, variable) = node;
+    let connected = CONNECTIONS
+        .iter()
+        .filter(|c| c.to.0 == component && c.to.1 == variable)
+        .map(|c| (c.from.0.to_owned(), c.from.1.to_owned()));
+    let id = COMPONENTS
+        .iter()
+        .find(|c| c.name == component)
+        .expect("a component")
+        .model_identifier;
+    let md = &fmus.iter().find(|f| f.id == id).expect("packaged").md;
+    let unknowns = if initialization {
+        &md.initialUnknowns
+    } else {
+        &md.outputs
+    };
+    let index = md.variable_index_by_name(variable).expect("declared") as u32 + 1;
+    let inputs = unknowns
+        .iter()
+        .filter(|u| u.index == index)
+        .flat_map(|u| u.dependencies.clone().expect("dependencies are written"))
+        .map(|d| &md.modelVariables[d as usize - 1])
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| (component.clone(), v.name.clone()));
+    connected.chain(inputs).collect()
+}
+
+#[test]
+fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
+    // Read as a tool reads the packaged FMUs: a path of direct dependencies from an input
+    // back to itself, through the connections of MODEL.md §6 and §11, is a loop.
+    let fmus = Fmu::all();
+    for initialization in [true, false] {
+        let mut nodes: Vec<(String, String)> = fmu_packer::system::CONNECTIONS
+            .iter()
+            .flat_map(|c| {
+                [
+                    (c.from.0.to_owned(), c.from.1.to_owned()),
+                    (c.to.0.to_owned(), c.to.1.to_owned()),
+                ]
+            })
+            .collect();
+        nodes.sort();
+        nodes.dedup();
+        // Depth-first search with the three colours: 0 unseen, 1 on the path, 2 done.
+        let mut colour = vec![0u8; nodes.len()];
+        fn visit(
+            i: usize,
+            nodes: &[(String, String)],
+            colour: &mut [u8],
+            path: &mut Vec<usize>,
+            next: &dyn Fn(usize) -> Vec<usize>,
+        ) -> Option<Vec<usize>> {
+            colour[i] = 1;
+            path.push(i);
+            for j in next(i) {
+                if colour[j] == 1 {
+                    let start = path.iter().position(|&k| k == j).expect("on the path");
+                    return Some(path[start..].to_vec());
+                }
+                if colour[j] == 0
+                    && let Some(cycle) = visit(j, nodes, colour, path, next)
+                {
+                    return Some(cycle);
+                }
+            }
+            path.pop();
+            colour[i] = 2;
+            None
+        }
+        let next = |i: usize| -> Vec<usize> {
+            feeders(&fmus, &nodes[i], initialization)
+                .iter()
+                .filter_map(|f| nodes.iter().position(|n| n == f))
+                .collect()
+        };
+        for i in 0..nodes.len() {
+            if colour[i] == 0 {
+                let cycle = visit(i, &nodes, &mut colour, &mut Vec::new(), &next);
+                assert!(
+                    cycle.is_none(),
+                    "algebraic loop ({}): {:?}",
+                    if initialization {
+                        "InitialUnknowns"
+                    } else {
+                        "Outputs"
+                    },
+                    cycle
+                        .unwrap()
+                        .iter()
+                        .map(|&k| format!("{}.{}", nodes[k].0, nodes[k].1))
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
     }
 }
 

@@ -370,6 +370,15 @@ fn one_based_index(variables: &[Variable], name: &str) -> usize {
         .unwrap_or(0)
 }
 
+/// "3 5 8": a `dependencies` attribute from one-based indices.
+fn index_list(indices: &[usize]) -> String {
+    indices
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 fn model_structure(variables: &[Variable]) -> ModelStructure {
     let outputs = variables
         .iter()
@@ -384,19 +393,22 @@ fn model_structure(variables: &[Variable]) -> ModelStructure {
             deps.sort_unstable();
             Unknown {
                 index: i + 1,
-                dependencies: Some(
-                    deps.iter()
-                        .map(|d| d.to_string())
-                        .collect::<Vec<_>>()
-                        .join(" "),
-                ),
+                dependencies: Some(index_list(&deps)),
             }
         })
         .collect();
     // FMI 2.0 §2.2.8: InitialUnknowns lists the outputs and calculated parameters with
-    // initial = approx or calculated. Their `dependencies` are left out, which the standard
-    // defines as "depends on all knowns": during initialization the outputs depend on the
-    // parameters as well as on the inputs, so the conservative statement is the exact one.
+    // initial = approx or calculated, each with the knowns it depends on during
+    // initialization: the inputs its Outputs entry names and the parameters (initial =
+    // exact), which set the start states. A missing `dependencies` would mean "depends on
+    // every known", inputs included, and a tool would infer an algebraic loop at
+    // initialization that the outputs do not have.
+    let parameters: Vec<usize> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Parameter)
+        .map(|(i, _)| i + 1)
+        .collect();
     let initial_unknowns = variables
         .iter()
         .enumerate()
@@ -406,9 +418,19 @@ fn model_structure(variables: &[Variable]) -> ModelStructure {
                 Causality::Output | Causality::CalculatedParameter
             )
         })
-        .map(|(i, _)| Unknown {
-            index: i + 1,
-            dependencies: None,
+        .map(|(i, v)| {
+            let mut deps: Vec<usize> = v
+                .dependencies
+                .iter()
+                .map(|d| one_based_index(variables, d))
+                .chain(parameters.iter().copied())
+                .collect();
+            deps.sort_unstable();
+            deps.dedup();
+            Unknown {
+                index: i + 1,
+                dependencies: Some(index_list(&deps)),
+            }
         })
         .collect();
     ModelStructure {
@@ -695,7 +717,17 @@ mod tests {
             xml.contains(r#"<Unknown index="5" dependencies=""/>"#),
             "{xml}"
         );
-        assert!(xml.contains("<InitialUnknowns>"));
+        // During initialization y reads u and the parameters k (3) and mode (4); `on`
+        // only the parameters.
+        let initial = &xml[xml.find("<InitialUnknowns>").expect("listed")..];
+        assert!(
+            initial.contains(r#"<Unknown index="2" dependencies="1 3 4"/>"#),
+            "{xml}"
+        );
+        assert!(
+            initial.contains(r#"<Unknown index="5" dependencies="3 4"/>"#),
+            "{xml}"
+        );
         assert!(!xml.contains("index=\"3\""), "parameters are not unknowns");
     }
 }

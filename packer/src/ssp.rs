@@ -43,8 +43,9 @@ const OMS_ANNOTATION_TYPE: &str = "org.openmodelica";
 pub const SSD_FILE: &str = "SystemStructure.ssd";
 /// File name of the package `package()` writes.
 pub const SSP_FILE: &str = "robot-contact.ssp";
-/// Name of the system structure and of its system.
-pub const SYSTEM_NAME: &str = "robot-contact";
+/// Name of the system structure and of its system: a plain identifier, since tools take
+/// it as one (OMSimulator refuses a model named `robot-contact`: "not a valid ident").
+pub const SYSTEM_NAME: &str = "robot_contact";
 /// The scenario the `.ssd` binds unless the caller chooses another.
 pub const DEFAULT_SCENARIO: &str = "fixed-spring-damper";
 
@@ -413,6 +414,12 @@ struct DefaultExperiment {
     start_time: Option<f64>,
     #[serde(rename = "@stopTime", skip_serializing_if = "Option::is_none", default)]
     stop_time: Option<f64>,
+    #[serde(
+        rename(serialize = "ssd:Annotations", deserialize = "Annotations"),
+        skip_serializing_if = "Option::is_none",
+        default
+    )]
+    annotations: Option<Annotations>,
 }
 
 #[derive(Debug, Default, Serialize, Deserialize)]
@@ -451,6 +458,20 @@ struct OmsAnnotations {
 
 #[derive(Debug, Default, Serialize, Deserialize)]
 struct OmsSimulationInformation {
+    /// The result file OMSimulator writes (in the DefaultExperiment's annotation).
+    #[serde(
+        rename = "@resultFile",
+        skip_serializing_if = "Option::is_none",
+        default
+    )]
+    result_file: Option<String>,
+    /// Spacing of the result file's rows (s).
+    #[serde(
+        rename = "@loggingInterval",
+        skip_serializing_if = "Option::is_none",
+        default
+    )]
+    logging_interval: Option<f64>,
     #[serde(
         rename(serialize = "oms:FixedStepMaster", deserialize = "FixedStepMaster"),
         skip_serializing_if = "Option::is_none",
@@ -796,6 +817,21 @@ pub fn component_source(component: &Component) -> String {
     format!("resources/{}.fmu", component.model_identifier)
 }
 
+/// Spacing of the rows OMSimulator writes (s): the 1 ms grid of MODEL.md §8.
+const RESULT_INTERVAL: f64 = 1e-3;
+
+/// An OMSimulator vendor annotation (`ssc:Annotation type="org.openmodelica"`).
+fn oms_annotations(information: OmsSimulationInformation) -> Annotations {
+    Annotations {
+        annotations: vec![Annotation {
+            annotation_type: OMS_ANNOTATION_TYPE.to_owned(),
+            oms: Some(OmsAnnotations {
+                simulation_information: Some(information),
+            }),
+        }],
+    }
+}
+
 /// The `SystemStructure.ssd` text, binding the parameter set of `default_scenario`.
 pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
     check_system()?;
@@ -862,24 +898,25 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
                 ..Elements::default()
             }),
             connections: Some(Connections { connections }),
-            annotations: Some(Annotations {
-                annotations: vec![Annotation {
-                    annotation_type: OMS_ANNOTATION_TYPE.to_owned(),
-                    oms: Some(OmsAnnotations {
-                        simulation_information: Some(OmsSimulationInformation {
-                            fixed_step_master: Some(OmsFixedStepMaster {
-                                description: Some("oms-ma".to_owned()),
-                                step_size: Some(default_step_size()),
-                            }),
-                        }),
-                    }),
-                }],
-            }),
+            annotations: Some(oms_annotations(OmsSimulationInformation {
+                fixed_step_master: Some(OmsFixedStepMaster {
+                    description: Some("oms-ma".to_owned()),
+                    step_size: Some(default_step_size()),
+                }),
+                ..OmsSimulationInformation::default()
+            })),
         },
         units: Some(unit_definitions(unit_names.iter().map(String::as_str))?),
         default_experiment: Some(DefaultExperiment {
             start_time: Some(0.0),
             stop_time: Some(default.stop_time),
+            // OMSimulator reads its result settings here and warns of "wrong/deprecated
+            // content" when the annotation is missing.
+            annotations: Some(oms_annotations(OmsSimulationInformation {
+                result_file: Some(format!("{SYSTEM_NAME}_res.mat")),
+                logging_interval: Some(RESULT_INTERVAL),
+                ..OmsSimulationInformation::default()
+            })),
         }),
     };
     to_xml("ssd:SystemStructureDescription", &ssd)
@@ -1585,6 +1622,68 @@ mod tests {
             }
         }
         fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// `^[a-zA-Z][a-zA-Z0-9_]*$`, the identifiers OMSimulator accepts as model, system
+    /// and component names.
+    fn is_plain_identifier(name: &str) -> bool {
+        let mut chars = name.chars();
+        chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    }
+
+    #[test]
+    fn every_name_a_tool_takes_as_an_identifier_is_plain() {
+        assert!(is_plain_identifier("robot_contact") && is_plain_identifier("a1"));
+        for bad in ["robot-contact", "1robot", "", "_x", "a.b", "a b"] {
+            assert!(!is_plain_identifier(bad), "{bad}");
+        }
+        for scenario in SCENARIOS {
+            let text = system_structure(scenario.name).unwrap();
+            let ssd: Ssd = quick_xml::de::from_str(&text).unwrap();
+            let mut names = vec![ssd.name.clone(), ssd.system.name.clone()];
+            let system = ssd.system;
+            names.extend(
+                system
+                    .elements
+                    .unwrap()
+                    .components
+                    .into_iter()
+                    .map(|c| c.name),
+            );
+            for c in system.connections.unwrap().connections {
+                names.extend(c.start_element);
+                names.extend(c.end_element);
+            }
+            assert!(names.len() > 2 + COMPONENTS.len());
+            for name in names {
+                assert!(
+                    is_plain_identifier(&name),
+                    "'{name}' in the .ssd binding {} is not a plain identifier",
+                    scenario.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_default_experiment_carries_the_omsimulator_annotation() {
+        let text = system_structure(DEFAULT_SCENARIO).unwrap();
+        let ssd: Ssd = quick_xml::de::from_str(&text).unwrap();
+        let experiment = ssd.default_experiment.expect("a DefaultExperiment");
+        let annotation = &experiment.annotations.expect("annotated").annotations[0];
+        assert_eq!(annotation.annotation_type, "org.openmodelica");
+        let info = annotation
+            .oms
+            .as_ref()
+            .and_then(|o| o.simulation_information.as_ref())
+            .expect("oms:SimulationInformation");
+        assert_eq!(info.result_file.as_deref(), Some("robot_contact_res.mat"));
+        assert_eq!(info.logging_interval, Some(1e-3));
+        assert!(
+            text.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\">"),
+            "{text}"
+        );
     }
 
     #[test]
