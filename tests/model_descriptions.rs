@@ -251,7 +251,6 @@ fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
         let mut colour = vec![0u8; nodes.len()];
         fn visit(
             i: usize,
-            nodes: &[(String, String)],
             colour: &mut [u8],
             path: &mut Vec<usize>,
             next: &dyn Fn(usize) -> Vec<usize>,
@@ -264,7 +263,7 @@ fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
                     return Some(path[start..].to_vec());
                 }
                 if colour[j] == 0
-                    && let Some(cycle) = visit(j, nodes, colour, path, next)
+                    && let Some(cycle) = visit(j, colour, path, next)
                 {
                     return Some(cycle);
                 }
@@ -281,7 +280,7 @@ fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
         };
         for i in 0..nodes.len() {
             if colour[i] == 0 {
-                let cycle = visit(i, &nodes, &mut colour, &mut Vec::new(), &next);
+                let cycle = visit(i, &mut colour, &mut Vec::new(), &next);
                 assert!(
                     cycle.is_none(),
                     "algebraic loop ({}): {:?}",
