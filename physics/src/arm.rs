@@ -8,6 +8,8 @@ use std::fmt;
 
 use nalgebra::{Matrix2, Vector2};
 
+use crate::scalar::Scalar;
+
 /// A physical parameter outside its admissible range, named as in MODEL.md §10 so the
 /// FMU can hand the message to the user verbatim.
 #[derive(Clone, Debug, PartialEq)]
@@ -96,22 +98,31 @@ pub fn check_torque_limit(prefix: &str, name: &str, value: f64) -> Result<(), Pa
 }
 
 /// Clips each joint torque to `[-limit, limit]` where its limit is > 0; a limit of 0
-/// means the actuator is unlimited (MODEL.md §2.1).
-pub fn clip_torque(tau: Vector2<f64>, limits: Vector2<f64>) -> Vector2<f64> {
-    let clip = |t: f64, l: f64| if l > 0.0 { t.clamp(-l, l) } else { t };
+/// means the actuator is unlimited (MODEL.md §2.1). A clipped torque is the constant
+/// limit, so its derivatives are zero.
+pub fn clip_torque<T: Scalar>(tau: Vector2<T>, limits: Vector2<f64>) -> Vector2<T> {
+    let clip = |t: T, l: f64| {
+        if l > 0.0 && t.value() > l {
+            T::constant(l)
+        } else if l > 0.0 && t.value() < -l {
+            T::constant(-l)
+        } else {
+            t
+        }
+    };
     Vector2::new(clip(tau.x, limits.x), clip(tau.y, limits.y))
 }
 
 /// Sines and cosines of the joint angles, computed once per evaluation (and kept by the
 /// robot between its outputs and the first stage of its next step, at the same q).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JointTrig {
-    s1: f64,
-    c1: f64,
-    s2: f64,
-    c2: f64,
-    s12: f64,
-    c12: f64,
+pub struct JointTrig<T = f64> {
+    s1: T,
+    c1: T,
+    s2: T,
+    c2: T,
+    s12: T,
+    c12: T,
 }
 
 /// Those of q = 0, so that a default value is still consistent.
@@ -121,16 +132,16 @@ impl Default for JointTrig {
     }
 }
 
-impl JointTrig {
+impl<T: Scalar> JointTrig<T> {
     /// sin/cos of q1 + q2 by the addition theorem: two `sin_cos` calls instead of three
     /// (they dominate the cost of an evaluation), exact to rounding.
-    pub fn new(q: Vector2<f64>) -> Self {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
+    pub fn new(q: Vector2<T>) -> Self {
+        let (s1, c1) = q.x.sin_and_cos();
+        let (s2, c2) = q.y.sin_and_cos();
         Self::of_joints(s1, c1, s2, c2)
     }
 
-    fn of_joints(s1: f64, c1: f64, s2: f64, c2: f64) -> Self {
+    fn of_joints(s1: T, c1: T, s2: T, c2: T) -> Self {
         Self {
             s1,
             c1,
@@ -140,7 +151,9 @@ impl JointTrig {
             c12: c1 * c2 - s1 * s2,
         }
     }
+}
 
+impl JointTrig {
     /// Those of `to`, given that these are those of `from`. An RK4 stage moves the
     /// joints by h q̇ / 2 or h q̇, microradians at the paper's steps: rotating these by
     /// the small angle (its sine and cosine as short Taylor series) is exact to rounding
@@ -193,21 +206,21 @@ pub struct ArmObservation {
 /// The arm's kinematic and dynamic terms at one state (q, q̇), as used by the plant's
 /// equations of motion and by the controller's feedback linearization.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ArmDynamics {
+pub struct ArmDynamics<T: Scalar = f64> {
     /// Wrist point W(q).
-    pub wrist: Vector2<f64>,
+    pub wrist: Vector2<T>,
     /// Wrist velocity J q̇.
-    pub wrist_velocity: Vector2<f64>,
+    pub wrist_velocity: Vector2<T>,
     /// Jacobian J(q).
-    pub jacobian: Matrix2<f64>,
+    pub jacobian: Matrix2<T>,
     /// Velocity-product acceleration J̇ q̇ of the wrist.
-    pub jacobian_dot_qd: Vector2<f64>,
+    pub jacobian_dot_qd: Vector2<T>,
     /// Mass matrix M(q).
-    pub mass: Matrix2<f64>,
+    pub mass: Matrix2<T>,
     /// Coriolis and centrifugal torque C(q, q̇) q̇.
-    pub coriolis_qd: Vector2<f64>,
+    pub coriolis_qd: Vector2<T>,
     /// Gravity torque G(q).
-    pub gravity: Vector2<f64>,
+    pub gravity: Vector2<T>,
 }
 
 /// Geometry and mass properties of the two links (MODEL.md §2.1 names in the docs).
@@ -331,14 +344,14 @@ impl ArmParams {
 
     /// Every configuration-dependent term at once, sharing one set of sines and
     /// cosines: the plant and the controller evaluate all of them at every call.
-    pub fn dynamics(&self, q: Vector2<f64>, qd: Vector2<f64>) -> ArmDynamics {
+    pub fn dynamics<T: Scalar>(&self, q: Vector2<T>, qd: Vector2<T>) -> ArmDynamics<T> {
         self.dynamics_at(&JointTrig::new(q), qd)
     }
 
     /// [`Self::dynamics`] from the sines and cosines of q already at hand (inlined, so
     /// that a caller not using every term does not compute it).
     #[inline]
-    pub fn dynamics_at(&self, t: &JointTrig, qd: Vector2<f64>) -> ArmDynamics {
+    pub fn dynamics_at<T: Scalar>(&self, t: &JointTrig<T>, qd: Vector2<T>) -> ArmDynamics<T> {
         let t = *t;
         let jacobian = self.jacobian_at(&t);
         ArmDynamics {
@@ -352,52 +365,58 @@ impl ArmParams {
         }
     }
 
-    fn wrist_at(&self, t: &JointTrig) -> Vector2<f64> {
+    // The terms below are generic over the number type (see `Scalar`). Each product of a
+    // parameter and a state-dependent value is written value × parameter, with the
+    // parameters' own products grouped as in the f64 formulas of MODEL.md §2.1, so an f64
+    // evaluation rounds exactly as the formulas read.
+
+    fn wrist_at<T: Scalar>(&self, t: &JointTrig<T>) -> Vector2<T> {
         Vector2::new(
-            self.l1 * t.c1 + self.l2 * t.c12,
-            self.l1 * t.s1 + self.l2 * t.s12,
+            t.c1 * self.l1 + t.c12 * self.l2,
+            t.s1 * self.l1 + t.s12 * self.l2,
         )
     }
 
-    fn jacobian_at(&self, t: &JointTrig) -> Matrix2<f64> {
+    fn jacobian_at<T: Scalar>(&self, t: &JointTrig<T>) -> Matrix2<T> {
         Matrix2::new(
-            -self.l1 * t.s1 - self.l2 * t.s12,
-            -self.l2 * t.s12,
-            self.l1 * t.c1 + self.l2 * t.c12,
-            self.l2 * t.c12,
+            t.s1 * -self.l1 - t.s12 * self.l2,
+            t.s12 * -self.l2,
+            t.c1 * self.l1 + t.c12 * self.l2,
+            t.c12 * self.l2,
         )
     }
 
-    fn jacobian_dot_at(&self, t: &JointTrig, qd: Vector2<f64>) -> Matrix2<f64> {
+    fn jacobian_dot_at<T: Scalar>(&self, t: &JointTrig<T>, qd: Vector2<T>) -> Matrix2<T> {
         let w1 = qd.x;
         let w12 = qd.x + qd.y;
         Matrix2::new(
-            -self.l1 * t.c1 * w1 - self.l2 * t.c12 * w12,
-            -self.l2 * t.c12 * w12,
-            -self.l1 * t.s1 * w1 - self.l2 * t.s12 * w12,
-            -self.l2 * t.s12 * w12,
+            t.c1 * -self.l1 * w1 - t.c12 * self.l2 * w12,
+            t.c12 * -self.l2 * w12,
+            t.s1 * -self.l1 * w1 - t.s12 * self.l2 * w12,
+            t.s12 * -self.l2 * w12,
         )
     }
 
-    fn mass_matrix_at(&self, t: &JointTrig) -> Matrix2<f64> {
-        let d11 = self.m1 * self.lc1 * self.lc1
-            + self.m2 * (self.l1 * self.l1 + self.lc2 * self.lc2 + 2.0 * self.l1 * self.lc2 * t.c2)
+    fn mass_matrix_at<T: Scalar>(&self, t: &JointTrig<T>) -> Matrix2<T> {
+        let d11 = (t.c2 * (2.0 * self.l1 * self.lc2) + (self.l1 * self.l1 + self.lc2 * self.lc2))
+            * self.m2
+            + self.m1 * self.lc1 * self.lc1
             + self.i1
             + self.i2;
-        let d12 = self.m2 * (self.lc2 * self.lc2 + self.l1 * self.lc2 * t.c2) + self.i2;
-        let d22 = self.m2 * self.lc2 * self.lc2 + self.i2;
+        let d12 = (t.c2 * (self.l1 * self.lc2) + self.lc2 * self.lc2) * self.m2 + self.i2;
+        let d22 = T::constant(self.m2 * self.lc2 * self.lc2 + self.i2);
         Matrix2::new(d11, d12, d12, d22)
     }
 
-    fn coriolis_at(&self, t: &JointTrig, qd: Vector2<f64>) -> Matrix2<f64> {
-        let h = -self.m2 * self.l1 * self.lc2 * t.s2;
-        Matrix2::new(h * qd.y, h * (qd.x + qd.y), -h * qd.x, 0.0)
+    fn coriolis_at<T: Scalar>(&self, t: &JointTrig<T>, qd: Vector2<T>) -> Matrix2<T> {
+        let h = t.s2 * (-self.m2 * self.l1 * self.lc2);
+        Matrix2::new(h * qd.y, h * (qd.x + qd.y), -h * qd.x, T::zero())
     }
 
-    fn gravity_at(&self, t: &JointTrig) -> Vector2<f64> {
-        let g2 = self.m2 * self.lc2 * self.g * t.c12;
+    fn gravity_at<T: Scalar>(&self, t: &JointTrig<T>) -> Vector2<T> {
+        let g2 = t.c12 * (self.m2 * self.lc2 * self.g);
         Vector2::new(
-            (self.m1 * self.lc1 + self.m2 * self.l1) * self.g * t.c1 + g2,
+            t.c1 * ((self.m1 * self.lc1 + self.m2 * self.l1) * self.g) + g2,
             g2,
         )
     }

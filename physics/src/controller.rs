@@ -11,6 +11,7 @@ use crate::arm::{
     ArmParams, ParamError, check_finite, check_non_negative, check_positive, check_torque_limit,
     clip_torque,
 };
+use crate::scalar::Scalar;
 
 /// Where the normal force rate ḟ in the force law comes from (`forceRate.source`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -119,46 +120,47 @@ impl Default for ControllerParams {
     }
 }
 
-/// What the controller reads at one instant: encoders, force sensor and references.
+/// What the controller reads at one instant: encoders, force sensor and references (in
+/// `f64`, or as dual numbers to differentiate the law, see [`Scalar`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ControllerInputs {
+pub struct ControllerInputs<T: Scalar = f64> {
     /// Joint angles q (rad).
-    pub q: Vector2<f64>,
+    pub q: Vector2<T>,
     /// Joint rates q̇ (rad/s).
-    pub qd: Vector2<f64>,
+    pub qd: Vector2<T>,
     /// Measured interaction force f (N), the force the robot applies on the wall.
-    pub force: Vector2<f64>,
+    pub force: Vector2<T>,
     /// Tangential position reference y_D (m).
-    pub ref_y: f64,
+    pub ref_y: T,
     /// Tangential velocity reference ẏ_D (m/s).
-    pub ref_vy: f64,
+    pub ref_vy: T,
     /// Tangential acceleration reference ÿ_D (m/s²).
-    pub ref_ay: f64,
+    pub ref_ay: T,
     /// Filtered rate of the measured fx (N/s); used only with [`ForceRateSource::Measured`].
-    pub measured_force_rate: f64,
+    pub measured_force_rate: T,
 }
 
 /// Torque command plus the diagnostics the controller FMU publishes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ControllerOutput {
+pub struct ControllerOutput<T: Scalar = f64> {
     /// Joint torques τ after the torque limits (N·m).
-    pub tau: Vector2<f64>,
+    pub tau: Vector2<T>,
     /// Normal position error `wall.x` − p_x at the wrist estimate (m).
-    pub error_x: f64,
+    pub error_x: T,
     /// Tangential position error y_D − p_y (m).
-    pub error_y: f64,
+    pub error_y: T,
     /// Normal velocity error 0 − ṗ_x (m/s).
-    pub error_vx: f64,
+    pub error_vx: T,
     /// Tangential velocity error ẏ_D − ṗ_y (m/s).
-    pub error_vy: f64,
+    pub error_vy: T,
     /// Normal force error f_D − fx (N).
-    pub error_fx: f64,
+    pub error_fx: T,
     /// Tangential force error 0 − fy (N).
-    pub error_fy: f64,
+    pub error_fy: T,
     /// Task-space acceleration command a = (a_x, a_y) (m/s²).
-    pub command: Vector2<f64>,
+    pub command: Vector2<T>,
     /// Task-space force J⁻ᵀ τ of the limited torque (N), with the same inverse as τ.
-    pub task_force: Vector2<f64>,
+    pub task_force: Vector2<T>,
     /// Whether the Jacobian was near-singular and damped least squares was used.
     pub singular: bool,
 }
@@ -167,16 +169,20 @@ pub struct ControllerOutput {
 /// `threshold` (and det J ≠ 0), otherwise the damped least squares inverse
 /// Jᵀ(J Jᵀ + λ² I)⁻¹, which stays finite at the singularity. Returns the matrix and
 /// whether damping was used.
-pub fn jacobian_inverse(j: &Matrix2<f64>, threshold: f64, lambda: f64) -> (Matrix2<f64>, bool) {
+pub fn jacobian_inverse<T: Scalar>(
+    j: &Matrix2<T>,
+    threshold: f64,
+    lambda: f64,
+) -> (Matrix2<T>, bool) {
     let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
-    if det.abs() >= threshold && det != 0.0 {
-        let inv = Matrix2::new(j[(1, 1)], -j[(0, 1)], -j[(1, 0)], j[(0, 0)]) / det;
+    if det.value().abs() >= threshold && det.value() != 0.0 {
+        let inv = Matrix2::new(j[(1, 1)], -j[(0, 1)], -j[(1, 0)], j[(0, 0)]).map(|x| x.divide(det));
         return (inv, false);
     }
     // J Jᵀ + λ² I is symmetric positive definite with det >= λ⁴ > 0.
-    let a = j * j.transpose() + Matrix2::identity() * (lambda * lambda);
+    let a = j * j.transpose() + Matrix2::identity() * T::constant(lambda * lambda);
     let det_a = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)];
-    let a_inv = Matrix2::new(a[(1, 1)], -a[(0, 1)], -a[(1, 0)], a[(0, 0)]) / det_a;
+    let a_inv = Matrix2::new(a[(1, 1)], -a[(0, 1)], -a[(1, 0)], a[(0, 0)]).map(|x| x.divide(det_a));
     (j.transpose() * a_inv, true)
 }
 
@@ -202,22 +208,23 @@ impl ControllerParams {
 
     /// Task-space acceleration command a = (a_x, a_y): Eq. (24) on the normal axis with
     /// a constant force reference (f̈_D = ḟ_D = 0), Eq. (16) on the tangential axis.
-    pub fn task_command(
+    pub fn task_command<T: Scalar>(
         &self,
-        inputs: &ControllerInputs,
-        wrist: Vector2<f64>,
-        wrist_velocity: Vector2<f64>,
-    ) -> Vector2<f64> {
+        inputs: &ControllerInputs<T>,
+        wrist: Vector2<T>,
+        wrist_velocity: Vector2<T>,
+    ) -> Vector2<T> {
         let g = &self.gains;
         let a_y = inputs.ref_ay
-            + g.k_tv * (inputs.ref_vy - wrist_velocity.y)
-            + g.k_tp * (inputs.ref_y - wrist.y);
+            + (inputs.ref_vy - wrist_velocity.y) * g.k_tv
+            + (inputs.ref_y - wrist.y) * g.k_tp;
         let force_rate = match self.force_rate_source {
-            ForceRateSource::Model => self.k_env * wrist_velocity.x,
+            ForceRateSource::Model => wrist_velocity.x * self.k_env,
             ForceRateSource::Measured => inputs.measured_force_rate,
         };
-        let a_x =
-            (g.k_nv * (0.0 - force_rate) + g.k_np * (self.force_ref - inputs.force.x)) / self.k_env;
+        let a_x = ((T::zero() - force_rate) * g.k_nv
+            + (T::constant(self.force_ref) - inputs.force.x) * g.k_np)
+            / self.k_env;
         Vector2::new(a_x, a_y)
     }
 
@@ -225,17 +232,20 @@ impl ControllerParams {
     /// τ = M̂ J⁻¹ (a − J̇ q̇) + Ĉ q̇ + Ĝ + Jᵀ f, with the model arm carrying the tool mass
     /// at the wrist. The controller has no friction model (τ̂f = 0): friction is one of
     /// the mismatches the study can switch on in the plant.
-    pub fn control(&self, inputs: &ControllerInputs) -> ControllerOutput {
+    pub fn control<T: Scalar>(&self, inputs: &ControllerInputs<T>) -> ControllerOutput<T> {
+        // A matrix or vector times a parameter, element by element (the product the f64
+        // formula `k * m` makes).
+        let scaled = |m: Matrix2<T>, k: f64| m.map(|x| x * k);
         let arm = self.model.dynamics(inputs.q, inputs.qd);
         let j = arm.jacobian;
         let jt = j.transpose();
         let mt = self.tool_mass;
         let jy_t = Vector2::new(j[(1, 0)], j[(1, 1)]);
-        let mass = arm.mass + mt * jt * j;
+        let mass = arm.mass + scaled(jt, mt) * j;
         let bias = arm.coriolis_qd
-            + mt * (jt * arm.jacobian_dot_qd)
+            + (jt * arm.jacobian_dot_qd).map(|x| x * mt)
             + arm.gravity
-            + mt * self.model.g * jy_t;
+            + jy_t.map(|x| x * (mt * self.model.g));
 
         let p = arm.wrist;
         let pd = arm.wrist_velocity;
@@ -246,11 +256,11 @@ impl ControllerParams {
 
         ControllerOutput {
             tau,
-            error_x: self.wall_x - p.x,
+            error_x: T::constant(self.wall_x) - p.x,
             error_y: inputs.ref_y - p.y,
             error_vx: -pd.x,
             error_vy: inputs.ref_vy - pd.y,
-            error_fx: self.force_ref - inputs.force.x,
+            error_fx: T::constant(self.force_ref) - inputs.force.x,
             error_fy: -inputs.force.y,
             command,
             task_force: j_inv.transpose() * tau,

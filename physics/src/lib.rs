@@ -8,4 +8,6 @@ pub mod controller;
 pub mod double_s;
 pub mod environment;
 pub mod plant;
+pub mod scalar;
 pub mod system;
+pub mod torque_model;
