@@ -138,10 +138,7 @@ impl ControllerParams {
         ];
         let mut model = TorqueModel::default();
         for (i, tau) in [out.tau.x, out.tau.y].iter().enumerate() {
-            let d = tau
-                .eps
-                .clone()
-                .unwrap_generic(nalgebra::Const::<7>, nalgebra::U1);
+            let d = tau.eps.unwrap_generic(nalgebra::Const::<7>, nalgebra::U1);
             let mut c0 = tau.value();
             for j in 0..6 {
                 model.dy[(i, j)] = d[j];
