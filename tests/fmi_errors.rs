@@ -788,6 +788,126 @@ fn non_finite_inputs_are_refused_at_do_step() {
 }
 
 #[test]
+fn input_derivatives_are_checked_and_honoured() {
+    let robot = Fmu::open("robot");
+    let lib = RawLib::load(&robot);
+    let inst = lib.instantiate(&robot, "input derivatives", true);
+    inst.init();
+    let f = inst.f();
+    let c = inst.c;
+    let vr = |name: &str| {
+        robot
+            .md
+            .variable_by_name(name)
+            .unwrap_or_else(|_| panic!("{name}"))
+            .valueReference
+    };
+    let call = |refs: &[u32], orders: &[c_int], values: &[f64]| {
+        // SAFETY: live component, n references, orders and values.
+        status(unsafe {
+            (f.set_real_input_derivatives)(
+                c,
+                refs.as_ptr(),
+                refs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        })
+    };
+    let (tau1, fx) = (vr("tau1"), vr("contact.fx"));
+    // Each refusal names what is wrong, and nothing of the call is kept.
+    for (refs, orders, values, needles) in [
+        (
+            vec![tau1, vr("q1")],
+            vec![1, 1],
+            vec![1.0, 2.0],
+            vec!["`q1` is not a Real input"],
+        ),
+        (
+            vec![tau1],
+            vec![0],
+            vec![1.0],
+            vec!["order 0 for `tau1`", "must be >= 1"],
+        ),
+        (
+            vec![fx],
+            vec![1],
+            vec![f64::NAN],
+            vec!["derivative of `contact.fx` = NaN", "finite"],
+        ),
+        (
+            vec![tau1, 9999],
+            vec![1, 1],
+            vec![1.0, 1.0],
+            vec!["unknown value reference 9999"],
+        ),
+    ] {
+        assert_refused(
+            call(&refs, &orders, &values),
+            &inst.log,
+            &[&["fmi2SetRealInputDerivatives"][..], &needles[..]].concat(),
+        );
+    }
+    // A second derivative is accepted and ignored, with a warning that says so.
+    assert_eq!(call(&[tau1], &[2], &[5.0]), fmi2Status::Warning);
+    assert_logged(
+        &inst.log.take(),
+        fmi2Status::Warning,
+        &["order-2 derivative of `tau1` is ignored"],
+    );
+    // A first derivative is honoured: the same step with and without it differs, and
+    // the step after it (with none set) holds the inputs again.
+    let q1 = |c: *mut std::ffi::c_void| {
+        let mut x = [0.0];
+        // SAFETY: live component, one reference, room for one value.
+        let s = status(unsafe { (f.get_real)(c, [vr("q1")].as_ptr(), 1, x.as_mut_ptr()) });
+        assert_eq!(s, fmi2Status::Ok);
+        x[0]
+    };
+    let held = lib.instantiate(&robot, "held", false);
+    let cleared = lib.instantiate(&robot, "cleared by hand", false);
+    held.init();
+    cleared.init();
+    let set = |c, refs: &[u32], values: &[f64]| {
+        let orders = vec![1 as c_int; refs.len()];
+        // SAFETY: live component, n references, orders and values.
+        status(unsafe {
+            (f.set_real_input_derivatives)(
+                c,
+                refs.as_ptr(),
+                refs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        })
+    };
+    assert_eq!(set(inst.c, &[tau1, fx], &[50.0, -20.0]), fmi2Status::Ok);
+    assert_eq!(set(cleared.c, &[tau1, fx], &[50.0, -20.0]), fmi2Status::Ok);
+    let step = |c, t| {
+        // SAFETY: live component.
+        assert_eq!(
+            status(unsafe { (f.do_step)(c, t, 1e-3, 1) }),
+            fmi2Status::Ok
+        );
+    };
+    for i in [&inst, &held, &cleared] {
+        step(i.c, 0.0);
+    }
+    assert_ne!(q1(inst.c), q1(held.c), "the ramp moves the arm differently");
+    assert_eq!(q1(inst.c), q1(cleared.c));
+    // The derivatives held for that step only: a step without setting them again is the
+    // step of one whose derivatives were set to zero.
+    assert_eq!(set(cleared.c, &[tau1, fx], &[0.0, 0.0]), fmi2Status::Ok);
+    step(inst.c, 1e-3);
+    step(cleared.c, 1e-3);
+    assert_eq!(
+        q1(inst.c),
+        q1(cleared.c),
+        "the derivatives are cleared after a step"
+    );
+}
+
+#[test]
 fn unsupported_functions() {
     for fmu in Fmu::all() {
         let lib = RawLib::load(&fmu);
@@ -864,11 +984,27 @@ fn unsupported_functions() {
                 ),
                 "providesDirectionalDerivative = false",
             );
-            check(
-                "fmi2SetRealInputDerivatives",
-                (f.set_real_input_derivatives)(c, vr.as_ptr(), 1, order.as_ptr(), x.as_ptr()),
-                "canInterpolateInputs = false",
-            );
+            if fmu
+                .md
+                .coSimulation
+                .as_ref()
+                .is_some_and(|cs| cs.canInterpolateInputs)
+            {
+                // Honoured (`input_derivatives_are_checked_and_honoured`): it refuses only
+                // what is wrong, here an order of 0.
+                let zero = [0 as c_int];
+                check(
+                    "fmi2SetRealInputDerivatives",
+                    (f.set_real_input_derivatives)(c, vr.as_ptr(), 1, zero.as_ptr(), x.as_ptr()),
+                    "must be >= 1",
+                );
+            } else {
+                check(
+                    "fmi2SetRealInputDerivatives",
+                    (f.set_real_input_derivatives)(c, vr.as_ptr(), 1, order.as_ptr(), x.as_ptr()),
+                    "canInterpolateInputs = false",
+                );
+            }
             check(
                 "fmi2GetRealOutputDerivatives",
                 (f.get_real_output_derivatives)(c, vr.as_ptr(), 1, order.as_ptr(), dv.as_mut_ptr()),

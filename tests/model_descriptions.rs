@@ -87,7 +87,12 @@ fn fmi_rs_reads_and_validates_the_xml() {
         assert!(cs.canHandleVariableCommunicationStepSize);
         assert!(cs.canGetAndSetFMUstate && cs.canSerializeFMUstate);
         assert!(!cs.providesDirectionalDerivative);
-        assert!(!cs.canInterpolateInputs);
+        assert_eq!(
+            cs.canInterpolateInputs,
+            entry(fmu.id).info.can_interpolate_inputs,
+            "{}: canInterpolateInputs",
+            fmu.id
+        );
         assert_eq!(cs.maxOutputDerivativeOrder, 0);
         assert!(!cs.needsExecutionTool && !cs.canBeInstantiatedOnlyOncePerProcess);
         let categories: Vec<&str> = md.logCategories.iter().map(|c| c.name.as_str()).collect();

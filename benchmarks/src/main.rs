@@ -87,6 +87,18 @@ fn scenario_named(name: &str) -> Res<&'static Scenario> {
     scenario(name).ok_or_else(|| format!("no scenario '{name}'"))
 }
 
+/// The communication step at which a master that holds every input over a step (the
+/// interface models unconnected) resolves `sc`: 1e-6 s for the fixed family's stiff impact,
+/// 1e-5 s for the others. The per-step benchmarks measure the FMI path there, where one
+/// robot step is one RK4 substep, against the monolithic loop doing the same.
+fn held_step(sc: &Scenario) -> f64 {
+    if sc.family == fmu_packer::system::Family::Fixed {
+        1e-6
+    } else {
+        1e-5
+    }
+}
+
 fn check(fmu: &Fmu, function: &str, status: fmi2Status) -> Res<()> {
     if status == fmi2Status::Ok {
         Ok(())
@@ -447,22 +459,46 @@ fn run_options(stop: f64, h: f64, csv: Option<PathBuf>) -> RunOptions {
 }
 
 /// One co-simulation run: load excluded, seconds of `System::run` and its summary.
-fn cosim_run(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, RunSummary)> {
-    let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;
+/// One run of the master without CSV: with the interface models connected if `models`,
+/// else with every input held (the §6 connections only).
+fn cosim_run(
+    cfg: &Config,
+    sc: &Scenario,
+    stop: f64,
+    h: f64,
+    models: bool,
+) -> Res<(f64, RunSummary)> {
+    let spec = if models {
+        SystemSpec::paper(&cfg.dist)
+    } else {
+        SystemSpec::paper_held(&cfg.dist)
+    };
+    let mut system = System::load(&spec).map_err(|e| e.0)?;
     let assignments = Assignment::of_scenario(sc);
     let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 
-/// One monolithic run over the same steps: seconds of the stepping loop.
-fn monolithic_run(sc: &Scenario, steps: u64, h: f64) -> Res<f64> {
+/// One monolithic run over the same steps: seconds of the stepping loop, with the
+/// interface models (`Monolithic::step_with_models`) if `models`, else sample and hold.
+fn monolithic_run(sc: &Scenario, steps: u64, h: f64, models: bool) -> Res<f64> {
     let mut system: Monolithic =
         cosim::monolithic::system(&Assignment::of_scenario(sc)).map_err(|e| e.0)?;
-    let (wall, ()) = timed(|| {
+    let (wall, result) = timed(|| -> Res<()> {
         for _ in 0..steps {
-            black_box(system.step_sample_and_hold(black_box(h)));
+            if models {
+                black_box(
+                    system
+                        .step_with_models(black_box(h))
+                        .map_err(|e| e.to_string())?,
+                );
+            } else {
+                black_box(system.step_sample_and_hold(black_box(h)));
+            }
         }
+        Ok(())
     });
+    result?;
     // The same closing settle a master makes at the stop time.
     black_box(system.signals());
     Ok(wall)
@@ -478,14 +514,15 @@ fn cosim_and_monolithic(
     stop: f64,
     h: f64,
     reps: usize,
+    models: bool,
 ) -> Res<(Stats, Stats, Stats)> {
     let steps = (stop / h).round() as u64;
     let (mut co, mut mono) = (Vec::new(), Vec::new());
     for _ in 0..reps {
-        let (wall, summary) = cosim_run(cfg, sc, stop, h)?;
+        let (wall, summary) = cosim_run(cfg, sc, stop, h, models)?;
         assert_eq!(summary.steps, steps);
         co.push(wall / steps as f64);
-        mono.push(monolithic_run(sc, steps, h)? / steps as f64);
+        mono.push(monolithic_run(sc, steps, h, models)? / steps as f64);
     }
     let paired = co.iter().zip(&mono).map(|(c, m)| c / m).collect();
     let (co, mono) = (Stats::of(co, steps), Stats::of(mono, steps));
@@ -501,14 +538,15 @@ fn master_step(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let steps: u64 = if cfg.quick { 50_000 } else { 200_000 };
     for name in ["fixed-rigid", "variable-rigid"] {
         let sc = scenario_named(name)?;
-        let h = sc.communication_step;
+        let h = held_step(sc);
         // One unmeasured run of each as warm-up.
-        cosim_run(cfg, sc, steps as f64 * h, h)?;
-        monolithic_run(sc, steps, h)?;
-        let (co, mono, ratio) = cosim_and_monolithic(cfg, sc, steps as f64 * h, h, cfg.reps)?;
+        cosim_run(cfg, sc, steps as f64 * h, h, false)?;
+        monolithic_run(sc, steps, h, false)?;
+        let (co, mono, ratio) =
+            cosim_and_monolithic(cfg, sc, steps as f64 * h, h, cfg.reps, false)?;
         rows.push(row(
             S,
-            format!("master step, three FMUs (System::run, no CSV), {name}, h = {h:e} s"),
+            format!("master step, three FMUs (System::run, no CSV), {name}, inputs held, h = {h:e} s"),
             "ns/step",
             co.scaled(1e9),
             Budget::at_most(1000.0),
@@ -547,7 +585,7 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let reps = 3;
     let out = tempfile::tempdir().map_err(|e| e.to_string())?;
     for (sc, stop) in list {
-        let h = sc.communication_step;
+        let h = fmu_packer::system::COMMUNICATION_STEP;
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
             let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;
@@ -578,7 +616,7 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
                 cosim::paper::DEFAULT_OUTPUT_INTERVAL
             ),
         ));
-        let (co, mono, ratio) = cosim_and_monolithic(cfg, sc, stop, h, reps)?;
+        let (co, mono, ratio) = cosim_and_monolithic(cfg, sc, stop, h, reps, true)?;
         rows.push(row(
             S,
             format!("{} co-simulation step (no CSV)", sc.name),
@@ -589,7 +627,7 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         ));
         rows.push(row(
             S,
-            format!("{} monolithic step", sc.name),
+            format!("{} monolithic step (step_with_models)", sc.name),
             "ns/step",
             mono.scaled(1e9),
             None,
@@ -681,7 +719,7 @@ fn peer(cfg: &Config, rows: &mut Vec<Row>, p: &Peer) -> Res<()> {
     }
     let name = "fixed-rigid";
     let sc = scenario_named(name)?;
-    let h = sc.communication_step;
+    let h = held_step(sc);
     let (short, long) = if cfg.quick {
         (0.002, 0.01)
     } else {
@@ -739,7 +777,7 @@ fn peer(cfg: &Config, rows: &mut Vec<Row>, p: &Peer) -> Res<()> {
         let (mut whole, mut run) = (Vec::new(), Vec::new());
         let mut steps = 0;
         for _ in 0..3 {
-            let (w, r) = timed(|| cosim_run(cfg, sc, stop, h));
+            let (w, r) = timed(|| cosim_run(cfg, sc, stop, h, true));
             let (run_wall, summary) = r?;
             whole.push(w);
             run.push(run_wall);
@@ -886,11 +924,11 @@ enum Probe {
 /// every heap allocation, FMU libraries included) or to perf/callgrind (BENCHMARKS.md).
 fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool) -> Res<()> {
     let sc = scenario_named(name)?;
-    let h = sc.communication_step;
+    let h = held_step(sc);
     match what {
         Probe::Cosim => {
             let out = tempfile::tempdir().map_err(|e| e.to_string())?;
-            let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;
+            let mut system = System::load(&SystemSpec::paper_held(&cfg.dist)).map_err(|e| e.0)?;
             let summary = system
                 .run(
                     &Assignment::of_scenario(sc),
@@ -910,7 +948,7 @@ fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool) -> Res<()
             );
         }
         Probe::Monolithic => {
-            let wall = monolithic_run(sc, steps, h)?;
+            let wall = monolithic_run(sc, steps, h, false)?;
             println!(
                 "monolithic {name}: {steps} steps in {wall:.3} s ({:.0} ns/step)",
                 wall * 1e9 / steps as f64

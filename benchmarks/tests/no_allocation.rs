@@ -32,7 +32,7 @@ use fmi_export::ffi::{self, CallbackFunctions, Fmi2Component};
 use fmi_export::{Causality, Model, VarType, Variable};
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2CallbackFunctions, fmi2Status};
-use fmu_packer::system::{CONNECTIONS, Scenario, Value, scenario};
+use fmu_packer::system::{COMMUNICATION_STEP, CONNECTIONS, Scenario, Value, scenario};
 use std::alloc::{GlobalAlloc, Layout, System as SystemAlloc};
 use std::cell::{Cell, RefCell};
 use std::ffi::{CString, c_int, c_void};
@@ -316,6 +316,14 @@ impl<M: Model> Raw<M> {
         }
     }
 
+    fn set_boolean(&self, vr: &[u32], v: &[c_int]) -> c_int {
+        assert_eq!(vr.len(), v.len());
+        // SAFETY: n value references and n values.
+        unsafe {
+            ffi::set_values::<M, bool>("fmi2SetBoolean", self.c, vr.as_ptr(), vr.len(), v.as_ptr())
+        }
+    }
+
     fn set_parameter(&self, name: &str, value: Value) {
         let (ty, vr) = self.vr(name);
         // SAFETY: one value reference and one value.
@@ -532,8 +540,7 @@ fn controller_steady_state_step_allocates_nothing() {
         "variable-rigid",
         "variable-published-gains-spring",
     ] {
-        let h = scenario(name).expect("scenario").communication_step;
-        steady_state::<controller::Controller>("controller", name, &[], h, inputs);
+        steady_state::<controller::Controller>("controller", name, &[], COMMUNICATION_STEP, inputs);
     }
     steady_state::<controller::Controller>(
         "controller",
@@ -547,24 +554,32 @@ fn controller_steady_state_step_allocates_nothing() {
     );
 }
 
-/// The three FMUs coupled as the master couples them (packer's CONNECTIONS, settled in
-/// MODEL.md §6's order: robot tip -> environment -> robot contact force -> robot sensor
-/// and joints -> controller -> robot torques), every output read, then fmi2DoStep on each.
+/// The three FMUs coupled as the master couples them (packer's CONNECTIONS, the interface
+/// models of MODEL.md §11 included, settled in §6's order: robot tip -> environment ->
+/// robot contact force and law -> robot sensor and joints -> controller -> robot torques
+/// and torque model), every output read, then fmi2DoStep on each: the robot's
+/// error-controlled steps with located contact events.
 #[test]
 fn closed_loop_through_the_c_abi_allocates_nothing() {
     for name in ["fixed-spring-damper", "variable-rigid"] {
         let sc = scenario(name).expect("scenario");
-        let h = sc.communication_step;
+        let h = COMMUNICATION_STEP;
         let robot = Raw::<robot::Robot>::instantiate("robot");
         let environment = Raw::<environment::Environment>::instantiate("environment");
         let controller = Raw::<controller::Controller>::instantiate("controller");
         robot.initialize("robot", sc, &[]);
         environment.initialize("environment", sc, &[]);
         controller.initialize("controller", sc, &[]);
-        let pairs = |from: &str, to: &str| -> (Vec<u32>, Vec<u32>) {
+        let pairs = |from: &str, to: &str, ty: VarType| -> (Vec<u32>, Vec<u32>) {
+            let ty_of = |c: &&fmu_packer::system::Connection| match from {
+                "robot" => robot.vr(c.from.1).0,
+                "environment" => environment.vr(c.from.1).0,
+                _ => controller.vr(c.from.1).0,
+            };
             let wires: Vec<_> = CONNECTIONS
                 .iter()
                 .filter(|c| c.from.0 == from && c.to.0 == to)
+                .filter(|c| ty_of(c) == ty)
                 .collect();
             let src = |n: &str| match from {
                 "robot" => robot.vr(n).1,
@@ -581,12 +596,19 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
                 wires.iter().map(|c| dst(c.to.1)).collect(),
             )
         };
-        let (r2e_from, r2e_to) = pairs("robot", "environment");
-        let (e2r_from, e2r_to) = pairs("environment", "robot");
-        let (r2c_from, r2c_to) = pairs("robot", "controller");
-        let (c2r_from, c2r_to) = pairs("controller", "robot");
+        let (r2e_from, r2e_to) = pairs("robot", "environment", VarType::Real);
+        let (e2r_from, e2r_to) = pairs("environment", "robot", VarType::Real);
+        let (e2r_bfrom, e2r_bto) = pairs("environment", "robot", VarType::Boolean);
+        let (r2c_from, r2c_to) = pairs("robot", "controller", VarType::Real);
+        let (c2r_from, c2r_to) = pairs("controller", "robot", VarType::Real);
+        let (c2r_bfrom, c2r_bto) = pairs("controller", "robot", VarType::Boolean);
         assert_eq!(
-            r2e_from.len() + e2r_from.len() + r2c_from.len() + c2r_from.len(),
+            r2e_from.len()
+                + e2r_from.len()
+                + e2r_bfrom.len()
+                + r2c_from.len()
+                + c2r_from.len()
+                + c2r_bfrom.len(),
             CONNECTIONS.len()
         );
         let outs = |causality, ty| {
@@ -598,35 +620,48 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
         };
         let (ro, eo, co) = outs(Causality::Output, VarType::Real);
         let (rb, eb, cb) = outs(Causality::Output, VarType::Boolean);
-        let mut buf = vec![0.0; 64];
+        let mut buf = vec![0.0; 128];
         let mut bools = [0; 8];
         let mut t = 0.0;
         let mut step = || -> c_int {
             let mut s = 0;
             let mut transfer =
                 |get: &dyn Fn(&mut [f64]) -> c_int, set: &dyn Fn(&[f64]) -> c_int, n: usize| {
-                    s |= get(&mut buf[..n]);
-                    s |= set(&buf[..n]);
+                    get(&mut buf[..n]) | set(&buf[..n])
                 };
-            transfer(
+            let mut transfer_bools =
+                |get: &dyn Fn(&mut [c_int]) -> c_int, set: &dyn Fn(&[c_int]) -> c_int, n: usize| {
+                    get(&mut bools[..n]) | set(&bools[..n])
+                };
+            s |= transfer(
                 &|v| robot.get_real(&r2e_from, v),
                 &|v| environment.set_real(&r2e_to, v),
                 r2e_from.len(),
             );
-            transfer(
+            s |= transfer(
                 &|v| environment.get_real(&e2r_from, v),
                 &|v| robot.set_real(&e2r_to, v),
                 e2r_from.len(),
             );
-            transfer(
+            s |= transfer_bools(
+                &|v| environment.get_boolean(&e2r_bfrom, v),
+                &|v| robot.set_boolean(&e2r_bto, v),
+                e2r_bfrom.len(),
+            );
+            s |= transfer(
                 &|v| robot.get_real(&r2c_from, v),
                 &|v| controller.set_real(&r2c_to, v),
                 r2c_from.len(),
             );
-            transfer(
+            s |= transfer(
                 &|v| controller.get_real(&c2r_from, v),
                 &|v| robot.set_real(&c2r_to, v),
                 c2r_from.len(),
+            );
+            s |= transfer_bools(
+                &|v| controller.get_boolean(&c2r_bfrom, v),
+                &|v| robot.set_boolean(&c2r_bto, v),
+                c2r_bfrom.len(),
             );
             // Record every output, as the master's CSV does.
             s |= robot.get_real(&ro, &mut buf[..ro.len()]);
@@ -690,7 +725,7 @@ fn master_run(
     FRESH.call_once(|| cosim::paper::ensure_fmus(&dist).expect("FMUs in dist/"));
     let mut system = System::load(&SystemSpec::paper(&dist)).expect("load");
     let assignments = Assignment::of_scenario(sc);
-    let h = sc.communication_step;
+    let h = COMMUNICATION_STEP;
     let options = RunOptions {
         start_time: 0.0,
         stop_time: steps as f64 * h,

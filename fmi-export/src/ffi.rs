@@ -406,6 +406,35 @@ pub unsafe fn set_values<M: Model, T: crate::instance::Slot>(
     })
 }
 
+/// # Safety
+/// `vr`, `order` and `value` point to `n` elements when n > 0.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    order: *const c_int,
+    value: *const f64,
+) -> Fmi2Status {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    with_instance::<M>(c, |comp| {
+        let inst = &mut comp.instance;
+        // SAFETY: the importer passes n value references, n orders and n values.
+        let refs = unsafe { input_slice(vr, n) };
+        // SAFETY: as above.
+        let orders = unsafe { input_slice(order, n) };
+        // SAFETY: as above.
+        let values = unsafe { input_slice(value, n) };
+        match (refs, orders, values) {
+            (Some(refs), Some(orders), Some(values)) => {
+                inst.set_input_derivatives(F, refs, orders, values)
+            }
+            (None, _, _) => inst.error(F, format_args!("vr is null with nvr = {n}")),
+            (_, None, _) => inst.error(F, format_args!("order is null with nvr = {n}")),
+            (_, _, None) => inst.error(F, format_args!("value is null with nvr = {n}")),
+        }
+    })
+}
+
 /// String variables: this layer declares none, so any value reference is unknown.
 ///
 /// # Safety
@@ -950,8 +979,9 @@ macro_rules! __export_functions {
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: C, _x: *mut f64, _n: usize) -> S { ffi::unsupported::<$m>(c, "fmi2GetNominalsOfContinuousStates", ME) }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetRealInputDerivatives(c: C, _vr: *const Vr, _n: usize, _o: *const c_int, _v: *const f64) -> S {
-                ffi::unsupported::<$m>(c, "fmi2SetRealInputDerivatives", "input derivatives are not used (canInterpolateInputs = false)")
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: C, vr: *const Vr, n: usize, o: *const c_int, v: *const f64) -> S {
+                // SAFETY: forwarded as received; `set_real_input_derivatives` checks them.
+                unsafe { ffi::set_real_input_derivatives::<$m>(c, vr, n, o, v) }
             }
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetRealOutputDerivatives(c: C, _vr: *const Vr, _n: usize, _o: *const c_int, _v: *mut f64) -> S {

@@ -107,6 +107,10 @@ pub trait Slot: Copy {
     fn is_finite_c(_c: Self::C) -> bool {
         true
     }
+    /// The value as a Real, for the bounds of a Real input (None for the other types).
+    fn real_c(_c: Self::C) -> Option<f64> {
+        None
+    }
 }
 
 impl Slot for f64 {
@@ -120,6 +124,9 @@ impl Slot for f64 {
     }
     fn is_finite_c(c: f64) -> bool {
         c.is_finite()
+    }
+    fn real_c(c: f64) -> Option<f64> {
+        Some(c)
     }
     fn store(values: &Values) -> &[f64] {
         &values.reals
@@ -179,6 +186,8 @@ mod flag {
     /// Settable before initialization ends / also after it.
     pub const SETTABLE_EARLY: u8 = 16;
     pub const SETTABLE_LATE: u8 = 32;
+    /// A Real input with a declared min or max, checked when it is set.
+    pub const BOUNDED_INPUT: u8 = 64;
 }
 
 fn flags_of(v: &Variable) -> u8 {
@@ -201,6 +210,12 @@ fn flags_of(v: &Variable) -> u8 {
         | bit(v.causality == Causality::Parameter, flag::PARAMETER)
         | bit(early, flag::SETTABLE_EARLY)
         | bit(late, flag::SETTABLE_LATE)
+        | bit(
+            v.causality == Causality::Input
+                && v.var_type == VarType::Real
+                && (v.min.is_some() || v.max.is_some()),
+            flag::BOUNDED_INPUT,
+        )
 }
 
 pub(crate) struct Instance<M: Model> {
@@ -214,6 +229,8 @@ pub(crate) struct Instance<M: Model> {
     /// The smallest range of Real slots holding every output and local.
     results_span: std::ops::Range<usize>,
     real_inputs: Vec<usize>,
+    /// The declared [min, max] of each Real value reference (infinite where none).
+    real_bounds: Vec<(f64, f64)>,
     /// Value references of the Real outputs and locals: what `update_outputs` computes.
     real_results: Vec<usize>,
     starts: Values,
@@ -265,7 +282,21 @@ impl<M: Model> Instance<M> {
             _ => 0..0,
         };
         let starts = Values::from_starts(&variables);
+        let real_bounds = by_reference[0]
+            .iter()
+            .map(|&index| {
+                variables
+                    .get(index)
+                    .map_or((f64::NEG_INFINITY, f64::INFINITY), |v| {
+                        (
+                            v.min.unwrap_or(f64::NEG_INFINITY),
+                            v.max.unwrap_or(f64::INFINITY),
+                        )
+                    })
+            })
+            .collect();
         Instance {
+            real_bounds,
             flags,
             results_span,
             logger,
@@ -603,6 +634,11 @@ impl<M: Model> Instance<M> {
         if all != flag::KNOWN | settable {
             return self.first_refused_set(function, refs, T::TYPE, settable);
         }
+        if any & flag::BOUNDED_INPUT != 0
+            && let Some(status) = self.out_of_bounds::<T>(function, refs, values)
+        {
+            return status;
+        }
         let tunable_changed = any & flag::PARAMETER != 0;
         let input_changed = any & flag::REAL_INPUT != 0;
         // Only a non-finite value can make the inputs unfit to compute with (a finite
@@ -637,6 +673,109 @@ impl<M: Model> Instance<M> {
         }
         self.core.outputs_stale = true;
         Status::Ok
+    }
+
+    /// The refusal of a set that gives a bounded Real input a value outside its declared
+    /// [min, max], if it does; nothing of the call is set then.
+    #[cold]
+    #[inline(never)]
+    fn out_of_bounds<T: Slot>(
+        &self,
+        function: &str,
+        refs: &[u32],
+        values: &[T::C],
+    ) -> Option<Status> {
+        let table = &self.flags[type_slot(T::TYPE)];
+        refs.iter().zip(values).find_map(|(&vr, &value)| {
+            let x = T::real_c(value)?;
+            // A NaN or an infinity is refused as non-finite where it is used (the
+            // step or the outputs), whatever the bounds.
+            if table[vr as usize] & flag::BOUNDED_INPUT == 0 || !x.is_finite() {
+                return None;
+            }
+            let (lo, hi) = self.real_bounds[vr as usize];
+            let name = self.variables[self.by_reference[0][vr as usize]].name;
+            let rule = if x < lo {
+                format!("must be >= {lo} (its declared min)")
+            } else if x > hi {
+                format!("must be <= {hi} (its declared max)")
+            } else {
+                return None;
+            };
+            Some(self.error(
+                function,
+                format_args!("input `{name}` = {x}: {rule}; nothing of this call was set"),
+            ))
+        })
+    }
+
+    /// `fmi2SetRealInputDerivatives`: the first derivatives of Real inputs for the next
+    /// step. Every reference, order and value is checked before any is kept; an order
+    /// above 1 is accepted and ignored with a warning (the models interpolate to first
+    /// order).
+    pub(crate) fn set_input_derivatives(
+        &mut self,
+        function: &str,
+        refs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Status {
+        if let Err(status) = self.require(function, WRITABLE) {
+            return status;
+        }
+        if !M::INFO.can_interpolate_inputs {
+            return self.error(
+                function,
+                format_args!("input derivatives are not used (canInterpolateInputs = false)"),
+            );
+        }
+        let table = &self.flags[0];
+        let mut ignored = None;
+        for ((&vr, &order), &value) in refs.iter().zip(orders).zip(values) {
+            let f = table.get(vr as usize).copied().unwrap_or(0);
+            if f & flag::KNOWN == 0 {
+                return self.unknown_reference(function, vr, VarType::Real);
+            }
+            let name = self.variables[self.by_reference[0][vr as usize]].name;
+            if f & flag::REAL_INPUT == 0 {
+                return self.error(
+                    function,
+                    format_args!("`{name}` is not a Real input: only inputs have derivatives (nothing of this call was set)"),
+                );
+            }
+            if order < 1 {
+                return self.error(
+                    function,
+                    format_args!(
+                        "order {order} for `{name}`: must be >= 1 (nothing of this call was set)"
+                    ),
+                );
+            }
+            if !value.is_finite() {
+                return self.error(
+                    function,
+                    format_args!("derivative of `{name}` = {value}: must be finite (nothing of this call was set)"),
+                );
+            }
+            if order > 1 {
+                ignored.get_or_insert((name, order));
+            }
+        }
+        for ((&vr, &order), &value) in refs.iter().zip(orders).zip(values) {
+            if order == 1 {
+                self.core.values.input_rates[vr as usize] = value;
+            }
+        }
+        match ignored {
+            None => Status::Ok,
+            Some((name, order)) => {
+                self.logger.log(
+                    Status::Warning,
+                    format_args!("{function}: the order-{order} derivative of `{name}` is ignored: this FMU interpolates its inputs to first order"),
+                );
+                Status::Warning
+            }
+        }
     }
 
     pub(crate) fn setup_experiment(
@@ -774,6 +913,8 @@ impl<M: Model> Instance<M> {
                 self.core.time = current + step;
                 self.core.last_successful_time = self.core.time;
                 self.core.outputs_stale = true;
+                // Input derivatives hold for the step they were set for.
+                self.core.values.input_rates.fill(0.0);
                 if warned { Status::Warning } else { Status::Ok }
             }
             Err(e) => {

@@ -51,6 +51,9 @@ pub struct ModelInfo {
     pub description: &'static str,
     pub default_stop_time: f64,
     pub default_step_size: f64,
+    /// `canInterpolateInputs`: whether the model uses the input derivatives an importer
+    /// sets with `fmi2SetRealInputDerivatives` (read in its step with [`Values::rate`]).
+    pub can_interpolate_inputs: bool,
 }
 
 /// A failure of the model, reported to the importer with the message as given.

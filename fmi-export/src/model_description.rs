@@ -517,7 +517,7 @@ pub fn generate(
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
             can_handle_variable_communication_step_size: true,
-            can_interpolate_inputs: false,
+            can_interpolate_inputs: info.can_interpolate_inputs,
             max_output_derivative_order: 0,
             can_run_asynchronuously: false,
             can_be_instantiated_only_once_per_process: false,
@@ -589,6 +589,7 @@ mod tests {
         description: "A model for the generator's tests",
         default_stop_time: 1.0,
         default_step_size: 1e-3,
+        can_interpolate_inputs: false,
     };
 
     #[track_caller]

@@ -1,14 +1,14 @@
 //! FMU states (`fmi2GetFMUstate` and friends) and their byte serialization.
 //!
-//! A serialized state is `MAGIC`, the GUID, the phase and times, the three value arrays
-//! and a SHA-256 checksum of all that; deserializing checks every length before reading,
+//! A serialized state is `MAGIC`, the GUID, the phase and times, the three value arrays,
+//! the input derivatives and a SHA-256 checksum of all that; deserializing checks every length before reading,
 //! so a truncated, corrupted or foreign blob is refused rather than read out of bounds.
 
 use crate::Model;
 use crate::instance::{Core, Instance, Phase};
 use sha2::{Digest, Sha256};
 
-const MAGIC: &[u8; 8] = b"RCFMUST1";
+const MAGIC: &[u8; 8] = b"RCFMUST2";
 const CHECKSUM_LEN: usize = 32;
 
 /// A saved FMU state, handed to the importer as an opaque pointer.
@@ -37,6 +37,9 @@ pub(crate) fn serialize<M: Model>(instance: &Instance<M>, core: &Core<M>) -> Vec
     }
     out.extend_from_slice(&(core.values.booleans.len() as u32).to_le_bytes());
     out.extend(core.values.booleans.iter().map(|&b| u8::from(b)));
+    for x in &core.values.input_rates {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
     let checksum = Sha256::digest(&out);
     out.extend_from_slice(&checksum);
     out
@@ -56,6 +59,7 @@ pub(crate) fn serialized_size<M: Model>(instance: &Instance<M>, core: &Core<M>) 
         + 4 * core.values.integers.len()
         + 4
         + core.values.booleans.len()
+        + 8 * core.values.input_rates.len()
         + CHECKSUM_LEN
 }
 
@@ -162,6 +166,12 @@ pub(crate) fn deserialize<M: Model>(
     let bools = r.take(n, "Boolean values")?;
     for (slot, &b) in values.booleans.iter_mut().zip(bools) {
         *slot = b != 0;
+    }
+    for slot in values.input_rates.iter_mut() {
+        *slot = r.f64("input derivative")?;
+        if !slot.is_finite() {
+            return Err("an input derivative in the state is not finite".to_owned());
+        }
     }
     if r.at != body.len() {
         return Err(format!(

@@ -261,6 +261,10 @@ pub struct Values {
     pub reals: Vec<f64>,
     pub integers: Vec<i32>,
     pub booleans: Vec<bool>,
+    /// The first time derivative of each Real input the importer set for the next step
+    /// (`fmi2SetRealInputDerivatives`), by value reference; 0 where none was set. The
+    /// layer clears them when a step completes.
+    pub input_rates: Vec<f64>,
 }
 
 impl Values {
@@ -270,6 +274,7 @@ impl Values {
             reals: Vec::new(),
             integers: Vec::new(),
             booleans: Vec::new(),
+            input_rates: Vec::new(),
         };
         for variable in variables {
             let slot = variable.value_reference as usize;
@@ -279,7 +284,14 @@ impl Values {
                 Start::Boolean(x) => place(&mut values.booleans, slot, x),
             }
         }
+        values.input_rates = vec![0.0; values.reals.len()];
         values
+    }
+
+    /// The time derivative of the Real input `input` set for this step (0 if none).
+    #[inline]
+    pub fn rate(&self, input: Real) -> f64 {
+        self.input_rates[input.0 as usize]
     }
 }
 

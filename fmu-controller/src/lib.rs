@@ -3,10 +3,9 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 use contact_physics::arm::ArmParams;
-use contact_physics::controller::{
-    ControllerInputs, ControllerParams, ForceRateFilter, ForceRateSource, Gains,
-};
+use contact_physics::controller::{ControllerParams, ForceRateFilter, ForceRateSource, Gains};
 use contact_physics::double_s::{DoubleS, DoubleSLimits};
+use contact_physics::torque_model::ControllerPoint;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
 };
@@ -65,6 +64,39 @@ fmi_export::declare_variables! {
             .describe("Task-space force J^-T tau, x").depends_on(ALL_INPUTS),
         TASK_FORCE_FY = Variable::real("taskForce.fy", Output, Continuous, 0.0).unit("N")
             .describe("Task-space force J^-T tau, y (the paper's tangential 'force')").depends_on(ALL_INPUTS),
+        TAU1_C0 = Variable::real("tau1.c0", Output, Continuous, 0.0).unit("N.m")
+            .describe("Torque model (MODEL.md 11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped")
+            .depends_on(ALL_INPUTS),
+        DTAU1_DQ1 = Variable::real("dtau1.dq1", Output, Continuous, 0.0).unit("N.m/rad")
+            .describe("Torque model: d tau1 / d q1 (0 where tau1 is clipped)").depends_on(ALL_INPUTS),
+        DTAU1_DQ2 = Variable::real("dtau1.dq2", Output, Continuous, 0.0).unit("N.m/rad")
+            .describe("Torque model: d tau1 / d q2").depends_on(ALL_INPUTS),
+        DTAU1_DQD1 = Variable::real("dtau1.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
+            .describe("Torque model: d tau1 / d qd1").depends_on(ALL_INPUTS),
+        DTAU1_DQD2 = Variable::real("dtau1.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
+            .describe("Torque model: d tau1 / d qd2").depends_on(ALL_INPUTS),
+        DTAU1_DFX = Variable::real("dtau1.dfx", Output, Continuous, 0.0).unit("m")
+            .describe("Torque model: d tau1 / d fx").depends_on(ALL_INPUTS),
+        DTAU1_DFY = Variable::real("dtau1.dfy", Output, Continuous, 0.0).unit("m")
+            .describe("Torque model: d tau1 / d fy").depends_on(ALL_INPUTS),
+        DTAU1_DT = Variable::real("dtau1.dt", Output, Continuous, 0.0).unit("N.m/s")
+            .describe("Torque model: d tau1 / d t (the tangential reference and the force-rate filter)").depends_on(ALL_INPUTS),
+        TAU2_C0 = Variable::real("tau2.c0", Output, Continuous, 0.0).unit("N.m")
+            .describe("Torque model: tau2 = c0 + sum_j dtau2/dy_j y_j + dtau2/dt t").depends_on(ALL_INPUTS),
+        DTAU2_DQ1 = Variable::real("dtau2.dq1", Output, Continuous, 0.0).unit("N.m/rad")
+            .describe("Torque model: d tau2 / d q1 (0 where tau2 is clipped)").depends_on(ALL_INPUTS),
+        DTAU2_DQ2 = Variable::real("dtau2.dq2", Output, Continuous, 0.0).unit("N.m/rad")
+            .describe("Torque model: d tau2 / d q2").depends_on(ALL_INPUTS),
+        DTAU2_DQD1 = Variable::real("dtau2.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
+            .describe("Torque model: d tau2 / d qd1").depends_on(ALL_INPUTS),
+        DTAU2_DQD2 = Variable::real("dtau2.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
+            .describe("Torque model: d tau2 / d qd2").depends_on(ALL_INPUTS),
+        DTAU2_DFX = Variable::real("dtau2.dfx", Output, Continuous, 0.0).unit("m")
+            .describe("Torque model: d tau2 / d fx").depends_on(ALL_INPUTS),
+        DTAU2_DFY = Variable::real("dtau2.dfy", Output, Continuous, 0.0).unit("m")
+            .describe("Torque model: d tau2 / d fy").depends_on(ALL_INPUTS),
+        DTAU2_DT = Variable::real("dtau2.dt", Output, Continuous, 0.0).unit("N.m/s")
+            .describe("Torque model: d tau2 / d t").depends_on(ALL_INPUTS),
         FILTER_STATE = Variable::real("forceRate.filterState", Local, Continuous, 0.0).unit("N")
             .describe("Memory of the low-pass filter of the measured force (forceRate.source = 1)"),
         GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, 1e3).unit("1/s2").min(0.0)
@@ -124,6 +156,9 @@ fmi_export::declare_variables! {
         SINGULAR = Variable::boolean("singular", Output, Discrete, false)
             .describe("True while |det J| < dls.threshold and damped least squares is used")
             .depends_on(&["q1", "q2"]),
+        TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Output, Discrete, false)
+            .describe("Torque model: true, tau<i>.c0 and dtau<i>.* model the torques (connect to robot.torqueModel.valid)")
+            .depends_on(&[]),
     }
 }
 
@@ -154,7 +189,8 @@ impl Model for Controller {
         model_name: "Hybrid force/position controller",
         description: "Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities.",
         default_stop_time: 2.0,
-        default_step_size: 1e-5,
+        default_step_size: 1e-3,
+        can_interpolate_inputs: false,
     };
 
     fn variables() -> Vec<Variable> {
@@ -216,24 +252,42 @@ impl Model for Controller {
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, log: &mut Log) {
         let reference = self.reference.eval(time);
-        let filter = ForceRateFilter {
-            state: v[FILTER_STATE],
-        };
-        let inputs = ControllerInputs {
+        let point = ControllerPoint {
+            time,
             q: Vector2::new(v[Q1], v[Q2]),
             qd: Vector2::new(v[QD1], v[QD2]),
             force: Vector2::new(v[FORCE_FX], v[FORCE_FY]),
-            ref_y: reference.position,
-            ref_vy: reference.velocity,
-            ref_ay: reference.acceleration,
-            measured_force_rate: filter.rate(v[FORCE_FX], self.params.force_rate_tau),
+            reference,
+            filter: ForceRateFilter {
+                state: v[FILTER_STATE],
+            },
         };
-        let out = self.params.control(&inputs);
+        // One evaluation in dual numbers gives the law's outputs (bit for bit those of
+        // its f64 evaluation) and the torque model.
+        let (out, model) = self.params.torque_model(&point);
         if out.singular && !self.was_singular {
             log.warning(format_args!(
                 "t = {time}: |det J| < dls.threshold = {} at q = ({}, {}); using damped least squares (lambda = {})",
-                self.params.dls_threshold, inputs.q.x, inputs.q.y, self.params.dls_lambda
+                self.params.dls_threshold, point.q.x, point.q.y, self.params.dls_lambda
             ));
+        }
+        v[TORQUE_MODEL_VALID] = true;
+        let rows = [
+            [
+                TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY,
+                DTAU1_DT,
+            ],
+            [
+                TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY,
+                DTAU2_DT,
+            ],
+        ];
+        for (i, row) in rows.iter().enumerate() {
+            v[row[0]] = model.c0[i];
+            for j in 0..6 {
+                v[row[1 + j]] = model.dy[(i, j)];
+            }
+            v[row[7]] = model.dt[i];
         }
         self.was_singular = out.singular;
         v[TAU1] = out.tau.x;

@@ -7,6 +7,9 @@ use fmi_export::{
 };
 use nalgebra::Vector2;
 
+/// The communication step the environment expects until it has taken one (s).
+const DEFAULT_STEP: f64 = 1e-3;
+
 fmi_export::declare_variables! {
     real {
         TIP_X = Variable::real("tip.x", Input, Continuous, 0.3649).unit("m")
@@ -32,6 +35,32 @@ fmi_export::declare_variables! {
         POWER = Variable::real("power", Output, Continuous, 0.0).unit("W")
             .describe("Power F . v delivered by the environment to the tool")
             .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
+        LAW_X = Variable::real("law.x", Output, Continuous, 0.0).unit("m")
+            .describe("Interface model (MODEL.md 11.1): the surface x_s; delta = tip.x - law.x")
+            .depends_on(&[]),
+        LAW_C0 = Variable::real("law.c0", Output, Continuous, 0.0).unit("N")
+            .describe("Interface model: Fn = max(0, c0 + k delta + d delta_dot) while delta > 0 (0 for the linear walls; Hunt-Crossley's tangent or chord)")
+            .depends_on(&["tip.x", "tip.vx"]),
+        LAW_K = Variable::real("law.k", Output, Continuous, 0.0).unit("N/m")
+            .describe("Interface model: stiffness k of the normal law (wall.k for the linear walls)")
+            .depends_on(&["tip.x", "tip.vx"]),
+        LAW_D = Variable::real("law.d", Output, Continuous, 0.0).unit("N.s/m")
+            .describe("Interface model: damping d of the normal law (wall.d for kelvin-voigt)")
+            .depends_on(&["tip.x", "tip.vx"]),
+        LAW_OFFSET = Variable::real("law.offset", Output, Continuous, 0.0).unit("N")
+            .describe("Interface model: the disturbance as offset + offsetRate * t (its tangent at the communication point, absolute time)")
+            .depends_on(&[]),
+        LAW_OFFSET_RATE = Variable::real("law.offsetRate", Output, Continuous, 0.0).unit("N/s")
+            .describe("Interface model: rate of the disturbance's tangent")
+            .depends_on(&[]),
+        LAW_MU = Variable::real("law.mu", Output, Continuous, 0.0)
+            .describe("Interface model: friction coefficient of Ft = -mu (Fn + d) tanh(v_y / vEps) on the surface")
+            .depends_on(&[]),
+        LAW_V_EPS = Variable::real("law.vEps", Output, Continuous, 0.0).unit("m/s")
+            .describe("Interface model: velocity scale of the friction law")
+            .depends_on(&[]),
+        LAW_HORIZON = Variable::real("law.horizon", Local, Continuous, DEFAULT_STEP).unit("s")
+            .describe("The last communication step: how far ahead the free-space Hunt-Crossley chord looks"),
         WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
             .describe("Position of the wall surface (the wall occupies x > wall.x)"),
         WALL_K = Variable::real("wall.k", Parameter, Fixed, 1e6).unit("N/m").min(0.0)
@@ -67,6 +96,12 @@ fmi_export::declare_variables! {
         IN_CONTACT = Variable::boolean("inContact", Output, Discrete, false)
             .describe("True while the tip penetrates the wall (penetration > 0)")
             .depends_on(&["tip.x"]),
+        LAW_VALID = Variable::boolean("law.valid", Output, Discrete, false)
+            .describe("Interface model: true, the law.* signals model the normal law (connect to robot.law.valid)")
+            .depends_on(&[]),
+        LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Output, Discrete, false)
+            .describe("Interface model: the disturbance acts only while delta > 0")
+            .depends_on(&[]),
         DISTURBANCE_ENABLED = Variable::boolean("disturbance.enabled", Parameter, Fixed, false)
             .describe("Switches the normal disturbance d(t) of the variable-environment scenarios on"),
     }
@@ -91,7 +126,8 @@ impl Model for Environment {
         model_name: "Contact environment",
         description: "A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction.",
         default_stop_time: 2.0,
-        default_step_size: 1e-5,
+        default_step_size: DEFAULT_STEP,
+        can_interpolate_inputs: false,
     };
 
     fn variables() -> Vec<Variable> {
@@ -129,14 +165,25 @@ impl Model for Environment {
         Ok(Environment { params })
     }
 
-    fn start(&mut self, _values: &mut Values, _time: f64) {}
+    fn start(&mut self, v: &mut Values, _time: f64) {
+        v[LAW_HORIZON] = DEFAULT_STEP;
+    }
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {
-        let contact = self.params.contact(
-            time,
-            Vector2::new(v[TIP_X], v[TIP_Y]),
-            Vector2::new(v[TIP_VX], v[TIP_VY]),
-        );
+        let tip = Vector2::new(v[TIP_X], v[TIP_Y]);
+        let velocity = Vector2::new(v[TIP_VX], v[TIP_VY]);
+        let contact = self.params.contact(time, tip, velocity);
+        let law = self.params.law(time, tip, velocity, v[LAW_HORIZON]);
+        v[LAW_VALID] = true;
+        v[LAW_X] = law.surface;
+        v[LAW_C0] = law.c0;
+        v[LAW_K] = law.k;
+        v[LAW_D] = law.d;
+        v[LAW_OFFSET] = law.offset;
+        v[LAW_OFFSET_RATE] = law.offset_rate;
+        v[LAW_OFFSET_GATED] = law.gated;
+        v[LAW_MU] = law.friction.mu;
+        v[LAW_V_EPS] = law.friction.v_eps;
         v[FORCE_FX] = contact.force.x;
         v[FORCE_FY] = contact.force.y;
         v[FORCE_NORMAL] = contact.normal;
@@ -147,12 +194,14 @@ impl Model for Environment {
 
     fn do_step(
         &mut self,
-        _values: &mut Values,
+        v: &mut Values,
         _time: f64,
-        _step: f64,
+        step: f64,
         _log: &mut Log,
     ) -> Result<(), ModelError> {
-        // The wall has no state: its outputs at the new time follow from the inputs alone.
+        // The wall has no state of its own: its outputs at the new time follow from the
+        // inputs. It remembers the step, over which its next Hunt-Crossley chord looks.
+        v[LAW_HORIZON] = step;
         Ok(())
     }
 

@@ -4,10 +4,16 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 use contact_physics::arm::ArmParams;
+use contact_physics::contact::ContactMode;
+use contact_physics::contact::{Friction, NormalLaw};
+use contact_physics::coupled::{ContactEvents, Drive};
+use contact_physics::dopri5::{Counters, Memory, Settings};
 use contact_physics::plant::{
     FrictionParams, PlantInputs, PlantObservation, PlantParams, PlantState, SensorLocation,
     ToolKind, ToolParams, substep_count,
 };
+use contact_physics::resting::ContactPhase;
+use contact_physics::torque_model::TorqueModel;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
 };
@@ -16,6 +22,68 @@ use nalgebra::Vector2;
 /// Largest number of RK4 substeps one communication step may take: a bigger step is
 /// refused instead of computing for minutes inside the importer.
 const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
+
+/// What `sensor.fx` reads: the held contact force or the law (friction does not enter).
+const SENSOR_FX_DEPENDS: &[&str] = &[
+    "contact.fx",
+    "law.valid",
+    "law.x",
+    "law.c0",
+    "law.k",
+    "law.d",
+    "law.offset",
+    "law.offsetRate",
+    "law.offsetGated",
+];
+/// What `sensor.fy` reads: as fx, and the friction law.
+const SENSOR_FY_DEPENDS: &[&str] = &[
+    "contact.fy",
+    "law.valid",
+    "law.x",
+    "law.c0",
+    "law.k",
+    "law.d",
+    "law.offset",
+    "law.offsetRate",
+    "law.offsetGated",
+    "law.mu",
+    "law.vEps",
+];
+/// What the applied torques read: the held command or the torque model, which depends
+/// on the measured force and so on whatever that reads.
+const APPLIED_DEPENDS: &[&str] = &[
+    "tau1",
+    "tau2",
+    "contact.fx",
+    "contact.fy",
+    "law.valid",
+    "law.x",
+    "law.c0",
+    "law.k",
+    "law.d",
+    "law.offset",
+    "law.offsetRate",
+    "law.offsetGated",
+    "law.mu",
+    "law.vEps",
+    "torqueModel.valid",
+    "tau1.c0",
+    "dtau1.dq1",
+    "dtau1.dq2",
+    "dtau1.dqd1",
+    "dtau1.dqd2",
+    "dtau1.dfx",
+    "dtau1.dfy",
+    "dtau1.dt",
+    "tau2.c0",
+    "dtau2.dq1",
+    "dtau2.dq2",
+    "dtau2.dqd1",
+    "dtau2.dqd2",
+    "dtau2.dfx",
+    "dtau2.dfy",
+    "dtau2.dt",
+];
 
 fmi_export::declare_variables! {
     real {
@@ -31,6 +99,39 @@ fmi_export::declare_variables! {
             .describe("Joint disturbance torque tau_d of joint 1 (the paper's Eq. 1)"),
         DIST_TAU2 = Variable::real("disturbance.tau2", Input, Continuous, 0.0).unit("N.m")
             .describe("Joint disturbance torque tau_d of joint 2"),
+        LAW_X = Variable::real("law.x", Input, Continuous, 0.5).unit("m")
+            .describe("Normal-law model (MODEL.md 11.1, from environment.law.x): the surface x_s"),
+        LAW_C0 = Variable::real("law.c0", Input, Continuous, 0.0).unit("N")
+            .describe("Normal-law model: Fn = max(0, c0 + k delta + d delta_dot) while delta = tip.x - law.x > 0"),
+        LAW_K = Variable::real("law.k", Input, Continuous, 0.0).unit("N/m").min(0.0)
+            .describe("Normal-law model: stiffness k (>= 0)"),
+        LAW_D = Variable::real("law.d", Input, Continuous, 0.0).unit("N.s/m").min(0.0)
+            .describe("Normal-law model: damping d (>= 0)"),
+        LAW_OFFSET = Variable::real("law.offset", Input, Continuous, 0.0).unit("N")
+            .describe("Normal-law model: disturbance offset + offsetRate * t added to Fn"),
+        LAW_OFFSET_RATE = Variable::real("law.offsetRate", Input, Continuous, 0.0).unit("N/s")
+            .describe("Normal-law model: disturbance rate"),
+        LAW_MU = Variable::real("law.mu", Input, Continuous, 0.0).min(0.0)
+            .describe("Normal-law model: friction coefficient (>= 0)"),
+        LAW_V_EPS = Variable::real("law.vEps", Input, Continuous, 1e-3).unit("m/s").min(0.0)
+            .describe("Normal-law model: velocity scale of the friction tanh (> 0)"),
+        TAU1_C0 = Variable::real("tau1.c0", Input, Continuous, 0.0).unit("N.m")
+            .describe("Torque model (MODEL.md 11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time"),
+        DTAU1_DQ1 = Variable::real("dtau1.dq1", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q1"),
+        DTAU1_DQ2 = Variable::real("dtau1.dq2", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q2"),
+        DTAU1_DQD1 = Variable::real("dtau1.dqd1", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd1"),
+        DTAU1_DQD2 = Variable::real("dtau1.dqd2", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd2"),
+        DTAU1_DFX = Variable::real("dtau1.dfx", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fx"),
+        DTAU1_DFY = Variable::real("dtau1.dfy", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fy"),
+        DTAU1_DT = Variable::real("dtau1.dt", Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau1 / d t"),
+        TAU2_C0 = Variable::real("tau2.c0", Input, Continuous, 0.0).unit("N.m").describe("Torque model: tau2 = c0 + ..."),
+        DTAU2_DQ1 = Variable::real("dtau2.dq1", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q1"),
+        DTAU2_DQ2 = Variable::real("dtau2.dq2", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q2"),
+        DTAU2_DQD1 = Variable::real("dtau2.dqd1", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd1"),
+        DTAU2_DQD2 = Variable::real("dtau2.dqd2", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd2"),
+        DTAU2_DFX = Variable::real("dtau2.dfx", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fx"),
+        DTAU2_DFY = Variable::real("dtau2.dfy", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fy"),
+        DTAU2_DT = Variable::real("dtau2.dt", Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau2 / d t"),
         Q1 = Variable::real("q1", Output, Continuous, 0.0).unit("rad").display_unit("deg")
             .describe("Joint 1 angle, from +x").depends_on(&[]),
         Q2 = Variable::real("q2", Output, Continuous, 0.0).unit("rad").display_unit("deg")
@@ -48,25 +149,38 @@ fmi_export::declare_variables! {
         TIP_VY = Variable::real("tip.vy", Output, Continuous, 0.0).unit("m/s")
             .describe("Tool tip velocity y"),
         SENSOR_FX = Variable::real("sensor.fx", Output, Continuous, 0.0).unit("N")
-            .describe("Measured interaction force f on the environment, x (pushing the wall gives fx > 0)")
-            .depends_on(&["contact.fx"]),
+            .describe("Measured interaction force f on the environment, x (pushing the wall gives fx > 0); from the normal-law model at this FMU's own state while law.valid")
+            .depends_on(SENSOR_FX_DEPENDS),
         SENSOR_FY = Variable::real("sensor.fy", Output, Continuous, 0.0).unit("N")
             .describe("Measured interaction force f on the environment, y")
-            .depends_on(&["contact.fy"]),
+            .depends_on(SENSOR_FY_DEPENDS),
         PASSIVE_S = Variable::real("passive.s", Output, Continuous, 0.0).unit("m").display_unit("mm")
             .describe("Compression s of the passive element (0 for the rigid tool)"),
         PASSIVE_SD = Variable::real("passive.sd", Output, Continuous, 0.0).unit("m/s")
             .describe("Compression rate of the passive element"),
         APPLIED_TAU1 = Variable::real("applied.tau1", Output, Continuous, 0.0).unit("N.m")
-            .describe("Torque applied at joint 1 after the actuator limit")
-            .depends_on(&["tau1"]),
+            .describe("Torque applied at joint 1 after the actuator limit (from the torque model at this FMU's own state while torqueModel.valid)")
+            .depends_on(APPLIED_DEPENDS),
         APPLIED_TAU2 = Variable::real("applied.tau2", Output, Continuous, 0.0).unit("N.m")
             .describe("Torque applied at joint 2 after the actuator limit")
-            .depends_on(&["tau2"]),
+            .depends_on(APPLIED_DEPENDS),
         ENERGY_KINETIC = Variable::real("energy.kinetic", Output, Continuous, 0.0).unit("J")
             .describe("Kinetic energy of arm and tool"),
         ENERGY_POTENTIAL = Variable::real("energy.potential", Output, Continuous, 0.0).unit("J")
             .describe("Potential energy: gravity of links and tool, the passive spring and end stops"),
+        EVENT_FIRST_ONSET = Variable::real("event.firstOnset", Output, Continuous, 0.0).unit("s")
+            .describe("Time of the first contact onset (delta rising through 0) located inside a step with law.valid (the start time while event.onsets = 0)")
+            .depends_on(&[]),
+        EVENT_LAST_ONSET = Variable::real("event.lastOnset", Output, Continuous, 0.0).unit("s")
+            .describe("Time of the latest located contact onset (the start time while event.onsets = 0)")
+            .depends_on(&[]),
+        EVENT_LAST_LIFT_OFF = Variable::real("event.lastLiftOff", Output, Continuous, 0.0).unit("s")
+            .describe("Time of the latest located lift-off (delta falling through 0; the start time while event.liftOffs = 0)")
+            .depends_on(&[]),
+        SOLVER_STEP = Variable::real("solver.step", Local, Continuous, 0.0).unit("s")
+            .describe("The error control's proposal for its next internal step (carried from one communication step to the next)"),
+        SOLVER_HOLD_UNTIL = Variable::real("solver.holdUntil", Local, Continuous, 0.0).unit("s")
+            .describe("Until when the contact mode is held after its last switch (solver.minDwell)"),
         L1 = Variable::real("L1", Parameter, Fixed, 0.4).unit("m").min(0.0).describe("Length of link 1 (> 0)"),
         L2 = Variable::real("L2", Parameter, Fixed, 0.3).unit("m").min(0.0).describe("Length of link 2 (> 0)"),
         M1 = Variable::real("m1", Parameter, Fixed, 1.0).unit("kg").min(0.0).describe("Mass of link 1 (> 0)"),
@@ -111,7 +225,13 @@ fmi_export::declare_variables! {
         LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
             .describe("Actuator limit |tau2| (0 = no limit)"),
         SOLVER_MAX_STEP = Variable::real("solver.maxStep", Parameter, Fixed, 1e-5).unit("s").min(0.0)
-            .describe("Longest RK4 substep inside a communication step (> 0)"),
+            .describe("Longest RK4 substep inside a communication step with every input held (> 0)"),
+        SOLVER_MIN_DWELL = Variable::real("solver.minDwell", Parameter, Fixed, DEFAULT_MIN_DWELL).unit("s").min(0.0)
+            .describe("Least time a contact phase is held after a located switch while law.valid (>= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)"),
+        CONTACT_REST_TIME = Variable::real("contact.restTime", Parameter, Fixed, DEFAULT_REST_TIME).unit("s").min(0.0)
+            .describe("An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (>= 0; 0 never rests). Longer bounces are located one by one"),
+        SOLVER_TOLERANCE = Variable::real("solver.tolerance", Parameter, Fixed, DEFAULT_TOLERANCE).min(0.0)
+            .describe("Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (> 0)"),
     }
     integer {
         TOOL_KIND = Variable::integer("tool.kind", Parameter, Fixed, 0).min(0.0).max(2.0)
@@ -120,19 +240,45 @@ fmi_export::declare_variables! {
         SENSOR_LOCATION = Variable::integer("sensor.location", Parameter, Fixed, 0).min(0.0).max(1.0)
             .describe("Force sensor location")
             .choices(&[(0, "tool tip"), (1, "wrist, between flange and passive module")]),
+        EVENT_ONSETS = Variable::integer("event.onsets", Output, Discrete, 0)
+            .describe("Contact onsets located so far (delta rising through 0 inside a step with law.valid)")
+            .depends_on(&[]),
+        EVENT_LIFT_OFFS = Variable::integer("event.liftOffs", Output, Discrete, 0)
+            .describe("Lift-offs located so far (delta falling through 0)")
+            .depends_on(&[]),
+        SOLVER_MODE = Variable::integer("solver.mode", Local, Discrete, -1)
+            .describe("The contact phase the steps hold: 0 free, 1 pushing, 2 clipped, 3 resting on the surface (-1 before the first driven step)"),
+        SOLVER_STEPS = Variable::integer("solver.steps", Output, Discrete, 0)
+            .describe("Internal Dormand-Prince steps taken so far (0 while every input is held and RK4 substeps are taken)")
+            .depends_on(&[]),
     }
     boolean {
         SATURATED = Variable::boolean("applied.saturated", Output, Discrete, false)
             .describe("True while an actuator limit clips the commanded torque")
-            .depends_on(&["tau1", "tau2"]),
+            .depends_on(APPLIED_DEPENDS),
+        LAW_VALID = Variable::boolean("law.valid", Input, Discrete, false)
+            .describe("Normal-law model valid (from environment.law.valid): the contact force comes from law.* at this FMU's own state inside its steps; false holds contact.*"),
+        LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Input, Discrete, true)
+            .describe("Normal-law model: the disturbance acts only while delta > 0"),
+        TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Input, Discrete, false)
+            .describe("Torque model valid (from controller.torqueModel.valid): the torques come from tau<i>.c0 and dtau<i>.* inside the steps; false holds tau1, tau2"),
     }
 }
+
+/// The default of `solver.tolerance`.
+pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+/// The default of `solver.minDwell` (s).
+pub const DEFAULT_MIN_DWELL: f64 = 1e-7;
+/// The default of `contact.restTime` (s).
+pub const DEFAULT_REST_TIME: f64 = 1e-4;
 
 /// The plant with its checked parameters; its state lives in the FMU's values.
 #[derive(Clone, Debug)]
 pub struct Robot {
     params: PlantParams,
     max_substep: f64,
+    tolerance: f64,
+    min_dwell: f64,
     /// The state-only outputs of the last state they were computed for: a master reads
     /// the tip before and the sensor after setting the contact force, and only the second
     /// read depends on the new input.
@@ -148,6 +294,16 @@ impl Robot {
     /// The RK4 substep bound (`solver.maxStep`).
     pub fn max_substep(&self) -> f64 {
         self.max_substep
+    }
+
+    /// The error tolerance of the driven steps (`solver.tolerance`).
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The least dwell in a contact mode (`solver.minDwell`).
+    pub fn min_dwell(&self) -> f64 {
+        self.min_dwell
     }
 
     /// The initial state the parameters give (MODEL.md §2.4).
@@ -178,13 +334,114 @@ fn inputs_of(v: &Values) -> PlantInputs {
     }
 }
 
+/// The torque model inputs, row by row: c0, then the sensitivities to q1, q2, qd1, qd2,
+/// fx, fy and t.
+const TORQUE_MODEL: [[fmi_export::Real; 8]; 2] = [
+    [
+        TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
+    ],
+    [
+        TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
+    ],
+];
+
+/// What drives the plant from the communication point at `time`: the held inputs with
+/// the derivatives a master set, and the interface models whose `valid` input is true.
+fn drive_of(v: &Values, time: f64) -> Drive {
+    let law = v[LAW_VALID].then(|| NormalLaw {
+        surface: v[LAW_X],
+        c0: v[LAW_C0],
+        k: v[LAW_K],
+        d: v[LAW_D],
+        offset: v[LAW_OFFSET],
+        offset_rate: v[LAW_OFFSET_RATE],
+        gated: v[LAW_OFFSET_GATED],
+        friction: Friction {
+            mu: v[LAW_MU],
+            v_eps: v[LAW_V_EPS],
+        },
+    });
+    let torque = v[TORQUE_MODEL_VALID].then(|| {
+        let mut model = TorqueModel::default();
+        for (i, row) in TORQUE_MODEL.iter().enumerate() {
+            model.c0[i] = v[row[0]];
+            for j in 0..6 {
+                model.dy[(i, j)] = v[row[1 + j]];
+            }
+            model.dt[i] = v[row[7]];
+        }
+        model
+    });
+    Drive {
+        held: inputs_of(v),
+        rates: PlantInputs {
+            tau: Vector2::new(v.rate(TAU1), v.rate(TAU2)),
+            contact: Vector2::new(v.rate(CONTACT_FX), v.rate(CONTACT_FY)),
+            tau_dist: Vector2::new(v.rate(DIST_TAU1), v.rate(DIST_TAU2)),
+        },
+        start: time,
+        law,
+        torque,
+    }
+}
+
+/// The located events as they stand in the values (`start` is the start time, which the
+/// times read before the first event of their kind).
+fn events_of(v: &Values) -> ContactEvents {
+    let count = |x: i32| u64::try_from(x).unwrap_or(0);
+    let onsets = count(v[EVENT_ONSETS]);
+    ContactEvents {
+        onsets,
+        lift_offs: count(v[EVENT_LIFT_OFFS]),
+        first_onset: (onsets > 0).then_some(v[EVENT_FIRST_ONSET]),
+        last_onset: (onsets > 0).then_some(v[EVENT_LAST_ONSET]),
+        last_lift_off: (v[EVENT_LIFT_OFFS] > 0).then_some(v[EVENT_LAST_LIFT_OFF]),
+    }
+}
+
+/// The contact phase's code in `solver.mode`.
+fn mode_code(phase: ContactPhase) -> i32 {
+    match phase {
+        ContactPhase::Law(ContactMode::Free) => 0,
+        ContactPhase::Law(ContactMode::Pushing) => 1,
+        ContactPhase::Law(ContactMode::Clipped) => 2,
+        ContactPhase::Resting => 3,
+    }
+}
+
+fn mode_of(code: i32) -> Option<ContactPhase> {
+    match code {
+        0 => Some(ContactPhase::Law(ContactMode::Free)),
+        1 => Some(ContactPhase::Law(ContactMode::Pushing)),
+        2 => Some(ContactPhase::Law(ContactMode::Clipped)),
+        3 => Some(ContactPhase::Resting),
+        _ => None,
+    }
+}
+
+fn write_events(v: &mut Values, e: &ContactEvents) {
+    let count = |x: u64| i32::try_from(x).unwrap_or(i32::MAX);
+    v[EVENT_ONSETS] = count(e.onsets);
+    v[EVENT_LIFT_OFFS] = count(e.lift_offs);
+    if let Some(t) = e.first_onset {
+        v[EVENT_FIRST_ONSET] = t;
+    }
+    if let Some(t) = e.last_onset {
+        v[EVENT_LAST_ONSET] = t;
+    }
+    if let Some(t) = e.last_lift_off {
+        v[EVENT_LAST_LIFT_OFF] = t;
+    }
+}
+
 impl Model for Robot {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "robot",
         model_name: "Two-link robot arm with passive compliant tool",
         description: "A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force.",
         default_stop_time: 2.0,
-        default_step_size: 1e-5,
+        default_step_size: 1e-3,
+        can_interpolate_inputs: true,
     };
 
     fn variables() -> Vec<Variable> {
@@ -229,12 +486,31 @@ impl Model for Robot {
             },
             torque_limits: Vector2::new(v[LIMITS_TAU1], v[LIMITS_TAU2]),
             sensor_location,
+            rest_time: v[CONTACT_REST_TIME],
         };
         params.validate().map_err(|e| ModelError(e.to_string()))?;
         let max_substep = v[SOLVER_MAX_STEP];
         if !(max_substep.is_finite() && max_substep > 0.0) {
             return Err(ModelError(format!(
                 "parameter `solver.maxStep` = {max_substep}: must be finite and > 0"
+            )));
+        }
+        let tolerance = v[SOLVER_TOLERANCE];
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(ModelError(format!(
+                "parameter `solver.tolerance` = {tolerance}: must be finite and > 0"
+            )));
+        }
+        let rest_time = v[CONTACT_REST_TIME];
+        if !(rest_time.is_finite() && rest_time >= 0.0) {
+            return Err(ModelError(format!(
+                "parameter `contact.restTime` = {rest_time}: must be finite and >= 0"
+            )));
+        }
+        let min_dwell = v[SOLVER_MIN_DWELL];
+        if !(min_dwell.is_finite() && min_dwell >= 0.0) {
+            return Err(ModelError(format!(
+                "parameter `solver.minDwell` = {min_dwell}: must be finite and >= 0"
             )));
         }
         for (name, x) in [
@@ -252,23 +528,42 @@ impl Model for Robot {
         Ok(Robot {
             params,
             max_substep,
+            tolerance,
+            min_dwell,
             observed: None,
         })
     }
 
-    fn start(&mut self, v: &mut Values, _time: f64) {
+    fn start(&mut self, v: &mut Values, time: f64) {
         v[Q1] = v[INIT_Q1];
         v[Q2] = v[INIT_Q2];
         v[QD1] = v[INIT_QD1];
         v[QD2] = v[INIT_QD2];
         v[PASSIVE_S] = 0.0;
         v[PASSIVE_SD] = 0.0;
+        v[SOLVER_STEP] = 0.0;
+        v[SOLVER_HOLD_UNTIL] = time;
+        v[SOLVER_MODE] = -1;
+        v[SOLVER_STEPS] = 0;
+        v[EVENT_ONSETS] = 0;
+        v[EVENT_LIFT_OFFS] = 0;
+        v[EVENT_FIRST_ONSET] = time;
+        v[EVENT_LAST_ONSET] = time;
+        v[EVENT_LAST_LIFT_OFF] = time;
     }
 
-    fn update_outputs(&mut self, v: &mut Values, _time: f64, _log: &mut Log) {
+    fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {
         let state = state_of(v);
-        let inputs = inputs_of(v);
+        let drive = drive_of(v, time);
         let p = &self.params;
+        // With a model valid the measured force and the applied torque are those of the
+        // models at this state: no master's lag reaches them.
+        let (sensor, commanded) = if drive.law.is_some() || drive.torque.is_some() {
+            let u = p.driven_inputs(time, &state, &drive, mode_of(v[SOLVER_MODE]));
+            (u.sensor, u.inputs.tau)
+        } else {
+            (p.sensor_force(&state, drive.held.contact), drive.held.tau)
+        };
         let observation = match self.observed {
             Some((seen, observation)) if seen == state => observation,
             _ => {
@@ -277,8 +572,7 @@ impl Model for Robot {
                 observation
             }
         };
-        let sensor = p.sensor_force(&state, inputs.contact);
-        let applied = p.applied_torque(inputs.tau);
+        let applied = p.applied_torque(commanded);
         v[TIP_X] = observation.tip.x;
         v[TIP_Y] = observation.tip.y;
         v[TIP_VX] = observation.tip_velocity.x;
@@ -287,7 +581,7 @@ impl Model for Robot {
         v[SENSOR_FY] = sensor.y;
         v[APPLIED_TAU1] = applied.x;
         v[APPLIED_TAU2] = applied.y;
-        v[SATURATED] = applied != inputs.tau;
+        v[SATURATED] = applied != commanded;
         v[ENERGY_KINETIC] = observation.kinetic_energy;
         v[ENERGY_POTENTIAL] = observation.potential_energy;
     }
@@ -295,12 +589,16 @@ impl Model for Robot {
     fn do_step(
         &mut self,
         v: &mut Values,
-        _time: f64,
+        time: f64,
         step: f64,
         _log: &mut Log,
     ) -> Result<(), ModelError> {
+        let drive = drive_of(v, time);
+        if !drive.is_held() {
+            return self.driven_step(v, time, step, &drive);
+        }
         let mut state = state_of(v);
-        let inputs = inputs_of(v);
+        let inputs = drive.held;
         // The outputs read before this step were computed at this very state: their sines
         // and cosines serve the first RK4 stage.
         let trig = match self.observed {
@@ -333,11 +631,90 @@ impl Model for Robot {
     }
 
     fn max_step_size(&self) -> f64 {
+        // The bound of the held-input path; the driven one's cost follows the physics,
+        // not the step.
         self.max_substep * MAX_SUBSTEPS_PER_STEP
     }
 
     fn equations_html() -> &'static str {
         include_str!("equations.html")
+    }
+}
+
+impl Robot {
+    /// A step with inputs that are not held: the interface models of MODEL.md §11.3 or
+    /// inputs extrapolated with their derivatives, under error control, every contact
+    /// onset and lift-off located. The new state is written only once it is complete.
+    fn driven_step(
+        &mut self,
+        v: &mut Values,
+        time: f64,
+        step: f64,
+        drive: &Drive,
+    ) -> Result<(), ModelError> {
+        if let Some((name, value, rule)) = drive.law.as_ref().and_then(NormalLaw::defect) {
+            return Err(ModelError(format!("input `{name}` = {value}: {rule}")));
+        }
+        let mut state = state_of(v);
+        let mut memory = Memory {
+            step: v[SOLVER_STEP],
+            mode: mode_of(v[SOLVER_MODE]),
+            hold_until: v[SOLVER_HOLD_UNTIL],
+        };
+        let mut counters = Counters {
+            steps: u64::try_from(v[SOLVER_STEPS]).unwrap_or(0),
+            ..Counters::default()
+        };
+        let mut events = events_of(v);
+        self.params
+            .advance_driven(
+                &mut state,
+                time,
+                step,
+                drive,
+                &Settings {
+                    tolerance: self.tolerance,
+                    max_step: f64::INFINITY,
+                    min_dwell: self.min_dwell,
+                },
+                &mut memory,
+                &mut counters,
+                |s| events.record(&s),
+            )
+            .map_err(|e| {
+                ModelError(format!(
+                    "{e} (solver.tolerance = {}; the inputs were tau = ({}, {}) N.m, contact = ({}, {}) N, law.valid = {}, torqueModel.valid = {})",
+                    self.tolerance,
+                    drive.held.tau.x,
+                    drive.held.tau.y,
+                    drive.held.contact.x,
+                    drive.held.contact.y,
+                    drive.law.is_some(),
+                    drive.torque.is_some()
+                ))
+            })?;
+        let finite = state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite())
+            && state.s.is_finite()
+            && state.sd.is_finite();
+        if !finite {
+            return Err(ModelError(format!(
+                "the plant state became non-finite within the step from t = {time} (law.valid = {}, torqueModel.valid = {})",
+                drive.law.is_some(),
+                drive.torque.is_some()
+            )));
+        }
+        v[Q1] = state.q.x;
+        v[Q2] = state.q.y;
+        v[QD1] = state.qd.x;
+        v[QD2] = state.qd.y;
+        v[PASSIVE_S] = state.s;
+        v[PASSIVE_SD] = state.sd;
+        v[SOLVER_STEP] = memory.step;
+        v[SOLVER_MODE] = memory.mode.map_or(-1, mode_code);
+        v[SOLVER_HOLD_UNTIL] = memory.hold_until;
+        v[SOLVER_STEPS] = i32::try_from(counters.steps).unwrap_or(i32::MAX);
+        write_events(v, &events);
+        Ok(())
     }
 }
 

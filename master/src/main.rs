@@ -21,10 +21,12 @@ use std::process::ExitCode;
 
 const USAGE: &str = "usage:
   cosim run   [--scenario NAME] [--fmu-dir DIR] [--step H] [--stop T] [--output-interval DT]
-              [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv] [--quiet]
+              [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv] [--held-inputs] [--quiet]
   cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving] [--quiet]
   cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
-              [--step H] [--set ...] [--out FILE.csv]
+              [--step H] [--set ...] [--out FILE.csv] [--held-inputs]
+  (--held-inputs leaves the interface models of MODEL.md §11 unconnected: every input is
+   held over a step, as with a master that ignores them)
   cosim report [--results DIR] [--step H] [--no-halving]  (the report from a paper run's CSVs)
   cosim list  (the scenarios)";
 
@@ -44,6 +46,7 @@ struct Options {
     jobs: usize,
     halving: bool,
     quiet: bool,
+    interface_models: bool,
 }
 
 fn number(flag: &str, value: Option<String>) -> Result<f64, MasterError> {
@@ -72,6 +75,7 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
         jobs: paper::default_threads(),
         halving: true,
         quiet: false,
+        interface_models: true,
     };
     let mut args = args.peekable();
     while let Some(flag) = args.next() {
@@ -125,6 +129,7 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
             }
             "--no-halving" => o.halving = false,
             "--quiet" => o.quiet = true,
+            "--held-inputs" => o.interface_models = false,
             other => return Err(MasterError(format!("unknown option '{other}'\n{USAGE}"))),
         }
     }
@@ -138,14 +143,19 @@ fn halved(o: &Options, scenario: &Scenario) -> bool {
     o.halving && scenario.family != Family::VariablePublishedGains
 }
 
-/// The communication step of `scenario`: `--step` if given, else its own.
-fn step_of(o: &Options, scenario: &Scenario) -> f64 {
-    o.step.unwrap_or(scenario.communication_step)
+/// The communication step of every run: `--step` if given, else the default.
+fn step_of(o: &Options) -> f64 {
+    o.step.unwrap_or(DEFAULT_STEP)
 }
 
 fn run(o: &Options) -> Result<ExitCode, MasterError> {
     paper::ensure_fmus(&o.fmu_dir)?;
-    let mut system = System::load(&SystemSpec::paper(&o.fmu_dir))?;
+    let spec = if o.interface_models {
+        SystemSpec::paper(&o.fmu_dir)
+    } else {
+        SystemSpec::paper_held(&o.fmu_dir)
+    };
+    let mut system = System::load(&spec)?;
     let mut assignments = o.scenario.map(Assignment::of_scenario).unwrap_or_default();
     assignments.extend(o.sets.iter().cloned());
     let stop = o.stop.or(o.scenario.map(|s| s.stop_time)).unwrap_or(2.0);
@@ -159,10 +169,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
         &RunOptions {
             start_time: 0.0,
             stop_time: stop,
-            step: o
-                .step
-                .or(o.scenario.map(|s| s.communication_step))
-                .unwrap_or(DEFAULT_STEP),
+            step: step_of(o),
             output_interval: o.output_interval,
             csv: Some(out.clone()),
             progress: (!o.quiet).then_some(label),
@@ -186,18 +193,19 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
         .iter()
         .map(|s| Job {
             scenario: s,
-            step: step_of(o, s),
+            step: step_of(o),
             output_interval: o.output_interval,
             csv: o.results.join(format!("{}.csv", s.name)),
             overrides: o.sets.clone(),
             progress: !o.quiet,
+            interface_models: true,
         })
         .collect();
     if o.halving {
         jobs.extend(SCENARIOS.iter().filter(|s| halved(o, s)).map(|s| {
             Job {
                 scenario: s,
-                step: step_of(o, s) / 2.0,
+                step: step_of(o) / 2.0,
                 output_interval: o.output_interval,
                 csv: o
                     .results
@@ -205,6 +213,7 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
                     .join(format!("{}.csv", s.name)),
                 overrides: o.sets.clone(),
                 progress: !o.quiet,
+                interface_models: true,
             }
         }));
     }
@@ -240,7 +249,7 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
         .iter()
         .map(|s| ScenarioResult {
             scenario: s,
-            step: step_of(o, s),
+            step: step_of(o),
             csv: o.results.join(format!("{}.csv", s.name)),
             halved_csv: halved(o, s).then(|| {
                 o.results
@@ -285,11 +294,12 @@ fn check(o: &Options) -> Result<ExitCode, MasterError> {
         &o.fmu_dir,
         &Job {
             scenario,
-            step: step_of(o, scenario),
+            step: step_of(o),
             output_interval: o.output_interval,
             csv: out.clone(),
             overrides: o.sets.clone(),
             progress: !o.quiet,
+            interface_models: o.interface_models,
         },
     )?;
     let result = cosim::csv::read(&out).map_err(MasterError)?;

@@ -78,6 +78,8 @@ pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
         reference: *controller.reference(),
         environment: *environment.params(),
         max_substep: robot.max_substep(),
+        tolerance: robot.tolerance(),
+        min_dwell: robot.min_dwell(),
     };
     let initial: PlantState = robot::Robot::initial_state(&robot_values);
     Ok(Monolithic::new(params, initial))

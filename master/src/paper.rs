@@ -9,9 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
 
-/// The communication step of a `run` without a scenario; a scenario brings its own
-/// (`Scenario::communication_step`, chosen by the report's halving check).
-pub const DEFAULT_STEP: f64 = 1e-5;
+pub use fmu_packer::system::COMMUNICATION_STEP as DEFAULT_STEP;
 /// Sampling of the result files and the statistics (MODEL.md §8).
 pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
 
@@ -81,11 +79,19 @@ pub struct Job {
     pub csv: PathBuf,
     pub overrides: Vec<Assignment>,
     pub progress: bool,
+    /// Whether the interface models of MODEL.md §11 are connected (else every input is
+    /// held over a step).
+    pub interface_models: bool,
 }
 
 /// Runs one job with its own FMU instances.
 pub fn run_job(fmu_dir: &Path, job: &Job) -> Result<RunSummary, MasterError> {
-    let mut system = System::load(&SystemSpec::paper(fmu_dir))?;
+    let spec = if job.interface_models {
+        SystemSpec::paper(fmu_dir)
+    } else {
+        SystemSpec::paper_held(fmu_dir)
+    };
+    let mut system = System::load(&spec)?;
     let mut assignments = Assignment::of_scenario(job.scenario);
     assignments.extend(job.overrides.iter().cloned());
     system

@@ -17,8 +17,19 @@ pub struct SystemSpec {
 }
 
 impl SystemSpec {
-    /// The paper's system (MODEL.md §6) from the FMUs in `fmu_dir`.
+    /// The paper's system (MODEL.md §6, with the interface models of §11) from the FMUs in
+    /// `fmu_dir`.
     pub fn paper(fmu_dir: &Path) -> SystemSpec {
+        Self::paper_connected(fmu_dir, true)
+    }
+
+    /// The paper's system with only the connections of MODEL.md §6: the FMUs hold their
+    /// inputs over each step, as with a master that ignores the interface models.
+    pub fn paper_held(fmu_dir: &Path) -> SystemSpec {
+        Self::paper_connected(fmu_dir, false)
+    }
+
+    fn paper_connected(fmu_dir: &Path, interface_models: bool) -> SystemSpec {
         SystemSpec {
             components: COMPONENTS
                 .iter()
@@ -31,6 +42,7 @@ impl SystemSpec {
                 .collect(),
             connections: CONNECTIONS
                 .iter()
+                .filter(|c| interface_models || !c.interface_model)
                 .map(|c| {
                     (
                         c.from.0.to_owned(),

@@ -100,7 +100,7 @@ fn static_contact_settles_to_the_desired_force_for_each_tool() {
 /// step, the reference integrated at a tenth of it.
 fn coupling_errors(name: &str) -> [(f64, f64); 2] {
     let s = scenario(name).unwrap();
-    let step = s.communication_step;
+    let step = fmu_packer::system::COMMUNICATION_STEP;
     let assignments = Assignment::of_scenario(s);
     let cosim = run(
         &SystemSpec::paper(&fmu_dir()),

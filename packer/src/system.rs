@@ -34,6 +34,9 @@ pub const COMPONENTS: &[Component] = &[
 pub struct Connection {
     pub from: (&'static str, &'static str),
     pub to: (&'static str, &'static str),
+    /// Whether it carries an interface model (MODEL.md §11) rather than a value of §6:
+    /// a master that leaves these out runs the FMUs with held inputs.
+    pub interface_model: bool,
 }
 
 const fn wire(
@@ -45,10 +48,11 @@ const fn wire(
     Connection {
         from: (from, output),
         to: (to, input),
+        interface_model: false,
     }
 }
 
-/// MODEL.md §6.
+/// MODEL.md §6, then the interface models of §11 (same names on both sides).
 pub const CONNECTIONS: &[Connection] = &[
     wire("robot", "tip.x", "environment", "tip.x"),
     wire("robot", "tip.y", "environment", "tip.y"),
@@ -64,7 +68,49 @@ pub const CONNECTIONS: &[Connection] = &[
     wire("robot", "sensor.fy", "controller", "force.fy"),
     wire("controller", "tau1", "robot", "tau1"),
     wire("controller", "tau2", "robot", "tau2"),
+    model("environment", "law.valid"),
+    model("environment", "law.x"),
+    model("environment", "law.c0"),
+    model("environment", "law.k"),
+    model("environment", "law.d"),
+    model("environment", "law.offset"),
+    model("environment", "law.offsetRate"),
+    model("environment", "law.offsetGated"),
+    model("environment", "law.mu"),
+    model("environment", "law.vEps"),
+    model("controller", "torqueModel.valid"),
+    model("controller", "tau1.c0"),
+    model("controller", "dtau1.dq1"),
+    model("controller", "dtau1.dq2"),
+    model("controller", "dtau1.dqd1"),
+    model("controller", "dtau1.dqd2"),
+    model("controller", "dtau1.dfx"),
+    model("controller", "dtau1.dfy"),
+    model("controller", "dtau1.dt"),
+    model("controller", "tau2.c0"),
+    model("controller", "dtau2.dq1"),
+    model("controller", "dtau2.dq2"),
+    model("controller", "dtau2.dqd1"),
+    model("controller", "dtau2.dqd2"),
+    model("controller", "dtau2.dfx"),
+    model("controller", "dtau2.dfy"),
+    model("controller", "dtau2.dt"),
 ];
+
+/// An interface model signal of MODEL.md §11 from `from` to the robot input of the same
+/// name.
+const fn model(from: &'static str, signal: &'static str) -> Connection {
+    Connection {
+        interface_model: true,
+        ..wire(from, signal, "robot", signal)
+    }
+}
+
+/// The communication step of every scenario and of a run without one (s). The interface
+/// models of MODEL.md §11 make the answer independent of it down to the statistics'
+/// tolerance (the report's step study halves it); with held inputs the fixed runs need
+/// steps of about 1e-6 s.
+pub const COMMUNICATION_STEP: f64 = 1e-3;
 
 /// A parameter value as given to an FMU.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,16 +168,6 @@ pub struct Scenario {
     /// 0 rigid, 1 spring, 2 spring-damper.
     pub tool_kind: i32,
     pub stop_time: f64,
-    /// The communication step of the run. For a fixed run, the largest of 2e-6, 1e-6 and
-    /// 5e-7 s at which halving it changes no reported statistic by more than 1 %, where
-    /// one of them does (the report shows it). The fixed runs resolve one stiff impact:
-    /// the wall force changes by K_env v h within a step and the controller's torque is
-    /// held over it. The rigid tool, whose sampled peak sits on the flank just after the
-    /// impact, needs 5e-7 s (1.4 % at 1e-6 s); the spring tool meets it at 1e-6 s (1.9 %
-    /// at 2e-6 s); the spring-damper's sampled overshoot meets it at none of them and runs
-    /// at 1e-6 s. The variable runs chatter at the wall, so their statistics are averages
-    /// over many bounces: 1e-5 s.
-    pub communication_step: f64,
     pub settings: &'static [Setting],
 }
 
@@ -185,7 +221,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 0,
         stop_time: 2.0,
-        communication_step: 5e-7,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -203,7 +238,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 1,
         stop_time: 2.0,
-        communication_step: 1e-6,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -223,7 +257,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Fixed,
         tool_kind: 2,
         stop_time: 2.0,
-        communication_step: 1e-6,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -243,7 +276,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 0,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -266,7 +298,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 1,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -291,7 +322,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::Variable,
         tool_kind: 2,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -316,7 +346,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 0,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -339,7 +368,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 1,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],
@@ -364,7 +392,6 @@ pub const SCENARIOS: &[Scenario] = &[
         family: Family::VariablePublishedGains,
         tool_kind: 2,
         stop_time: 22.5,
-        communication_step: 1e-5,
         settings: settings![
             KELVIN_VOIGT[0],
             KELVIN_VOIGT[1],

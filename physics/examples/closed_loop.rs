@@ -1,5 +1,9 @@
 //! Runs a fixed-environment scenario monolithically and prints a few statistics
-//! (`cargo run --release -p contact-physics --example closed_loop -- KIND STEP STOP`).
+//! (`cargo run --release -p contact-physics --example closed_loop -- KIND STEP STOP [METHOD]`,
+//! METHOD one of `held` (the default: sample and hold, as a master without the interface
+//! models), `continuous` (one ODE, RK4), `models` (the interface models of MODEL.md §11,
+//! as the FMUs with them connected), `located` (one ODE with the contact located, error
+//! tolerance 1e-12)).
 use contact_physics::controller::ControllerParams;
 use contact_physics::double_s::{DoubleS, DoubleSLimits};
 use contact_physics::environment::EnvironmentParams;
@@ -11,7 +15,8 @@ fn main() {
     let kind: i32 = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(0);
     let h: f64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(1e-5);
     let stop: f64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(2.0);
-    let continuous = args.get(4).is_some_and(|s| s == "continuous");
+    let method = args.get(4).map(String::as_str).unwrap_or("held");
+    let wall_model: i32 = args.get(5).map(|s| s.parse().unwrap()).unwrap_or(2);
     let plant = PlantParams {
         tool: ToolParams {
             kind: ToolKind::try_from(kind).unwrap(),
@@ -23,10 +28,16 @@ fn main() {
         plant,
         controller: ControllerParams::default(),
         reference: DoubleS::plan(0.0, 0.45, 0.0, 0.0, DoubleSLimits::default(), 0.0).unwrap(),
-        environment: EnvironmentParams::default(),
+        environment: EnvironmentParams {
+            model: contact_physics::environment::WallModel::try_from(wall_model).unwrap(),
+            ..EnvironmentParams::default()
+        },
         max_substep: 1e-5,
+        tolerance: 1e-10,
+        min_dwell: 1e-5,
     };
     let mut sys = Monolithic::new(params, PlantState::at_rest(DEFAULT_INITIAL_Q));
+    let started = std::time::Instant::now();
     let n = (stop / h).round() as usize;
     let every = ((1e-3 / h).round() as usize).max(1);
     let (mut xs, mut fs, mut t1) = (Vec::new(), Vec::new(), Vec::new());
@@ -38,10 +49,24 @@ fn main() {
             t1.push(s.control.tau.x);
         }
         if i < n {
-            if continuous {
-                sys.step_continuous(h);
-            } else {
-                sys.step_sample_and_hold(h);
+            match method {
+                "continuous" => sys.step_continuous(h),
+                "models" => {
+                    sys.step_with_models(h).unwrap();
+                }
+                "located" => sys
+                    .step_located(
+                        h,
+                        &contact_physics::dopri5::Settings {
+                            tolerance: 1e-12,
+                            max_step: f64::INFINITY,
+                            min_dwell: 1e-6,
+                        },
+                    )
+                    .unwrap(),
+                _ => {
+                    sys.step_sample_and_hold(h);
+                }
             }
         }
     }
@@ -59,4 +84,10 @@ fn main() {
     println!("fx    {:?}", stat(&fs));
     println!("tau1  {:?}", stat(&t1));
     println!("final x {} fx {}", xs.last().unwrap(), fs.last().unwrap());
+    println!(
+        "{:.3} s; internal steps {:?}; events {:?}",
+        started.elapsed().as_secs_f64(),
+        sys.counters,
+        sys.events
+    );
 }

@@ -12,6 +12,8 @@
 use nalgebra::Vector2;
 
 use crate::arm::ParamError;
+pub use crate::contact::ContactOutput;
+use crate::contact::{ContactMode, Friction, Guards, NormalLaw, contact_output};
 
 /// Constitutive law of the wall's normal force (`wall.model`).
 #[repr(i32)]
@@ -140,20 +142,9 @@ impl Default for EnvironmentParams {
     }
 }
 
-/// What the environment returns for one tip state.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct ContactOutput {
-    /// F on the tool tip, (−(Fn + d), Ft) (N): `force.fx`, `force.fy`.
-    pub force: Vector2<f64>,
-    /// Fn + d, with d counted only when it applies (N): `force.normal`.
-    pub normal: f64,
-    /// δ = x − `wall.x`, signed, > 0 inside the wall (m): `penetration`.
-    pub penetration: f64,
-    /// δ > 0: `inContact`.
-    pub in_contact: bool,
-    /// F·v, the power delivered to the tool (W): `power`.
-    pub power: f64,
-}
+/// The least look-ahead (m) of the free-space Hunt–Crossley chord of [`EnvironmentParams::law`]:
+/// a tip at rest or moving away still gets a finite stiffness should it touch.
+pub const HUNT_CROSSLEY_MIN_CHORD: f64 = 1e-6;
 
 impl EnvironmentParams {
     /// Checks every parameter, whatever the wall model, so that switching
@@ -210,6 +201,38 @@ impl EnvironmentParams {
         }
     }
 
+    /// The wall's own normal force at penetration δ and rate δ̇, unclipped. Outside the
+    /// wall it is the law's smooth continuation (a Hunt–Crossley δⁿ is 0 there), which
+    /// an integrator holding the pushing branch over a step evaluates.
+    #[inline]
+    pub fn push(&self, penetration: f64, rate: f64) -> f64 {
+        match self.model {
+            WallModel::None => 0.0,
+            WallModel::Elastic => self.k * penetration,
+            WallModel::KelvinVoigt => self.k * penetration + self.d * rate,
+            WallModel::HuntCrossley => {
+                penetration.max(0.0).powf(self.n) * (self.k + self.lambda * rate)
+            }
+        }
+    }
+
+    /// The guards of the contact mode at a tip x and normal speed vx.
+    #[inline]
+    pub fn guards(&self, tip_x: f64, tip_vx: f64) -> Guards {
+        let penetration = tip_x - self.wall_x;
+        Guards {
+            penetration,
+            push: self.push(penetration, tip_vx),
+        }
+    }
+
+    fn friction(&self) -> Friction {
+        Friction {
+            mu: self.mu,
+            v_eps: self.v_eps,
+        }
+    }
+
     /// The force on the tool for a tip at `tip_position` moving at `tip_velocity`
     /// (world frame, MODEL §1) at time `t`.
     pub fn contact(
@@ -218,41 +241,86 @@ impl EnvironmentParams {
         tip_position: Vector2<f64>,
         tip_velocity: Vector2<f64>,
     ) -> ContactOutput {
-        let penetration = tip_position.x - self.wall_x;
-        let rate = tip_velocity.x;
-        let in_contact = penetration > 0.0;
-        let wall = if in_contact {
-            let raw = match self.model {
-                WallModel::None => 0.0,
-                WallModel::Elastic => self.k * penetration,
-                WallModel::KelvinVoigt => self.k * penetration + self.d * rate,
-                WallModel::HuntCrossley => penetration.powf(self.n) * (self.k + self.lambda * rate),
-            };
-            // The wall never pulls; written so that a NaN stays visible.
-            if raw < 0.0 { 0.0 } else { raw }
-        } else {
-            0.0
+        self.contact_in(None, t, tip_position, tip_velocity)
+    }
+
+    /// [`Self::contact`] in `mode` (the branch an integrator holds over a step), or in the
+    /// mode of the guards.
+    #[inline]
+    pub fn contact_in(
+        &self,
+        mode: Option<ContactMode>,
+        t: f64,
+        tip_position: Vector2<f64>,
+        tip_velocity: Vector2<f64>,
+    ) -> ContactOutput {
+        let guards = self.guards(tip_position.x, tip_velocity.x);
+        let mode = mode.unwrap_or_else(|| guards.mode());
+        let gated = self.disturbance.gating == DisturbanceGating::Contact;
+        let applies = self.disturbance.enabled && (mode != ContactMode::Free || !gated);
+        let disturbance = if applies { self.disturbance_at(t) } else { 0.0 };
+        contact_output(
+            mode,
+            guards,
+            disturbance,
+            gated,
+            self.friction(),
+            tip_velocity,
+        )
+    }
+
+    /// The affine local model of the law about the tip state at time `t` (MODEL.md
+    /// §11.1), valid until the next communication point, `horizon` seconds ahead.
+    ///
+    /// Exact for the elastic and Kelvin–Voigt walls (c0 = 0, k = K, d = D) and for no
+    /// wall. For Hunt–Crossley, Fn = δⁿ (K + λ δ̇): inside the wall the tangent at the
+    /// tip's (δ0, δ̇0), k = n δ0ⁿ⁻¹ (K + λ δ̇0), d = λ δ0ⁿ, c0 = Fn(δ0, δ̇0) − k δ0 − d δ̇0;
+    /// outside, the chord from the surface to the penetration δc the tip would reach in
+    /// `horizon` at its normal speed (at least [`HUNT_CROSSLEY_MIN_CHORD`]),
+    /// k = K δcⁿ⁻¹, d = λ δcⁿ, c0 = 0. The disturbance enters as its tangent at `t`.
+    pub fn law(
+        &self,
+        t: f64,
+        tip_position: Vector2<f64>,
+        tip_velocity: Vector2<f64>,
+        horizon: f64,
+    ) -> NormalLaw {
+        let (c0, k, d) = match self.model {
+            WallModel::None => (0.0, 0.0, 0.0),
+            WallModel::Elastic => (0.0, self.k, 0.0),
+            WallModel::KelvinVoigt => (0.0, self.k, self.d),
+            WallModel::HuntCrossley => {
+                let delta = tip_position.x - self.wall_x;
+                let rate = tip_velocity.x;
+                if delta > 0.0 {
+                    let dn = delta.powf(self.n);
+                    let k = self.n * dn / delta * (self.k + self.lambda * rate);
+                    let d = self.lambda * dn;
+                    (self.push(delta, rate) - k * delta - d * rate, k, d)
+                } else {
+                    let chord = (rate * horizon).max(HUNT_CROSSLEY_MIN_CHORD);
+                    let cn = chord.powf(self.n);
+                    (0.0, self.k * cn / chord, self.lambda * cn)
+                }
+            }
         };
-        let disturbance_applies = self.disturbance.enabled
-            && (in_contact || self.disturbance.gating == DisturbanceGating::Always);
-        let disturbance = if disturbance_applies {
-            self.disturbance_at(t)
+        let dist = &self.disturbance;
+        let (offset, offset_rate) = if dist.enabled {
+            let omega = std::f64::consts::TAU / dist.period;
+            let rate = dist.amplitude * omega * (omega * t + dist.phase).cos();
+            (self.disturbance_at(t) - rate * t, rate)
         } else {
-            0.0
+            (0.0, 0.0)
         };
-        let normal = wall + disturbance;
-        let tangential = if in_contact && self.mu != 0.0 {
-            -self.mu * normal.max(0.0) * (tip_velocity.y / self.v_eps).tanh()
-        } else {
-            0.0
-        };
-        let force = Vector2::new(-normal, tangential);
-        ContactOutput {
-            force,
-            normal,
-            penetration,
-            in_contact,
-            power: force.dot(&tip_velocity),
+        NormalLaw {
+            surface: self.wall_x,
+            c0,
+            k,
+            d,
+            offset,
+            offset_rate,
+            gated: dist.gating == DisturbanceGating::Contact,
+            friction: self.friction(),
         }
     }
 }
@@ -513,6 +581,108 @@ mod tests {
         assert_close(c.force.y, 50.5 * 2f64.tanh(), 1e-6);
         assert_close(c.power, c.force.x * 0.01 + c.force.y * -0.002, 1e-12);
         assert!(c.power < 0.0);
+    }
+
+    /// Tip states inside and outside the wall, moving in and out.
+    fn tip_states() -> Vec<(Vector2<f64>, Vector2<f64>)> {
+        let mut out = Vec::new();
+        for x in [0.45, 0.4999999, 0.5, 0.5000001, 0.50001, 0.5004, 0.503] {
+            for vx in [-2.0, -0.1, 0.0, 0.1, 3.0] {
+                out.push((tip(x, 0.3), tip(vx, 0.02)));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_published_law_is_exact_for_the_linear_walls() {
+        for model in [WallModel::None, WallModel::Elastic, WallModel::KelvinVoigt] {
+            for (mu, gating) in [
+                (0.0, DisturbanceGating::Contact),
+                (0.4, DisturbanceGating::Always),
+            ] {
+                let p = EnvironmentParams {
+                    model,
+                    mu,
+                    ..disturbed(gating)
+                };
+                let t = 7.3;
+                for (at, v) in tip_states() {
+                    // Taken about any tip state, the law gives the environment's force
+                    // at every other one, bit for bit, at the time it was taken.
+                    let law = p.law(t, tip(0.49, 0.3), tip(0.1, 0.0), 1e-3);
+                    assert_eq!(
+                        law.contact_in(None, t, at, v),
+                        p.contact(t, at, v),
+                        "{model:?} {at} {v}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_disturbance_tangent_is_second_order_in_time() {
+        let p = disturbed(DisturbanceGating::Contact);
+        let (t0, h) = (4.0, 1e-3);
+        let law = p.law(t0, tip(0.501, 0.0), tip(0.0, 0.0), h);
+        let d = &p.disturbance;
+        let omega = std::f64::consts::TAU / d.period;
+        // |d − tangent| <= A ω² h² / 2 over the step, and exact at t0.
+        let bound = d.amplitude * omega * omega * h * h / 2.0;
+        for k in 0..=10 {
+            let t = t0 + h * k as f64 / 10.0;
+            let err = (law.offset + law.offset_rate * t - p.disturbance_at(t)).abs();
+            assert!(err <= bound * 1.0001 + 1e-12, "t = {t}: {err} > {bound}");
+        }
+        assert!((law.offset + law.offset_rate * t0 - p.disturbance_at(t0)).abs() < 1e-12);
+        assert!(bound < 5e-6, "{bound}");
+    }
+
+    /// Hunt–Crossley's published tangent against the law over a step: the error is the
+    /// Taylor remainder, |ΔFn| <= ½ max|∂²Fn/∂δ²| Δδ² (λ = 0).
+    #[test]
+    fn the_hunt_crossley_tangent_error_is_its_taylor_remainder() {
+        let p = EnvironmentParams {
+            model: WallModel::HuntCrossley,
+            ..EnvironmentParams::default()
+        };
+        // 10 N of contact: δ0 = (10 / K)^(1/n) = 0.464 mm.
+        let delta0 = (10.0f64 / p.k).powf(1.0 / p.n);
+        let law = p.law(0.0, tip(0.5 + delta0, 0.0), tip(0.0, 0.0), 1e-3);
+        let fn_at = |delta: f64| p.contact(0.0, tip(0.5 + delta, 0.0), tip(0.0, 0.0)).normal;
+        assert!(
+            (law.contact_in(None, 0.0, tip(0.5 + delta0, 0.0), tip(0.0, 0.0))
+                .normal
+                - 10.0)
+                .abs()
+                < 1e-9
+        );
+        for step in [1e-6, 1e-5, 5e-5] {
+            for delta in [delta0 - step, delta0 + step] {
+                let model = law
+                    .contact_in(None, 0.0, tip(0.5 + delta, 0.0), tip(0.0, 0.0))
+                    .normal;
+                let err = (model - fn_at(delta)).abs();
+                let lo = delta.min(delta0);
+                let bound = 0.5 * p.n * (p.n - 1.0) * p.k * lo.powf(p.n - 2.0) * step * step;
+                assert!(err <= bound * 1.0001, "Δδ = {step}: {err} > {bound}");
+            }
+        }
+        // 10 µm around 10 N (0.1 m/s for 0.1 ms): 1.7 mN, 0.017 % of the force.
+        let err = (law
+            .contact_in(None, 0.0, tip(0.5 + delta0 + 1e-5, 0.0), tip(0.0, 0.0))
+            .normal
+            - fn_at(delta0 + 1e-5))
+        .abs();
+        assert!(err < 2e-3 && err > 1e-3, "{err}");
+        // Outside: the chord to the penetration one step ahead at the tip's speed.
+        let law = p.law(0.0, tip(0.49995, 0.0), tip(0.1, 0.0), 1e-3);
+        let chord = 1e-4f64;
+        assert!((law.k - p.k * chord.powf(p.n - 1.0)).abs() < 1e-6 * law.k);
+        assert_eq!((law.c0, law.d), (0.0, 0.0));
+        let law = p.law(0.0, tip(0.49995, 0.0), tip(-0.1, 0.0), 1e-3);
+        assert!((law.k - p.k * HUNT_CROSSLEY_MIN_CHORD.powf(p.n - 1.0)).abs() < 1e-6 * law.k);
     }
 
     #[test]

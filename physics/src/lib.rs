@@ -4,10 +4,14 @@
 //! benchmarks all call into this crate so the equations exist once.
 
 pub mod arm;
+pub mod contact;
 pub mod controller;
+pub mod coupled;
+pub mod dopri5;
 pub mod double_s;
 pub mod environment;
 pub mod plant;
+pub mod resting;
 pub mod scalar;
 pub mod system;
 pub mod torque_model;

@@ -8,8 +8,8 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::arm::{
-    ArmParams, JointTrig, ParamError, check_non_negative, check_positive, check_torque_limit,
-    clip_torque,
+    ArmDynamics, ArmParams, JointTrig, ParamError, check_non_negative, check_positive,
+    check_torque_limit, clip_torque,
 };
 
 /// Stiffness of the stroke end stops (N/m), stiff enough that the stroke is respected
@@ -225,6 +225,11 @@ pub struct PlantParams {
     pub torque_limits: Vector2<f64>,
     /// Force sensor location (`sensor.location`).
     pub sensor_location: SensorLocation,
+    /// An impact whose contact would last less than this comes to rest on the surface
+    /// where the free and the contact dynamics both press the tip on (`contact.restTime`,
+    /// s; 0 never, see [`crate::resting`]). Only the driven steps with a normal law
+    /// have contact events.
+    pub rest_time: f64,
 }
 
 /// State of the plant: joint angles and rates, and the passive compression s and its
@@ -262,7 +267,7 @@ impl PlantState {
 }
 
 /// Inputs held over a step.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantInputs {
     /// Commanded joint torques (`tau1`, `tau2`), before the actuator limits.
     pub tau: Vector2<f64>,
@@ -335,7 +340,18 @@ impl PlantParams {
         state: &PlantState,
         inputs: &PlantInputs,
     ) -> (Vector2<f64>, f64) {
-        let dyn_ = self.arm.dynamics_at(trig, state.qd);
+        self.accelerations_from(&self.arm.dynamics_at(trig, state.qd), state, inputs)
+    }
+
+    /// [`Self::accelerations`] from the arm's terms at `state` already at hand (a caller
+    /// that needs the tip's motion to find its inputs computes them once).
+    #[inline]
+    pub fn accelerations_from(
+        &self,
+        dyn_: &ArmDynamics,
+        state: &PlantState,
+        inputs: &PlantInputs,
+    ) -> (Vector2<f64>, f64) {
         let j = dyn_.jacobian;
         let jt = j.transpose();
         let mt = self.tool.mass;

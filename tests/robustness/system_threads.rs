@@ -1,16 +1,16 @@
 //! Eight threads, each with its own three FMU instances (its own `System::load`), run the
-//! fixed-spring-damper scenario at its family's communication step; every thread's CSV is
-//! byte for byte the CSV of the same run alone in one thread.
+//! fixed-spring-damper scenario at the default communication step with the interface
+//! models; every thread's CSV is byte for byte the CSV of the same run alone in one
+//! thread.
 
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::scenario;
+use fmu_packer::system::{COMMUNICATION_STEP, scenario};
 use std::path::Path;
 
 const THREADS: usize = 8;
-/// The scenario runs 2 s; 0.2 s (200 000 steps of 1e-6 s) contain the approach and the
-/// impact on the wall, and keep the nine runs to a few seconds.
-const STOP: f64 = 0.2;
+/// The whole scenario: the approach, the impact located inside a step, the contact.
+const STOP: f64 = 2.0;
 
 fn run(spec: &SystemSpec, csv: &Path) -> u64 {
     let s = scenario("fixed-spring-damper").expect("the scenario");
@@ -21,7 +21,7 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
             &RunOptions {
                 start_time: 0.0,
                 stop_time: STOP,
-                step: s.communication_step,
+                step: COMMUNICATION_STEP,
                 output_interval: 1e-3,
                 csv: Some(csv.to_path_buf()),
                 progress: None,
@@ -37,7 +37,7 @@ fn eight_threads_give_the_csv_of_one() {
     let dir = tempfile::tempdir().expect("tempdir");
     let alone = dir.path().join("alone.csv");
     let steps = run(&spec, &alone);
-    assert_eq!(steps, 200_000);
+    assert_eq!(steps, 2000);
     let expected = std::fs::read(&alone).expect("alone.csv");
     let paths: Vec<_> = (0..THREADS)
         .map(|i| dir.path().join(format!("thread-{i}.csv")))
@@ -60,7 +60,7 @@ fn eight_threads_give_the_csv_of_one() {
         );
     }
     let rows = expected.iter().filter(|&&b| b == b'\n').count() - 1;
-    assert_eq!(rows, 201, "one row per millisecond, both ends included");
+    assert_eq!(rows, 2001, "one row per millisecond, both ends included");
     println!(
         "{THREADS} threads x {steps} steps: every CSV ({} bytes, {rows} rows) identical to the single-threaded run",
         expected.len()

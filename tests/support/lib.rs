@@ -170,6 +170,24 @@ pub fn real_start(v: &ScalarVariable) -> f64 {
         .unwrap_or(0.0)
 }
 
+/// The declared [min, max] of a Real variable (infinite where none is declared).
+pub fn real_bounds(v: &ScalarVariable) -> (f64, f64) {
+    let parse = |x: &Option<String>, default: f64| {
+        x.as_deref()
+            .map(|s| {
+                s.parse()
+                    .unwrap_or_else(|e| panic!("bound of {}: {e}", v.name))
+            })
+            .unwrap_or(default)
+    };
+    match &v.variableType {
+        VariableType::Real { min, max, .. } => {
+            (parse(min, f64::NEG_INFINITY), parse(max, f64::INFINITY))
+        }
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
 /// A packaged FMU, unzipped into a temporary directory by fmi-rs.
 pub struct Fmu {
     pub id: &'static str,
@@ -441,7 +459,10 @@ impl Instance<'_> {
         let values: Vec<f64> = inputs
             .iter()
             .enumerate()
-            .map(|(i, v)| input_signal(real_start(v), i, t, seed))
+            .map(|(i, v)| {
+                let (lo, hi) = real_bounds(v);
+                input_signal(real_start(v), i, t, seed).clamp(lo, hi)
+            })
             .collect();
         assert_eq!(
             self.setReal(&vrs, &values),

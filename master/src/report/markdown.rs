@@ -748,10 +748,7 @@ fn step_section(o: &mut String, loaded: &[Loaded]) {
                     k_np = setting(l.scenario, "controller", "gain.kNP", 1e7),
                     defaults = runs
                         .iter()
-                        .map(|r| format!(
-                            "{} {:e} s",
-                            r.scenario.name, r.scenario.communication_step
-                        ))
+                        .map(|r| format!("{} {:e} s", r.scenario.name, r.step))
                         .collect::<Vec<_>>()
                         .join(", ")
                 );

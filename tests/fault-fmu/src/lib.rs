@@ -60,6 +60,7 @@ impl Model for Fault {
         description: "A test double with the environment's interface that fails on purpose when a step passes fault.time.",
         default_stop_time: 1.0,
         default_step_size: 1e-5,
+        can_interpolate_inputs: false,
     };
 
     fn variables() -> Vec<Variable> {

@@ -2,7 +2,8 @@
 //!
 //! `MAGIC`, the GUID (u32 length and bytes), the phase byte, time, start time and last
 //! successful time (f64), a stop-time flag and value, the Real, Integer and Boolean values
-//! (each a u32 count and the values), and a SHA-256 of all that. Everything little-endian.
+//! (each a u32 count and the values), the input derivatives (one f64 per Real, no count),
+//! and a SHA-256 of all that. Everything little-endian.
 //!
 //! The tests use it to compare instances by their complete state, to read the life-cycle
 //! state and the time an instance is in, and to craft blobs that are well formed (their
@@ -11,7 +12,7 @@
 use fmi_export::Values;
 use sha2::{Digest, Sha256};
 
-pub const MAGIC: &[u8; 8] = b"RCFMUST1";
+pub const MAGIC: &[u8; 8] = b"RCFMUST2";
 const CHECKSUM_LEN: usize = 32;
 
 /// The phase bytes of `fmi_export::Phase`, in declaration order.
@@ -80,6 +81,9 @@ impl Blob {
         }
         out.extend_from_slice(&(self.values.booleans.len() as u32).to_le_bytes());
         out.extend(self.values.booleans.iter().map(|&b| u8::from(b)));
+        for x in &self.values.input_rates {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
         seal(out)
     }
 }
@@ -161,6 +165,9 @@ pub fn parse(bytes: &[u8]) -> Option<Blob> {
         .collect::<Option<Vec<_>>>()?;
     let n = r.u32()? as usize;
     let booleans = r.take(n)?.iter().map(|&b| b != 0).collect();
+    let input_rates = (0..reals.len())
+        .map(|_| r.f64())
+        .collect::<Option<Vec<_>>>()?;
     if r.at != body.len() {
         return None;
     }
@@ -176,6 +183,7 @@ pub fn parse(bytes: &[u8]) -> Option<Blob> {
             reals,
             integers,
             booleans,
+            input_rates,
         },
     })
 }

@@ -1,0 +1,496 @@
+//! The plant over one communication step with inputs that are not held (MODEL.md §11.3):
+//! the contact force from the environment's published normal law and the torque from the
+//! controller's published torque model, both evaluated at every stage of every internal
+//! step at the plant's own state, or, where no model is given, an input extrapolated
+//! with the derivative a master set (FMI 2.0 `fmi2SetRealInputDerivatives`).
+//!
+//! It integrates with the error-controlled Dormand–Prince 5(4) of [`crate::dopri5`],
+//! holding the contact mode over each step and locating every crossing of δ = 0 and of
+//! the wall's clip (c0 + k δ + d δ̇ = 0) on the dense output: the onsets and lift-offs
+//! fall where the physics puts them, not where a communication point does. The error
+//! control lets the step grow to what the dynamics allow (in free space a hundred times
+//! the fixed RK4 substep of the held-input path), which is what makes a 1 ms
+//! communication step cheap as well as right.
+
+use nalgebra::{SVector, Vector2};
+
+use crate::arm::JointTrig;
+use crate::contact::{ContactMode, ContactOutput, Guards, NormalLaw};
+use crate::dopri5::{self, Counters, Failure, Memory, Settings, Switch};
+use crate::plant::{PlantInputs, PlantParams, PlantState};
+use crate::resting::{ContactDynamics, ContactPhase, WithResting, share_at};
+use crate::torque_model::TorqueModel;
+
+/// What drives the plant over a step besides its own state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    /// The inputs set at the step's start (`tau<i>`, `contact.*`, `disturbance.tau<i>`).
+    pub held: PlantInputs,
+    /// Their time derivatives (0 where none was set): an input is `held + rate (t − start)`.
+    pub rates: PlantInputs,
+    /// The communication point the rates are taken from (s).
+    pub start: f64,
+    /// The environment's normal law, replacing `contact.*` when given.
+    pub law: Option<NormalLaw>,
+    /// The controller's torque model, replacing `tau<i>` when given.
+    pub torque: Option<TorqueModel>,
+}
+
+/// The contact onsets and lift-offs an integration located (the robot's `event.*`
+/// outputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactEvents {
+    /// Crossings from free space into the wall (δ rising through 0).
+    pub onsets: u64,
+    /// Crossings out of the wall (δ falling through 0).
+    pub lift_offs: u64,
+    pub first_onset: Option<f64>,
+    pub last_onset: Option<f64>,
+    pub last_lift_off: Option<f64>,
+}
+
+impl ContactEvents {
+    /// Counts `switch` if it is an onset or a lift-off (the wall's clip, a switch between
+    /// pushing and letting go inside the wall, and coming to rest are neither).
+    pub fn record(&mut self, switch: &Switch<ContactPhase>) {
+        let free = |m: ContactPhase| !m.in_contact();
+        if free(switch.from) && !free(switch.to) {
+            self.onsets += 1;
+            self.first_onset.get_or_insert(switch.time);
+            self.last_onset = Some(switch.time);
+        } else if !free(switch.from) && free(switch.to) {
+            self.lift_offs += 1;
+            self.last_lift_off = Some(switch.time);
+        }
+    }
+}
+
+/// The plant's inputs and its measured force at one instant of a driven step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrivenInputs {
+    pub inputs: PlantInputs,
+    /// The contact the law gives, when there is one.
+    pub contact: Option<ContactOutput>,
+    /// The measured force f (the robot's `sensor.*`).
+    pub sensor: Vector2<f64>,
+}
+
+fn is_zero(u: &PlantInputs) -> bool {
+    u.tau == Vector2::zeros() && u.contact == Vector2::zeros() && u.tau_dist == Vector2::zeros()
+}
+
+impl Drive {
+    /// Whether every input is held over the step (no model, no derivative): the plant
+    /// then takes the fixed RK4 substeps of [`PlantParams::advance`].
+    pub fn is_held(&self) -> bool {
+        self.law.is_none() && self.torque.is_none() && is_zero(&self.rates)
+    }
+
+    /// The inputs at time `t` for the plant at `state`, whose tip is at `tip` moving at
+    /// `tip_velocity`, with the contact in `mode` (or the mode of its guards).
+    #[inline]
+    pub fn inputs_at(
+        &self,
+        params: &PlantParams,
+        t: f64,
+        state: &PlantState,
+        tip: Vector2<f64>,
+        tip_velocity: Vector2<f64>,
+        mode: Option<ContactMode>,
+    ) -> DrivenInputs {
+        let dt = t - self.start;
+        let contact = self
+            .law
+            .map(|law| law.contact_in(mode, t, tip, tip_velocity));
+        let force = match &contact {
+            Some(c) => c.force,
+            None => self.held.contact + self.rates.contact * dt,
+        };
+        let sensor = params.sensor_force(state, force);
+        let tau = match &self.torque {
+            Some(model) => model.torque(state.q, state.qd, sensor, t),
+            None => self.held.tau + self.rates.tau * dt,
+        };
+        DrivenInputs {
+            inputs: PlantInputs {
+                tau,
+                contact: force,
+                tau_dist: self.held.tau_dist + self.rates.tau_dist * dt,
+            },
+            contact,
+            sensor,
+        }
+    }
+
+    /// The contact mode's guards for a tip at `tip_x` moving at `tip_vx`: with no law the
+    /// plant has one mode.
+    #[inline]
+    fn guards(&self, tip_x: f64, tip_vx: f64) -> Guards {
+        match &self.law {
+            Some(law) => law.guards(tip_x, tip_vx),
+            None => Guards {
+                penetration: -1.0,
+                push: -1.0,
+            },
+        }
+    }
+}
+
+/// (q1, q2, s, qd1, qd2, sd).
+type Flat = SVector<f64, 6>;
+
+fn unflat(x: &Flat) -> PlantState {
+    PlantState {
+        q: Vector2::new(x[0], x[1]),
+        s: x[2],
+        qd: Vector2::new(x[3], x[4]),
+        sd: x[5],
+    }
+}
+
+fn flat(s: &PlantState) -> Flat {
+    Flat::from([s.q.x, s.q.y, s.s, s.qd.x, s.qd.y, s.sd])
+}
+
+/// The plant and its drive as a system with contact modes.
+struct DrivenPlant<'a> {
+    params: &'a PlantParams,
+    drive: &'a Drive,
+    min_bounce: f64,
+}
+
+impl ContactDynamics<6> for DrivenPlant<'_> {
+    #[inline]
+    fn law_guards(&self, _t: f64, x: &Flat) -> Guards {
+        if self.drive.law.is_none() {
+            return self.drive.guards(0.0, 0.0);
+        }
+        let state = unflat(x);
+        let tip = self.params.tip_position(&state);
+        let velocity = self.params.tip_velocity(&state);
+        self.drive.guards(tip.x, velocity.x)
+    }
+
+    #[inline]
+    fn field(&self, t: f64, x: &Flat, mode: ContactMode) -> (Flat, f64) {
+        let p = self.params;
+        let state = unflat(x);
+        let arm = p.arm.dynamics_at(&JointTrig::new(state.q), state.qd);
+        let compliant = p.tool.kind.is_compliant();
+        let (tip, velocity) = if compliant {
+            (
+                Vector2::new(arm.wrist.x - state.s, arm.wrist.y),
+                Vector2::new(arm.wrist_velocity.x - state.sd, arm.wrist_velocity.y),
+            )
+        } else {
+            (arm.wrist, arm.wrist_velocity)
+        };
+        let u = self
+            .drive
+            .inputs_at(p, t, &state, tip, velocity, Some(mode));
+        let (qdd, sdd) = p.accelerations_from(&arm, &state, &u.inputs);
+        // The tip's normal acceleration J_x q̈ + (J̇ q̇)_x − s̈.
+        let j = arm.jacobian;
+        let wrist_ax = j[(0, 0)] * qdd.x + j[(0, 1)] * qdd.y + arm.jacobian_dot_qd.x;
+        if compliant {
+            (
+                Flat::from([state.qd.x, state.qd.y, state.sd, qdd.x, qdd.y, sdd]),
+                wrist_ax - sdd,
+            )
+        } else {
+            (
+                Flat::from([state.qd.x, state.qd.y, 0.0, qdd.x, qdd.y, 0.0]),
+                wrist_ax,
+            )
+        }
+    }
+
+    fn penetration_rate(&self, x: &Flat) -> f64 {
+        self.params.tip_velocity(&unflat(x)).x
+    }
+
+    fn min_bounce(&self) -> f64 {
+        if self.drive.law.is_some() {
+            self.min_bounce
+        } else {
+            0.0
+        }
+    }
+}
+
+impl PlantParams {
+    /// Advances `state` from `t0` by `h` under `drive` with error control (`settings`),
+    /// reporting each located switch of the contact mode to `on_switch`; `memory` carries
+    /// the step proposal, the contact mode and its dwell from one call to the next.
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance_driven(
+        &self,
+        state: &mut PlantState,
+        t0: f64,
+        h: f64,
+        drive: &Drive,
+        settings: &Settings,
+        memory: &mut Memory<ContactPhase>,
+        counters: &mut Counters,
+        on_switch: impl FnMut(Switch<ContactPhase>),
+    ) -> Result<(), Failure> {
+        let plant = DrivenPlant {
+            params: self,
+            drive,
+            min_bounce: self.rest_time,
+        };
+        let mut x = flat(state);
+        dopri5::integrate(
+            &WithResting(&plant),
+            t0,
+            &mut x,
+            t0 + h,
+            settings,
+            memory,
+            counters,
+            on_switch,
+        )?;
+        *state = unflat(&x);
+        Ok(())
+    }
+
+    /// The inputs and measured force of the plant at `state` and time `t` under `drive`,
+    /// in `phase` (the one the steps hold), or the mode of the law's guards: what the
+    /// robot reports at a communication point. Resting, they are the Filippov mix of the
+    /// free and the pushing branch.
+    pub fn driven_inputs(
+        &self,
+        t: f64,
+        state: &PlantState,
+        drive: &Drive,
+        phase: Option<ContactPhase>,
+    ) -> DrivenInputs {
+        let tip = self.tip_position(state);
+        let velocity = self.tip_velocity(state);
+        match phase {
+            Some(ContactPhase::Resting) if drive.law.is_some() => {
+                let plant = DrivenPlant {
+                    params: self,
+                    drive,
+                    min_bounce: 0.0,
+                };
+                let alpha = share_at(&plant, t, &flat(state));
+                let at = |mode| drive.inputs_at(self, t, state, tip, velocity, Some(mode));
+                let (free, pushing) = (at(ContactMode::Free), at(ContactMode::Pushing));
+                let mix = |a: Vector2<f64>, b: Vector2<f64>| a + (b - a) * alpha;
+                DrivenInputs {
+                    inputs: PlantInputs {
+                        tau: mix(free.inputs.tau, pushing.inputs.tau),
+                        contact: mix(free.inputs.contact, pushing.inputs.contact),
+                        tau_dist: free.inputs.tau_dist,
+                    },
+                    contact: pushing.contact.map(|c| ContactOutput {
+                        force: mix(Vector2::zeros(), c.force),
+                        normal: alpha * c.normal,
+                        power: alpha * c.power,
+                        ..c
+                    }),
+                    sensor: mix(free.sensor, pushing.sensor),
+                }
+            }
+            Some(ContactPhase::Law(mode)) => {
+                drive.inputs_at(self, t, state, tip, velocity, Some(mode))
+            }
+            _ => drive.inputs_at(self, t, state, tip, velocity, None),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::Friction;
+    use crate::plant::{DEFAULT_INITIAL_Q, ToolKind};
+
+    fn settings() -> Settings {
+        Settings {
+            tolerance: 1e-10,
+            max_step: f64::INFINITY,
+            min_dwell: 1e-6,
+        }
+    }
+
+    fn moving() -> PlantState {
+        PlantState {
+            q: DEFAULT_INITIAL_Q,
+            qd: Vector2::new(0.4, -0.3),
+            s: 0.002,
+            sd: 0.05,
+        }
+    }
+
+    #[test]
+    fn extrapolated_inputs_match_fine_held_steps() {
+        // τ(t) = τ0 + τ̇ t over 10 ms, integrated as held inputs on a 1 µs grid (each held
+        // at its value at the substep's midpoint) and as a driven step.
+        for kind in [ToolKind::Rigid, ToolKind::SpringDamper] {
+            let mut p = PlantParams::default();
+            p.tool.kind = kind;
+            let held = PlantInputs {
+                tau: Vector2::new(3.0, -1.0),
+                contact: Vector2::new(-2.0, 0.3),
+                tau_dist: Vector2::new(0.01, 0.0),
+            };
+            let rates = PlantInputs {
+                tau: Vector2::new(40.0, 25.0),
+                contact: Vector2::new(-300.0, 10.0),
+                tau_dist: Vector2::zeros(),
+            };
+            let drive = Drive {
+                held,
+                rates,
+                start: 0.0,
+                law: None,
+                torque: None,
+            };
+            assert!(!drive.is_held());
+            let mut driven = moving();
+            let (mut step, mut c) = (Memory::default(), Counters::default());
+            p.advance_driven(
+                &mut driven,
+                0.0,
+                1e-2,
+                &drive,
+                &settings(),
+                &mut step,
+                &mut c,
+                |_| {},
+            )
+            .unwrap();
+            let mut fine = moving();
+            let n = 10_000;
+            let h = 1e-2 / n as f64;
+            for i in 0..n {
+                let mid = (i as f64 + 0.5) * h;
+                let u = PlantInputs {
+                    tau: held.tau + rates.tau * mid,
+                    contact: held.contact + rates.contact * mid,
+                    tau_dist: held.tau_dist,
+                };
+                p.rk4_step(&mut fine, &u, h);
+            }
+            let diff = (driven.q - fine.q)
+                .abs()
+                .max()
+                .max((driven.qd - fine.qd).abs().max());
+            assert!(diff < 1e-9, "{kind:?}: {diff}");
+            assert!(c.steps < 100, "{kind:?}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn a_law_drives_the_contact_and_its_onset_is_located() {
+        // The rigid arm pushed toward a wall 1 mm ahead by a constant torque: the law
+        // gives the force inside the steps, and the onset is reported at δ = 0.
+        let p = PlantParams::default();
+        let start = PlantState::at_rest(DEFAULT_INITIAL_Q);
+        let tip0 = p.tip_position(&start);
+        let law = NormalLaw {
+            surface: tip0.x + 1e-3,
+            c0: 0.0,
+            k: 1e6,
+            d: 1e2,
+            offset: 0.0,
+            offset_rate: 0.0,
+            gated: true,
+            friction: Friction {
+                mu: 0.0,
+                v_eps: 1e-3,
+            },
+        };
+        let gravity = p.arm.gravity(start.q)
+            + p.tool.mass * p.arm.g * p.arm.jacobian(start.q).row(1).transpose();
+        // A push of 20 N along +x at the tip, on top of gravity compensation.
+        let tau = gravity + p.arm.jacobian(start.q).transpose() * Vector2::new(20.0, 0.0);
+        let drive = Drive {
+            held: PlantInputs {
+                tau,
+                ..PlantInputs::default()
+            },
+            law: Some(law),
+            ..Drive::default()
+        };
+        let mut state = start;
+        let mut switches = Vec::new();
+        let (mut step, mut c) = (Memory::default(), Counters::default());
+        for k in 0..100 {
+            let t = k as f64 * 1e-3;
+            p.advance_driven(
+                &mut state,
+                t,
+                1e-3,
+                &drive,
+                &settings(),
+                &mut step,
+                &mut c,
+                |s| switches.push(s),
+            )
+            .unwrap();
+        }
+        let onset = switches.first().expect("the tip reaches the wall");
+        assert_eq!(
+            (onset.from, onset.to),
+            (
+                ContactPhase::Law(ContactMode::Free),
+                ContactPhase::Law(ContactMode::Pushing)
+            )
+        );
+        // At the onset the tip is on the surface to well under a nanometre.
+        let mut at = start;
+        let (mut step, mut c2) = (Memory::default(), Counters::default());
+        p.advance_driven(
+            &mut at,
+            0.0,
+            onset.time,
+            &drive,
+            &settings(),
+            &mut step,
+            &mut c2,
+            |_| {},
+        )
+        .unwrap();
+        assert!(
+            (p.tip_position(&at).x - law.surface).abs() < 1e-10,
+            "{}",
+            p.tip_position(&at).x - law.surface
+        );
+        // Then it rests against the wall with the 20 N it is pushed with.
+        let u = p.driven_inputs(0.1, &state, &drive, None);
+        assert!((u.sensor.x - 20.0).abs() < 0.5, "{:?}", u.sensor);
+        assert_eq!(u.contact.map(|c| c.in_contact), Some(true));
+    }
+
+    #[test]
+    fn held_drive_is_recognised() {
+        assert!(Drive::default().is_held());
+    }
+
+    #[test]
+    fn onsets_and_lift_offs_are_counted_clip_switches_are_not() {
+        let mut e = ContactEvents::default();
+        let sw = |time, from, to| Switch {
+            time,
+            from: ContactPhase::Law(from),
+            to: ContactPhase::Law(to),
+        };
+        e.record(&sw(1.0, ContactMode::Free, ContactMode::Pushing));
+        e.record(&sw(1.5, ContactMode::Pushing, ContactMode::Clipped));
+        e.record(&sw(1.6, ContactMode::Clipped, ContactMode::Free));
+        e.record(&sw(2.0, ContactMode::Free, ContactMode::Pushing));
+        e.record(&Switch {
+            time: 2.5,
+            from: ContactPhase::Law(ContactMode::Pushing),
+            to: ContactPhase::Resting,
+        });
+        assert_eq!((e.onsets, e.lift_offs), (2, 1));
+        assert_eq!(
+            (e.first_onset, e.last_onset, e.last_lift_off),
+            (Some(1.0), Some(2.0), Some(1.6))
+        );
+    }
+}
