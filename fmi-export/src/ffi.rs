@@ -416,6 +416,13 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     value: *const f64,
 ) -> Fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
+    if !M::INFO.can_interpolate_inputs {
+        return unsupported::<M>(
+            c,
+            F,
+            "input derivatives are not used (canInterpolateInputs = false)",
+        );
+    }
     with_instance::<M>(c, |comp| {
         let inst = &mut comp.instance;
         // SAFETY: the importer passes n value references, n orders and n values.

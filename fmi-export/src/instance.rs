@@ -723,12 +723,7 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.require(function, WRITABLE) {
             return status;
         }
-        if !M::INFO.can_interpolate_inputs {
-            return self.error(
-                function,
-                format_args!("input derivatives are not used (canInterpolateInputs = false)"),
-            );
-        }
+        debug_assert!(M::INFO.can_interpolate_inputs, "refused at the C boundary");
         let table = &self.flags[0];
         let mut ignored = None;
         for ((&vr, &order), &value) in refs.iter().zip(orders).zip(values) {

@@ -256,6 +256,9 @@ fmi_export::declare_variables! {
         SATURATED = Variable::boolean("applied.saturated", Output, Discrete, false)
             .describe("True while an actuator limit clips the commanded torque")
             .depends_on(APPLIED_DEPENDS),
+        EVENT_IN_CONTACT = Variable::boolean("event.inContact", Output, Discrete, false)
+            .describe("True while the tip touches the wall in the driven steps: pushing, let go of inside it, or resting on it (false while every input is held)")
+            .depends_on(&[]),
         LAW_VALID = Variable::boolean("law.valid", Input, Discrete, false)
             .describe("Normal-law model valid (from environment.law.valid): the contact force comes from law.* at this FMU's own state inside its steps; false holds contact.*"),
         LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Input, Discrete, true)
@@ -544,6 +547,7 @@ impl Model for Robot {
         v[SOLVER_STEP] = 0.0;
         v[SOLVER_HOLD_UNTIL] = time;
         v[SOLVER_MODE] = -1;
+        v[EVENT_IN_CONTACT] = false;
         v[SOLVER_STEPS] = 0;
         v[EVENT_ONSETS] = 0;
         v[EVENT_LIFT_OFFS] = 0;
@@ -711,6 +715,8 @@ impl Robot {
         v[PASSIVE_SD] = state.sd;
         v[SOLVER_STEP] = memory.step;
         v[SOLVER_MODE] = memory.mode.map_or(-1, mode_code);
+        v[EVENT_IN_CONTACT] =
+            drive.law.is_some() && memory.mode.is_some_and(ContactPhase::in_contact);
         v[SOLVER_HOLD_UNTIL] = memory.hold_until;
         v[SOLVER_STEPS] = i32::try_from(counters.steps).unwrap_or(i32::MAX);
         write_events(v, &events);

@@ -1,24 +1,14 @@
 //! Result files in the manner of the FMI cross-check: a quoted header, time first.
 
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter};
 use std::path::Path;
 
-/// Formats a number so it reads back bit-identical (shortest round-trip form).
-pub fn number(x: f64, out: &mut String) {
-    use std::fmt::Write as _;
-    let magnitude = x.abs();
-    if x == 0.0 || (1e-4..1e7).contains(&magnitude) || !x.is_finite() {
-        let _ = write!(out, "{x}");
-    } else {
-        let _ = write!(out, "{x:e}");
-    }
-}
-
-/// Writes rows as they come; flushed on drop so a failed run keeps what it had.
+/// Writes rows as they come; flushed on drop so a failed run keeps what it had. The
+/// numbers are in their shortest form that reads back bit-identical.
 pub struct CsvWriter {
-    out: BufWriter<File>,
-    line: String,
+    out: csv::Writer<BufWriter<File>>,
+    number: ryu::Buffer,
 }
 
 impl CsvWriter {
@@ -26,27 +16,29 @@ impl CsvWriter {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        let mut out = BufWriter::new(File::create(path)?);
+        let file = BufWriter::new(File::create(path)?);
+        let mut out = csv::WriterBuilder::new()
+            .quote_style(csv::QuoteStyle::Never)
+            .from_writer(file);
+        // The header as the FMI cross-check has it: every name double-quoted.
         let quoted: Vec<String> = std::iter::once("time".to_owned())
             .chain(headers.iter().cloned())
             .map(|h| format!("\"{}\"", h.replace('"', "\"\"")))
             .collect();
-        writeln!(out, "{}", quoted.join(","))?;
+        out.write_record(&quoted).map_err(io::Error::other)?;
         Ok(CsvWriter {
             out,
-            line: String::new(),
+            number: ryu::Buffer::new(),
         })
     }
 
     pub fn row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
-        self.line.clear();
-        number(time, &mut self.line);
-        for &v in values {
-            self.line.push(',');
-            number(v, &mut self.line);
+        let CsvWriter { out, number } = self;
+        for &v in std::iter::once(&time).chain(values) {
+            out.write_field(number.format(v))
+                .map_err(io::Error::other)?;
         }
-        self.line.push('\n');
-        self.out.write_all(self.line.as_bytes())
+        out.write_record(None::<&[u8]>).map_err(io::Error::other)
     }
 
     pub fn flush(&mut self) -> io::Result<()> {

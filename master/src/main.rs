@@ -27,6 +27,8 @@ const USAGE: &str = "usage:
               [--step H] [--set ...] [--out FILE.csv] [--held-inputs]
   (--held-inputs leaves the interface models of MODEL.md §11 unconnected: every input is
    held over a step, as with a master that ignores them)
+  cosim reference --scenario NAME [--set ...] [--stop T] [--out FILE.csv]
+              (the converged answer: one ODE, every contact event located, 1 ms samples)
   cosim report [--results DIR] [--step H] [--no-halving]  (the report from a paper run's CSVs)
   cosim list  (the scenarios)";
 
@@ -275,6 +277,28 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn reference(o: &Options) -> Result<ExitCode, MasterError> {
+    let scenario = o
+        .scenario
+        .ok_or_else(|| MasterError("reference needs --scenario NAME".into()))?;
+    let out = o.out.clone().unwrap_or_else(|| {
+        o.results
+            .join("reference")
+            .join(format!("{}.csv", scenario.name))
+    });
+    let started = std::time::Instant::now();
+    let table = cosim::reference::run(scenario, &o.sets, o.stop, &cosim::reference::SETTINGS)?;
+    cosim::reference::write(&table, &out)?;
+    eprintln!(
+        "{}: reference (tolerance {:e}) in {:.2} s -> {}",
+        scenario.name,
+        cosim::reference::SETTINGS.tolerance,
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 fn check(o: &Options) -> Result<ExitCode, MasterError> {
     let scenario = o
         .scenario
@@ -357,12 +381,15 @@ fn main() -> ExitCode {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
         }
-        "run" | "paper" | "check" | "report" => parse(args).and_then(|o| match command.as_str() {
-            "run" => run(&o),
-            "paper" => paper_command(&o),
-            "report" => report(&o, f64::NAN),
-            _ => check(&o),
-        }),
+        "run" | "paper" | "check" | "report" | "reference" => {
+            parse(args).and_then(|o| match command.as_str() {
+                "run" => run(&o),
+                "paper" => paper_command(&o),
+                "reference" => reference(&o),
+                "report" => report(&o, f64::NAN),
+                _ => check(&o),
+            })
+        }
         other => Err(MasterError(format!("unknown command '{other}'\n{USAGE}"))),
     };
     match result {

@@ -1,11 +1,12 @@
 //! The physics through the FMUs: feedback linearization, static contact, and the coupling
-//! error of the co-simulation against the same physics as one ODE.
+//! error of the co-simulation against the same physics as one ODE with the contact
+//! located (`cosim::reference`).
 
 mod common;
 
 use common::{fmu_dir, robot_and_controller, run, set};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::scenario;
+use fmu_packer::system::{COMMUNICATION_STEP, scenario};
 
 /// Eq. (17): e'' + kTV e' + kTP e = 0 with e(0) = e0, e'(0) = 0.
 fn eq17(t: f64, e0: f64, k_tp: f64, k_tv: f64) -> f64 {
@@ -16,16 +17,16 @@ fn eq17(t: f64, e0: f64, k_tp: f64, k_tv: f64) -> f64 {
     a * (s1 * t).exp() + b * (s2 * t).exp()
 }
 
-/// Largest |measured − analytic| tangential tip error over the run, at step `h`.
-fn eq17_deviation(h: f64) -> (f64, f64) {
+/// Largest |measured − analytic| tangential tip error over the run, at step `h`, with the
+/// torque model connected or the torque held over each step.
+fn eq17_deviation(h: f64, model: bool) -> (f64, f64) {
     // Rigid tool: the controller's model (arm + tool mass at the wrist) equals the plant.
-    let table = run(
-        &robot_and_controller(),
-        &[set("robot.tool.kind=0")],
-        0.5,
-        h,
-        1e-3,
-    );
+    let mut spec = robot_and_controller();
+    if !model {
+        let held = SystemSpec::paper_held(&fmu_dir());
+        spec.connections.retain(|c| held.connections.contains(c));
+    }
+    let table = run(&spec, &[set("robot.tool.kind=0")], 0.5, h, 1e-3);
     let (y, y_ref) = (
         table.column("robot.tip.y").unwrap(),
         table.column("controller.ref.y").unwrap(),
@@ -42,11 +43,20 @@ fn eq17_deviation(h: f64) -> (f64, f64) {
 
 #[test]
 fn tangential_error_follows_eq_17_and_the_deviation_halves_with_the_step() {
-    let (dev, e0) = eq17_deviation(1e-5);
-    let (dev_half, _) = eq17_deviation(0.5e-5);
+    // With the torque held over each step the deviation is the sample and hold's, of
+    // first order in the step.
+    let (dev, e0) = eq17_deviation(1e-5, false);
+    let (dev_half, _) = eq17_deviation(0.5e-5, false);
     eprintln!(
         "e0 = {e0}, deviation {dev:e} at 1e-5 s, {dev_half:e} at 5e-6 s, ratio {}",
         dev / dev_half
+    );
+    // With the torque model it is far smaller at a hundred times the step.
+    let (dev_model, _) = eq17_deviation(COMMUNICATION_STEP, true);
+    eprintln!("deviation with the torque model at {COMMUNICATION_STEP} s: {dev_model:e}");
+    assert!(
+        dev_model < dev / 10.0,
+        "torque model at 1 ms: deviation {dev_model} against {dev} held at 1e-5 s"
     );
     assert!((e0 + 0.3418).abs() < 1e-4, "initial tangential error {e0}");
     assert!(
@@ -77,7 +87,7 @@ fn static_contact_settles_to_the_desired_force_for_each_tool() {
             &SystemSpec::paper(&fmu_dir()),
             &assignments,
             3.0,
-            1e-5,
+            COMMUNICATION_STEP,
             1e-3,
         );
         let fx = table.column("robot.sensor.fx").unwrap();
@@ -95,39 +105,27 @@ fn static_contact_settles_to_the_desired_force_for_each_tool() {
     }
 }
 
-/// The largest |co-simulation − continuous reference| of sensor.fx and of tau1 over the
-/// run (with the largest |reference| of each), at the scenario's default communication
-/// step, the reference integrated at a tenth of it.
+/// The largest |co-simulation − reference| of sensor.fx and of tau1 over the run's 1 ms
+/// samples (with the largest |reference| of each), at the default communication step
+/// with the interface models, against the loop as one ODE with the contact located.
 fn coupling_errors(name: &str) -> [(f64, f64); 2] {
     let s = scenario(name).unwrap();
-    let step = fmu_packer::system::COMMUNICATION_STEP;
     let assignments = Assignment::of_scenario(s);
     let cosim = run(
         &SystemSpec::paper(&fmu_dir()),
         &assignments,
         s.stop_time,
-        step,
+        COMMUNICATION_STEP,
         1e-3,
     );
-    let mut reference = cosim::monolithic::system(&assignments).unwrap();
-    let fine = step / 10.0;
-    let per_sample = (1e-3 / fine).round() as usize;
-    let fx = cosim.column("robot.sensor.fx").unwrap();
-    let tau1 = cosim.column("controller.tau1").unwrap();
+    let reference = cosim::reference::run(s, &[], None, &cosim::reference::SETTINGS).unwrap();
     let mut out = [(0.0f64, 0.0f64); 2];
-    for i in 0..fx.len() {
-        let signals = reference.signals();
-        for (slot, (ours, expected)) in out
-            .iter_mut()
-            .zip([(fx[i], signals.sensor.x), (tau1[i], signals.control.tau.x)])
-        {
-            slot.0 = slot.0.max((ours - expected).abs());
-            slot.1 = slot.1.max(expected.abs());
-        }
-        if i + 1 < fx.len() {
-            for _ in 0..per_sample {
-                reference.step_continuous(fine);
-            }
+    for (slot, column) in out.iter_mut().zip(["robot.sensor.fx", "controller.tau1"]) {
+        let ours = cosim.column(column).unwrap();
+        let theirs = reference.column(column).unwrap();
+        for (a, b) in ours.iter().zip(theirs) {
+            slot.0 = slot.0.max((a - b).abs());
+            slot.1 = slot.1.max(b.abs());
         }
     }
     out
@@ -135,14 +133,10 @@ fn coupling_errors(name: &str) -> [(f64, f64); 2] {
 
 #[test]
 fn coupling_error_of_the_fixed_scenarios_is_bounded() {
-    // The co-simulation holds every coupling signal over a step (5e-7 s for fixed-rigid,
-    // 1e-6 s for fixed-spring-damper); the reference integrates the three parts as one
-    // ODE at a tenth of it.
-    // The error concentrates in the contact transient: the force loop (k_NP = 1e7,
-    // k_NV = 1e3) is a lightly damped 3.2 krad/s oscillator, the wall force changes by
-    // K_env v h within a step, and sample and hold delays every signal by half a step.
-    // Measured: fixed-rigid 0.027 N and 0.040 N.m, fixed-spring-damper 0.119 N and
-    // 0.141 N.m (of peaks of about 11 N and 132 N.m); the bounds leave about 40 %.
+    // At 1 ms with the interface models, against the loop as one ODE with the contact
+    // located. Held over 1 ms the same runs are off by about 100 N (MODEL.md §11); what
+    // is left is the torque model's linearization over a step and the sample taken 1.35
+    // µs after the onset, where the force rises at K_env v = 1e5 N/s.
     for (name, fx_bound, tau_bound) in BOUNDS {
         let [(fx_err, fx_scale), (tau_err, tau_scale)] = coupling_errors(name);
         eprintln!(
@@ -160,7 +154,12 @@ fn coupling_error_of_the_fixed_scenarios_is_bounded() {
 }
 
 /// (scenario, bound on |Δ sensor.fx| in N, bound on |Δ tau1| in N.m) at the default step.
-const BOUNDS: [(&str, f64, f64); 2] = [
-    ("fixed-rigid", 0.04, 0.06),
-    ("fixed-spring-damper", 0.17, 0.2),
+/// Measured: fixed-rigid 0.017 N and 0.034 N.m, fixed-spring 0.21 N and 0.28 N.m (its tip
+/// bounces six times), fixed-spring-damper 0.016 N and 0.037 N.m (of peaks of 11.5, 23.7
+/// and 10.1 N and 132 N.m); the bounds leave about half again. Held at 1e-6 s, before the
+/// models, the rigid and spring-damper runs were off by 0.027 and 0.119 N.
+const BOUNDS: [(&str, f64, f64); 3] = [
+    ("fixed-rigid", 0.025, 0.05),
+    ("fixed-spring", 0.3, 0.4),
+    ("fixed-spring-damper", 0.025, 0.055),
 ];

@@ -14,7 +14,7 @@
 //! - Component connectors: the connected inputs only (FMPy's `get_connections` cannot
 //!   handle an unconnected input connector), every output, and the parameters that some
 //!   scenario sets.
-//! - The communication step (1e-5 s, the FMUs' default) in the OMSimulator annotation
+//! - The communication step (1e-3 s, the FMUs' default) in the OMSimulator annotation
 //!   `oms:FixedStepMaster` of the system: SSP 1.0 itself has no step size.
 
 use crate::PackError;
@@ -1456,7 +1456,7 @@ mod tests {
             system.stop_time,
             Some(system::scenario(DEFAULT_SCENARIO).unwrap().stop_time)
         );
-        assert_eq!(system.step_size, Some(1e-5));
+        assert_eq!(system.step_size, Some(crate::system::COMMUNICATION_STEP));
 
         // The bound set first, then the others in the order of SCENARIOS.
         assert_eq!(system.parameter_sets.len(), SCENARIOS.len());

@@ -60,6 +60,26 @@ struct Probe {
     call: fn(&Ctx<'_, '_>) -> c_int,
 }
 
+impl Probe {
+    /// The states where `fmu` allows the call: input derivatives are set where inputs are
+    /// (FMI 2.0 §4.2.1) by an FMU that can interpolate its inputs, never by the others.
+    fn allowed_for(&self, fmu: &Fmu) -> &'static [u8] {
+        if self.function == "fmi2SetRealInputDerivatives" && interpolates(fmu) {
+            &[IS, IN, SC]
+        } else {
+            self.allowed
+        }
+    }
+}
+
+/// Whether `fmu` declares canInterpolateInputs.
+fn interpolates(fmu: &Fmu) -> bool {
+    fmu.md
+        .coSimulation
+        .as_ref()
+        .is_some_and(|cs| cs.canInterpolateInputs)
+}
+
 use phase::{
     ERROR as ER, INITIALIZATION_MODE as IN, INSTANTIATED as IS, STEP_COMPLETE as SC,
     STEP_FAILED as SF, TERMINATED as TE,
@@ -277,6 +297,7 @@ fn probes() -> Vec<Probe> {
                 )
             },
         },
+        // Never for an FMU without canInterpolateInputs; see `allowed_for`.
         Probe {
             function: "fmi2SetRealInputDerivatives",
             allowed: &[],
@@ -474,11 +495,12 @@ fn every_call_in_every_state() {
                         .any(|m| robustness::is_internal_error(&m.message)),
                     "{context}: panic caught: {messages:#?}"
                 );
-                if probe.allowed.contains(p) {
+                let allowed = probe.allowed_for(fmu);
+                if allowed.contains(p) {
                     assert_ne!(s, S::Error, "{context}: refused: {messages:#?}");
                 } else {
                     assert_eq!(s, S::Error, "{context}: not refused ({messages:#?})");
-                    let state_machine = !probe.allowed.is_empty();
+                    let state_machine = !allowed.is_empty();
                     let needle = format!("not allowed in state '{}'", phase::name(*p));
                     assert!(
                         messages.iter().any(|m| m.status == S::Error
@@ -713,7 +735,11 @@ fn null_in_every_pointer_argument() {
                 ),
                 (
                     "fmi2SetRealInputDerivatives",
-                    "not used",
+                    if interpolates(&fmu) {
+                        "vr is null"
+                    } else {
+                        "not used"
+                    },
                     (f.set_real_input_derivatives)(
                         c,
                         std::ptr::null(),
@@ -1043,6 +1069,19 @@ fn huge_inputs_never_give_a_nan() {
                 let inst = fmu.instantiate("huge");
                 inst.init(0.0, None);
                 assert_eq!(inst.doStep(0.0, 1e-3, 1), S::Ok);
+                let (lo, hi) = fmu_tests::real_bounds(input);
+                if !(lo..=hi).contains(&x) {
+                    // Outside the declared bounds: refused when set, naming the input.
+                    let before = inst.state_bytes();
+                    assert_refused(
+                        inst.set_real(&input.name, x),
+                        &inst.log,
+                        &[&format!("input `{}` = {x}", input.name), "declared"],
+                    );
+                    assert_eq!(inst.state_bytes(), before, "{what}: nothing changed");
+                    refused += 1;
+                    continue;
+                }
                 assert_eq!(inst.set_real(&input.name, x), S::Ok, "{what}");
                 if !no_nan_outputs(&inst, &what) {
                     refused += 1;

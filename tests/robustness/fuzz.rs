@@ -61,6 +61,8 @@ struct VarInfo {
     name: String,
     causality: Causality,
     variability: Variability,
+    /// The declared [min, max] of a Real (infinite where none).
+    bounds: (f64, f64),
 }
 
 /// What the test knows of one FMU: its variables from the modelDescription.xml (through
@@ -83,6 +85,8 @@ struct Target {
     start: Blob,
     /// Fresh states of the other FMUs.
     foreign: Vec<Vec<u8>>,
+    /// canInterpolateInputs: fmi2SetRealInputDerivatives is honoured, not refused.
+    interpolates: bool,
 }
 
 fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
@@ -121,6 +125,7 @@ impl Target {
                 name: v.name.clone(),
                 causality: v.causality,
                 variability: v.variability,
+                bounds: fmu_tests::real_bounds(v),
             });
         }
         let real_inputs = vars[0]
@@ -149,6 +154,11 @@ impl Target {
             .collect();
         Target {
             start: decoded,
+            interpolates: fmu
+                .md
+                .coSimulation
+                .as_ref()
+                .is_some_and(|cs| cs.canInterpolateInputs),
             guid: fmu.guid().as_bytes().to_vec(),
             fmu,
             id,
@@ -1893,13 +1903,22 @@ impl<'t, I: Importer> Checker<'t, I> {
                 }
             }
             Action::Unsupported(which) => {
-                self.run(
-                    UNSUPPORTED[*which],
-                    Expect::Refused,
-                    &before_bytes,
-                    &[],
-                    |c| c.inst.unsupported(*which),
-                )?;
+                let name = UNSUPPORTED[*which];
+                // An FMU that interpolates its inputs takes the derivative (0 for its
+                // first Real input, which changes nothing) where inputs can be set.
+                if name == "fmi2SetRealInputDerivatives" && self.t.interpolates {
+                    self.run(
+                        name,
+                        Expect::from(WRITABLE.contains(&p)),
+                        &before_bytes,
+                        &[S::Ok],
+                        |c| c.inst.unsupported(*which),
+                    )?;
+                } else {
+                    self.run(name, Expect::Refused, &before_bytes, &[], |c| {
+                        c.inst.unsupported(*which)
+                    })?;
+                }
             }
             Action::Strings {
                 get,
@@ -2080,10 +2099,18 @@ impl<'t, I: Importer> Checker<'t, I> {
         let n = vrs.len();
         let mut legal = WRITABLE.contains(&p) && (n == 0 || null == Null::No);
         let mut tunable = false;
-        for &vr in vrs {
+        for (i, &vr) in vrs.iter().enumerate() {
             match self.t.var(ty, vr) {
                 None => legal = false,
                 Some(v) => match v.causality {
+                    // A finite Real outside its declared bounds is refused when set (a
+                    // NaN or an infinity where it is used).
+                    Causality::Input if ty == 0 => {
+                        let x = reals[i];
+                        if x.is_finite() && !(v.bounds.0..=v.bounds.1).contains(&x) {
+                            legal = false;
+                        }
+                    }
                     Causality::Input => {}
                     Causality::Parameter => match v.variability {
                         Variability::Constant => legal = false,

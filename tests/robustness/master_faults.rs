@@ -5,7 +5,8 @@
 //! messages, and keeps the CSV rows written before the failure.
 //!
 //! The failures mid-run come from the test-only fault FMU (tests/fault-fmu), built and
-//! packaged by the test, in the environment's place: it has the environment's interface.
+//! packaged by the test, in the environment's place: it has the environment's interface
+//! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
@@ -19,9 +20,9 @@ const INTERVAL: f64 = 1e-3;
 const FAULT_TIME: f64 = 0.010005;
 const ROWS_BEFORE: usize = 11;
 
-/// The paper's system with the fault FMU as the environment.
+/// The paper's system, its §6 connections only, with the fault FMU as the environment.
 fn faulty_system() -> SystemSpec {
-    let mut spec = SystemSpec::paper(&robustness::dist());
+    let mut spec = SystemSpec::paper_held(&robustness::dist());
     let env = spec
         .components
         .iter_mut()
@@ -180,7 +181,14 @@ fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
         .arg("run")
         .arg("--fmu-dir")
         .arg(&fmus)
-        .args(["--stop", "0.05", "--step", "1e-5", "--quiet"])
+        .args([
+            "--stop",
+            "0.05",
+            "--step",
+            "1e-5",
+            "--held-inputs",
+            "--quiet",
+        ])
         .args(["--set", "environment.fault.kind=1"])
         .args(["--set", &format!("environment.fault.time={FAULT_TIME}")])
         .arg("--out")

@@ -21,6 +21,8 @@ const LIMIT: u64 = 1 << 20;
 struct Plan {
     inputs: Vec<u32>,
     starts: Vec<f64>,
+    /// The declared [min, max] of each input: the values set stay within them.
+    bounds: Vec<(f64, f64)>,
     outputs: [Vec<u32>; 3],
 }
 
@@ -31,6 +33,11 @@ fn plan(fmu: &Fmu) -> Plan {
         .iter()
         .map(|v| fmu_tests::real_start(v))
         .collect();
+    let bounds = fmu
+        .real_inputs()
+        .iter()
+        .map(|v| fmu_tests::real_bounds(v))
+        .collect();
     let of = |t: Ty| {
         fmu.variables(Causality::Output, t)
             .iter()
@@ -40,6 +47,7 @@ fn plan(fmu: &Fmu) -> Plan {
     Plan {
         inputs,
         starts,
+        bounds,
         outputs: [of(Ty::Real), of(Ty::Integer), of(Ty::Boolean)],
     }
 }
@@ -79,7 +87,8 @@ fn cycle(lib: &RawLib, fmu: &Fmu, plan: &Plan, n: usize) {
         let mut state = std::ptr::null_mut();
         for k in 0..STEPS {
             for (i, x) in inputs.iter_mut().enumerate() {
-                *x = plan.starts[i] + 1e-3 * ((k + i + n) as f64 * 0.1).sin();
+                let (lo, hi) = plan.bounds[i];
+                *x = (plan.starts[i] + 1e-3 * ((k + i + n) as f64 * 0.1).sin()).clamp(lo, hi);
             }
             ok((f.set_real)(
                 c,

@@ -29,10 +29,14 @@ pub enum Col {
     TaskFy,
     Tau1,
     Tau2,
+    Onsets,
+    LiftOffs,
+    LastOnset,
+    LastLiftOff,
 }
 
 impl Col {
-    pub const ALL: [Col; 16] = [
+    pub const ALL: [Col; 20] = [
         Col::TipX,
         Col::TipY,
         Col::TipVx,
@@ -49,6 +53,10 @@ impl Col {
         Col::TaskFy,
         Col::Tau1,
         Col::Tau2,
+        Col::Onsets,
+        Col::LiftOffs,
+        Col::LastOnset,
+        Col::LastLiftOff,
     ];
 
     /// The column's header name, `<component>.<variable>`.
@@ -61,7 +69,7 @@ impl Col {
             Col::SensorFx => "robot.sensor.fx",
             Col::SensorFy => "robot.sensor.fy",
             Col::PassiveS => "robot.passive.s",
-            Col::InContact => "environment.inContact",
+            Col::InContact => "robot.event.inContact",
             Col::RefX => "controller.ref.x",
             Col::RefY => "controller.ref.y",
             Col::RefVy => "controller.ref.vy",
@@ -70,6 +78,10 @@ impl Col {
             Col::TaskFy => "controller.taskForce.fy",
             Col::Tau1 => "controller.tau1",
             Col::Tau2 => "controller.tau2",
+            Col::Onsets => "robot.event.onsets",
+            Col::LiftOffs => "robot.event.liftOffs",
+            Col::LastOnset => "robot.event.lastOnset",
+            Col::LastLiftOff => "robot.event.lastLiftOff",
         }
     }
 }

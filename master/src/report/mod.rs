@@ -7,14 +7,15 @@
 //! with the same run at half the communication step, and draws the paper's Figs. 3–18
 //! as SVG. Everything it writes goes to `report.md` and `figures/*.svg`.
 
-mod data;
+pub mod convergence;
+pub(crate) mod data;
 mod discussion;
 mod facts;
 mod figures;
 mod markdown;
-mod metrics;
+pub(crate) mod metrics;
 mod paper;
-mod stats;
+pub(crate) mod stats;
 mod svg;
 #[cfg(test)]
 mod testdata;

@@ -1,0 +1,130 @@
+//! The converged answer of a scenario (MODEL.md §8): the whole loop as one ODE, in
+//! process, the controller and the environment's own law evaluated at every stage of
+//! error-controlled steps, every contact onset and lift-off located
+//! (`Monolithic::step_located`), sampled every millisecond into the columns of a master's
+//! result file. The co-simulation at any communication step is compared with it.
+
+use crate::MasterError;
+use crate::csv::{CsvWriter, Table};
+use crate::system::Assignment;
+use contact_physics::dopri5::Settings;
+use contact_physics::system::Signals;
+use fmu_packer::system::Scenario;
+use std::path::Path;
+
+/// The reference's error control: tight enough that dividing the tolerance by 100 and
+/// taking away the dwell moves no statistic of the report (the report's step section
+/// shows it), loose enough to run a variable scenario in about a second.
+pub const SETTINGS: Settings = Settings {
+    tolerance: 1e-12,
+    max_step: f64::INFINITY,
+    min_dwell: 0.0,
+};
+
+/// Spacing of the reference's samples (s): the statistics' grid.
+pub const INTERVAL: f64 = 1e-3;
+
+/// How a column is read off the loop's signals.
+pub type Reading = fn(&Signals) -> f64;
+
+/// The columns of a reference table, named as the FMUs' outputs in a master's CSV, each
+/// with how it is read off the loop's signals.
+pub const COLUMNS: &[(&str, Reading)] = &[
+    ("robot.tip.x", |s| s.tip.x),
+    ("robot.tip.y", |s| s.tip.y),
+    ("robot.tip.vx", |s| s.tip_velocity.x),
+    ("robot.tip.vy", |s| s.tip_velocity.y),
+    ("robot.sensor.fx", |s| s.sensor.x),
+    ("robot.sensor.fy", |s| s.sensor.y),
+    ("robot.passive.s", |s| s.state.s),
+    ("controller.ref.x", |_| f64::NAN),
+    ("controller.ref.y", |s| s.reference.position),
+    ("controller.ref.vy", |s| s.reference.velocity),
+    ("controller.ref.fx", |_| f64::NAN),
+    ("controller.taskForce.fx", |s| s.control.task_force.x),
+    ("controller.taskForce.fy", |s| s.control.task_force.y),
+    ("controller.tau1", |s| s.control.tau.x),
+    ("controller.tau2", |s| s.control.tau.y),
+];
+
+/// The event columns, as the robot outputs them (`event.*`).
+pub const EVENT_COLUMNS: [&str; 6] = [
+    "robot.event.inContact",
+    "robot.event.onsets",
+    "robot.event.liftOffs",
+    "robot.event.firstOnset",
+    "robot.event.lastOnset",
+    "robot.event.lastLiftOff",
+];
+
+/// The reference run of `scenario` with `overrides`, to `stop` (its stop time if None),
+/// with the error control `settings`.
+pub fn run(
+    scenario: &Scenario,
+    overrides: &[Assignment],
+    stop: Option<f64>,
+    settings: &Settings,
+) -> Result<Table, MasterError> {
+    let mut assignments = Assignment::of_scenario(scenario);
+    assignments.extend(overrides.iter().cloned());
+    let mut system = crate::monolithic::system(&assignments)?;
+    let stop = stop.unwrap_or(scenario.stop_time);
+    let samples = (stop / INTERVAL).round() as usize;
+    let (wall_x, force_ref) = (
+        system.params.controller.wall_x,
+        system.params.controller.force_ref,
+    );
+    let mut headers: Vec<String> = COLUMNS.iter().map(|(n, _)| (*n).to_owned()).collect();
+    headers.extend(EVENT_COLUMNS.iter().map(|n| (*n).to_owned()));
+    let mut columns = vec![Vec::with_capacity(samples + 1); headers.len()];
+    let mut time = Vec::with_capacity(samples + 1);
+    for k in 0..=samples {
+        let s = system.signals();
+        time.push(k as f64 * INTERVAL);
+        for (j, (name, get)) in COLUMNS.iter().enumerate() {
+            columns[j].push(match *name {
+                "controller.ref.x" => wall_x,
+                "controller.ref.fx" => force_ref,
+                _ => get(&s),
+            });
+        }
+        let e = &system.events;
+        let n = COLUMNS.len();
+        let start = 0.0;
+        columns[n].push(f64::from(u8::from(s.contact.in_contact)));
+        columns[n + 1].push(e.onsets as f64);
+        columns[n + 2].push(e.lift_offs as f64);
+        columns[n + 3].push(e.first_onset.unwrap_or(start));
+        columns[n + 4].push(e.last_onset.unwrap_or(start));
+        columns[n + 5].push(e.last_lift_off.unwrap_or(start));
+        if k < samples {
+            system.step_located(INTERVAL, settings).map_err(|e| {
+                MasterError(format!(
+                    "reference of {} at t = {}: {e}",
+                    scenario.name, system.time
+                ))
+            })?;
+        }
+    }
+    Ok(Table {
+        headers,
+        time,
+        columns,
+    })
+}
+
+/// Writes `table` as a master's CSV.
+pub fn write(table: &Table, path: &Path) -> Result<(), MasterError> {
+    let mut w = CsvWriter::create(path, &table.headers)
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    let mut row = vec![0.0; table.headers.len()];
+    for (i, &t) in table.time.iter().enumerate() {
+        for (slot, column) in row.iter_mut().zip(&table.columns) {
+            *slot = column[i];
+        }
+        w.row(t, &row)
+            .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    }
+    w.flush()
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))
+}
