@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{a82a1cbd-7e0d-405b-580d-45fbfca9ea29}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{44ae25a8-8953-4ee5-c387-56b2d2d99fa1}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="robot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -217,94 +217,97 @@
     <ScalarVariable name="solver.step" valueReference="49" description="The error control's proposal for its next internal step (carried from one communication step to the next)" causality="local" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.holdUntil" valueReference="50" description="Until when the contact mode is held after its last switch (solver.minDwell)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="solver.error" valueReference="50" description="The error estimate of the last accepted internal step, relative to the tolerance (the step control's memory)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.holdUntil" valueReference="51" description="Until when the contact mode is held after its last switch (solver.minDwell)" causality="local" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="L1" valueReference="51" description="Length of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L1" valueReference="52" description="Length of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="L2" valueReference="52" description="Length of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L2" valueReference="53" description="Length of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="m1" valueReference="53" description="Mass of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m1" valueReference="54" description="Mass of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="m2" valueReference="54" description="Mass of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m2" valueReference="55" description="Mass of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="lc1" valueReference="55" description="Distance of link 1's centre of mass from joint 1 (uniform rod: L1/2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lc1" valueReference="56" description="Distance of link 1's centre of mass from joint 1 (uniform rod: L1/2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="lc2" valueReference="56" description="Distance of link 2's centre of mass from joint 2 (uniform rod: L2/2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lc2" valueReference="57" description="Distance of link 2's centre of mass from joint 2 (uniform rod: L2/2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.15"/>
     </ScalarVariable>
-    <ScalarVariable name="I1" valueReference="57" description="Inertia of link 1 about its centre of mass (uniform rod: m1 L1^2/12)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I1" valueReference="58" description="Inertia of link 1 about its centre of mass (uniform rod: m1 L1^2/12)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.013333333333333336"/>
     </ScalarVariable>
-    <ScalarVariable name="I2" valueReference="58" description="Inertia of link 2 about its centre of mass (uniform rod: m2 L2^2/12)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I2" valueReference="59" description="Inertia of link 2 about its centre of mass (uniform rod: m2 L2^2/12)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.00375"/>
     </ScalarVariable>
-    <ScalarVariable name="g" valueReference="59" description="Gravity, acting along -y" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="g" valueReference="60" description="Gravity, acting along -y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.b1" valueReference="60" description="Viscous friction of joint 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.b1" valueReference="61" description="Viscous friction of joint 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.b2" valueReference="61" description="Viscous friction of joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.b2" valueReference="62" description="Viscous friction of joint 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.fc1" valueReference="62" description="Coulomb friction of joint 1 (smoothed by tanh(qd / friction.vEps))" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.fc1" valueReference="63" description="Coulomb friction of joint 1 (smoothed by tanh(qd / friction.vEps))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.fc2" valueReference="63" description="Coulomb friction of joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.fc2" valueReference="64" description="Coulomb friction of joint 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.vEps" valueReference="64" description="Velocity scale of the smoothed Coulomb friction (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.vEps" valueReference="65" description="Velocity scale of the smoothed Coulomb friction (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="tool.mass" valueReference="65" description="Tool mass m_t carried at the tip (&gt; 0 for a compliant tool)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tool.mass" valueReference="66" description="Tool mass m_t carried at the tip (&gt; 0 for a compliant tool)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="tool.k" valueReference="66" description="Passive spring stiffness K_p (fixed scenarios 1e3, variable 1e4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tool.k" valueReference="67" description="Passive spring stiffness K_p (fixed scenarios 1e3, variable 1e4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="tool.d" valueReference="67" description="Passive damper B_p, used by tool.kind = 2 only (fixed scenarios 75, variable 1e3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tool.d" valueReference="68" description="Passive damper B_p, used by tool.kind = 2 only (fixed scenarios 75, variable 1e3)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="75"/>
     </ScalarVariable>
-    <ScalarVariable name="tool.sMin" valueReference="68" description="Lower stroke limit of the passive element (stiff end stop beyond it; the default is effectively unlimited)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tool.sMin" valueReference="69" description="Lower stroke limit of the passive element (stiff end stop beyond it; the default is effectively unlimited)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="-1000"/>
     </ScalarVariable>
-    <ScalarVariable name="tool.sMax" valueReference="69" description="Upper stroke limit of the passive element" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tool.sMax" valueReference="70" description="Upper stroke limit of the passive element" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="init.q1" valueReference="70" description="Initial joint 1 angle (tip 0.1351 m from the wall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.q1" valueReference="71" description="Initial joint 1 angle (tip 0.1351 m from the wall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.10919"/>
     </ScalarVariable>
-    <ScalarVariable name="init.q2" valueReference="71" description="Initial joint 2 angle" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.q2" valueReference="72" description="Initial joint 2 angle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.570883"/>
     </ScalarVariable>
-    <ScalarVariable name="init.qd1" valueReference="72" description="Initial joint 1 velocity" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.qd1" valueReference="73" description="Initial joint 1 velocity" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.qd2" valueReference="73" description="Initial joint 2 velocity" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="init.qd2" valueReference="74" description="Initial joint 2 velocity" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="limits.tau1" valueReference="74" description="Actuator limit |tau1| (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="limits.tau1" valueReference="75" description="Actuator limit |tau1| (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="limits.tau2" valueReference="75" description="Actuator limit |tau2| (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="limits.tau2" valueReference="76" description="Actuator limit |tau2| (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.maxStep" valueReference="76" description="Longest RK4 substep inside a communication step with every input held (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.maxStep" valueReference="77" description="Longest RK4 substep inside a communication step with every input held (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="1e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.minDwell" valueReference="77" description="Least time a contact phase is held after a located switch while law.valid (&gt;= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.minDwell" valueReference="78" description="Least time a contact phase is held after a located switch while law.valid (&gt;= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="1e-7"/>
     </ScalarVariable>
-    <ScalarVariable name="contact.restTime" valueReference="78" description="An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (&gt;= 0; 0 never rests). Longer bounces are located one by one" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="contact.restTime" valueReference="79" description="An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (&gt;= 0; 0 never rests). Longer bounces are located one by one" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0001"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.tolerance" valueReference="79" description="Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.tolerance" valueReference="80" description="Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1e-10"/>
     </ScalarVariable>
     <ScalarVariable name="tool.kind" valueReference="0" description="End-effector (0 = rigid, 1 = spring, 2 = spring-damper)" causality="parameter" variability="fixed" initial="exact">
@@ -351,48 +354,48 @@
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
       <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 89 90"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 89 90"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 90 91"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 90 91"/>
       <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 89 90 91"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 89 90 91"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="83" dependencies=""/>
       <Unknown index="84" dependencies=""/>
-      <Unknown index="86" dependencies=""/>
-      <Unknown index="87" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 89 90 91"/>
-      <Unknown index="88" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
+      <Unknown index="89" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="32" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="33" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="34" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="35" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="36" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="37" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="38" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 89 90"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 89 90"/>
-      <Unknown index="41" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="42" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 89 90 91"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 89 90 91"/>
-      <Unknown index="45" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="46" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="47" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="48" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="49" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="83" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="84" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="86" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
-      <Unknown index="87" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 89 90 91"/>
-      <Unknown index="88" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="31" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="32" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="33" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="34" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="35" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="36" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="37" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="38" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91"/>
+      <Unknown index="41" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="42" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
+      <Unknown index="45" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="46" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="47" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="48" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="49" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="84" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="85" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="87" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="88" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
+      <Unknown index="89" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -179,6 +179,8 @@ fmi_export::declare_variables! {
             .depends_on(&[]),
         SOLVER_STEP = Variable::real("solver.step", Local, Continuous, 0.0).unit("s")
             .describe("The error control's proposal for its next internal step (carried from one communication step to the next)"),
+        SOLVER_ERROR = Variable::real("solver.error", Local, Continuous, 0.0)
+            .describe("The error estimate of the last accepted internal step, relative to the tolerance (the step control's memory)"),
         SOLVER_HOLD_UNTIL = Variable::real("solver.holdUntil", Local, Continuous, 0.0).unit("s")
             .describe("Until when the contact mode is held after its last switch (solver.minDwell)"),
         L1 = Variable::real("L1", Parameter, Fixed, 0.4).unit("m").min(0.0).describe("Length of link 1 (> 0)"),
@@ -545,6 +547,7 @@ impl Model for Robot {
         v[PASSIVE_S] = 0.0;
         v[PASSIVE_SD] = 0.0;
         v[SOLVER_STEP] = 0.0;
+        v[SOLVER_ERROR] = 0.0;
         v[SOLVER_HOLD_UNTIL] = time;
         v[SOLVER_MODE] = -1;
         v[EVENT_IN_CONTACT] = false;
@@ -664,6 +667,7 @@ impl Robot {
             step: v[SOLVER_STEP],
             mode: mode_of(v[SOLVER_MODE]),
             hold_until: v[SOLVER_HOLD_UNTIL],
+            error: v[SOLVER_ERROR],
         };
         let mut counters = Counters {
             steps: u64::try_from(v[SOLVER_STEPS]).unwrap_or(0),
@@ -718,6 +722,7 @@ impl Robot {
         v[EVENT_IN_CONTACT] =
             drive.law.is_some() && memory.mode.is_some_and(ContactPhase::in_contact);
         v[SOLVER_HOLD_UNTIL] = memory.hold_until;
+        v[SOLVER_ERROR] = memory.error;
         v[SOLVER_STEPS] = i32::try_from(counters.steps).unwrap_or(i32::MAX);
         write_events(v, &events);
         Ok(())

@@ -180,7 +180,7 @@ impl JointTrig {
 
 /// Below this angle (rad) the series of [`small_sin_cos_m1`] are exact to rounding: the
 /// first omitted terms, x⁷/5040 and x⁶/720, are under 1e-21 of 1.
-const SMALL_ANGLE: f64 = 1e-3;
+pub(crate) const SMALL_ANGLE: f64 = 1e-3;
 
 /// (sin x, cos x − 1) for |x| ≤ [`SMALL_ANGLE`]; cos x − 1 rather than cos x keeps the
 /// tiny correction's digits when it is added to a cosine.

@@ -14,7 +14,9 @@
 
 use nalgebra::{SVector, Vector2};
 
-use crate::arm::JointTrig;
+use std::cell::Cell;
+
+use crate::arm::{ArmDynamics, JointTrig, SMALL_ANGLE};
 use crate::contact::{ContactMode, ContactOutput, Guards, NormalLaw};
 use crate::dopri5::{self, Counters, Failure, Memory, Settings, Switch};
 use crate::plant::{PlantInputs, PlantParams, PlantState};
@@ -157,27 +159,51 @@ struct DrivenPlant<'a> {
     params: &'a PlantParams,
     drive: &'a Drive,
     min_bounce: f64,
+    /// The joint angles whose sines and cosines were last computed with `sin_cos`, and
+    /// those: an evaluation within [`SMALL_ANGLE`] of them rotates them instead (exact to
+    /// rounding, see `JointTrig::moved`), always from this anchor so that no rounding
+    /// accumulates. The stages of a step move the joints by microradians; the sines and
+    /// cosines were a quarter of a driven step's cost.
+    anchor: Cell<Option<(Vector2<f64>, JointTrig)>>,
 }
 
-impl ContactDynamics<6> for DrivenPlant<'_> {
-    #[inline]
-    fn law_guards(&self, _t: f64, x: &Flat) -> Guards {
-        if self.drive.law.is_none() {
-            return self.drive.guards(0.0, 0.0);
+/// The arm's terms at one state and the tip's motion.
+struct Motion {
+    state: PlantState,
+    arm: ArmDynamics,
+    tip: Vector2<f64>,
+    velocity: Vector2<f64>,
+}
+
+impl DrivenPlant<'_> {
+    fn new<'a>(params: &'a PlantParams, drive: &'a Drive, min_bounce: f64) -> DrivenPlant<'a> {
+        DrivenPlant {
+            params,
+            drive,
+            min_bounce,
+            anchor: Cell::new(None),
         }
-        let state = unflat(x);
-        let tip = self.params.tip_position(&state);
-        let velocity = self.params.tip_velocity(&state);
-        self.drive.guards(tip.x, velocity.x)
     }
 
     #[inline]
-    fn field(&self, t: f64, x: &Flat, mode: ContactMode) -> (Flat, f64) {
+    fn trig(&self, q: Vector2<f64>) -> JointTrig {
+        if let Some((from, trig)) = self.anchor.get() {
+            let d = q - from;
+            if d.x.abs() <= SMALL_ANGLE && d.y.abs() <= SMALL_ANGLE {
+                return trig.moved(from, q);
+            }
+        }
+        let trig = JointTrig::new(q);
+        self.anchor.set(Some((q, trig)));
+        trig
+    }
+
+    #[inline]
+    fn motion(&self, x: &Flat) -> Motion {
         let p = self.params;
         let state = unflat(x);
-        let arm = p.arm.dynamics_at(&JointTrig::new(state.q), state.qd);
-        let compliant = p.tool.kind.is_compliant();
-        let (tip, velocity) = if compliant {
+        let arm = p.arm.dynamics_at(&self.trig(state.q), state.qd);
+        let (tip, velocity) = if p.tool.kind.is_compliant() {
             (
                 Vector2::new(arm.wrist.x - state.s, arm.wrist.y),
                 Vector2::new(arm.wrist_velocity.x - state.sd, arm.wrist_velocity.y),
@@ -185,14 +211,26 @@ impl ContactDynamics<6> for DrivenPlant<'_> {
         } else {
             (arm.wrist, arm.wrist_velocity)
         };
+        Motion {
+            state,
+            arm,
+            tip,
+            velocity,
+        }
+    }
+
+    /// ẋ and the tip's normal acceleration J_x q̈ + (J̇ q̇)_x − s̈ in `mode` at `m`.
+    #[inline]
+    fn field_at(&self, t: f64, m: &Motion, mode: ContactMode) -> (Flat, f64) {
+        let p = self.params;
+        let state = &m.state;
         let u = self
             .drive
-            .inputs_at(p, t, &state, tip, velocity, Some(mode));
-        let (qdd, sdd) = p.accelerations_from(&arm, &state, &u.inputs);
-        // The tip's normal acceleration J_x q̈ + (J̇ q̇)_x − s̈.
-        let j = arm.jacobian;
-        let wrist_ax = j[(0, 0)] * qdd.x + j[(0, 1)] * qdd.y + arm.jacobian_dot_qd.x;
-        if compliant {
+            .inputs_at(p, t, state, m.tip, m.velocity, Some(mode));
+        let (qdd, sdd) = p.accelerations_from(&m.arm, state, &u.inputs);
+        let j = m.arm.jacobian;
+        let wrist_ax = j[(0, 0)] * qdd.x + j[(0, 1)] * qdd.y + m.arm.jacobian_dot_qd.x;
+        if p.tool.kind.is_compliant() {
             (
                 Flat::from([state.qd.x, state.qd.y, state.sd, qdd.x, qdd.y, sdd]),
                 wrist_ax - sdd,
@@ -204,9 +242,33 @@ impl ContactDynamics<6> for DrivenPlant<'_> {
             )
         }
     }
+}
+
+impl ContactDynamics<6> for DrivenPlant<'_> {
+    #[inline]
+    fn law_guards(&self, _t: f64, x: &Flat) -> Guards {
+        if self.drive.law.is_none() {
+            return self.drive.guards(0.0, 0.0);
+        }
+        let m = self.motion(x);
+        self.drive.guards(m.tip.x, m.velocity.x)
+    }
+
+    #[inline]
+    fn field(&self, t: f64, x: &Flat, mode: ContactMode) -> (Flat, f64) {
+        self.field_at(t, &self.motion(x), mode)
+    }
+
+    fn free_and_pushing(&self, t: f64, x: &Flat) -> [(Flat, f64); 2] {
+        let m = self.motion(x);
+        [
+            self.field_at(t, &m, ContactMode::Free),
+            self.field_at(t, &m, ContactMode::Pushing),
+        ]
+    }
 
     fn penetration_rate(&self, x: &Flat) -> f64 {
-        self.params.tip_velocity(&unflat(x)).x
+        self.motion(x).velocity.x
     }
 
     fn min_bounce(&self) -> f64 {
@@ -234,11 +296,7 @@ impl PlantParams {
         counters: &mut Counters,
         on_switch: impl FnMut(Switch<ContactPhase>),
     ) -> Result<(), Failure> {
-        let plant = DrivenPlant {
-            params: self,
-            drive,
-            min_bounce: self.rest_time,
-        };
+        let plant = DrivenPlant::new(self, drive, self.rest_time);
         let mut x = flat(state);
         dopri5::integrate(
             &WithResting(&plant),
@@ -269,11 +327,7 @@ impl PlantParams {
         let velocity = self.tip_velocity(state);
         match phase {
             Some(ContactPhase::Resting) if drive.law.is_some() => {
-                let plant = DrivenPlant {
-                    params: self,
-                    drive,
-                    min_bounce: 0.0,
-                };
+                let plant = DrivenPlant::new(self, drive, 0.0);
                 let alpha = share_at(&plant, t, &flat(state));
                 let at = |mode| drive.inputs_at(self, t, state, tip, velocity, Some(mode));
                 let (free, pushing) = (at(ContactMode::Free), at(ContactMode::Pushing));

@@ -68,6 +68,8 @@ pub struct Memory<M> {
     pub mode: Option<M>,
     /// Until when the held mode is kept whatever the guards say (s).
     pub hold_until: f64,
+    /// The error estimate of the last accepted step (for the step control).
+    pub error: f64,
 }
 
 impl<M> Default for Memory<M> {
@@ -76,6 +78,7 @@ impl<M> Default for Memory<M> {
             step: 0.0,
             mode: None,
             hold_until: f64::NEG_INFINITY,
+            error: PREVIOUS_ERROR_FLOOR,
         }
     }
 }
@@ -157,8 +160,14 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 /// The step-size controller's bounds on one change of the step and its safety factor.
 const SHRINK_MAX: f64 = 0.2;
-const GROW_MAX: f64 = 5.0;
+const GROW_MAX: f64 = 10.0;
 const SAFETY: f64 = 0.9;
+/// The proportional-integral step control of Hairer and Wanner's DOPRI5 (§IV.2): the
+/// step follows err^−(1/5 − 0.75 β) · err_previous^β, which keeps it from oscillating
+/// where stability rather than accuracy bounds it (a stiff contact).
+const PI_BETA: f64 = 0.04;
+/// The least previous error the PI control divides by.
+const PREVIOUS_ERROR_FLOOR: f64 = 1e-4;
 
 /// The continuous extension of one accepted step.
 struct Dense<const N: usize> {
@@ -208,6 +217,7 @@ pub fn integrate<S: Switched<N>, const N: usize>(
     let mut t = t0;
     let mut mode = memory.mode.unwrap_or_else(|| system.initial(t, x));
     let mut hold_until = memory.hold_until;
+    let mut previous_error = memory.error.max(PREVIOUS_ERROR_FLOOR);
     let mut k1 = system.rate(t, x, mode);
     let mut taken = 0u64;
     // The end is reached when what is left is below the time's own resolution.
@@ -280,11 +290,10 @@ pub fn integrate<S: Switched<N>, const N: usize>(
             continue;
         }
         counters.steps += 1;
-        let grow = if err == 0.0 {
-            GROW_MAX
-        } else {
-            (SAFETY * err.powf(-0.2)).clamp(SHRINK_MAX, GROW_MAX)
-        };
+        let grow =
+            (SAFETY * err.max(1e-12).powf(-(0.2 - 0.75 * PI_BETA)) * previous_error.powf(PI_BETA))
+                .clamp(SHRINK_MAX, GROW_MAX);
+        previous_error = err.max(PREVIOUS_ERROR_FLOOR);
         // A step clipped to land on t1 does not shrink the proposal.
         h = (hs.max(if last { h } else { hs }) * grow).min(max_step);
         if system.next(t_end, &x1, mode) == mode {
@@ -349,6 +358,7 @@ pub fn integrate<S: Switched<N>, const N: usize>(
     memory.step = h;
     memory.mode = Some(mode);
     memory.hold_until = hold_until;
+    memory.error = previous_error;
     result
 }
 

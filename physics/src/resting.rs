@@ -68,6 +68,15 @@ pub trait ContactDynamics<const N: usize> {
     /// ẋ with the law in `mode`, and the tip's normal acceleration it gives.
     fn field(&self, t: f64, x: &SVector<f64, N>, mode: ContactMode) -> (SVector<f64, N>, f64);
 
+    /// [`Self::field`] in the free and the pushing branch, at once (a system whose two
+    /// fields share most of their work shares it).
+    fn free_and_pushing(&self, t: f64, x: &SVector<f64, N>) -> [(SVector<f64, N>, f64); 2] {
+        [
+            self.field(t, x, ContactMode::Free),
+            self.field(t, x, ContactMode::Pushing),
+        ]
+    }
+
     /// The rate of the penetration, the tip's normal speed.
     fn penetration_rate(&self, x: &SVector<f64, N>) -> f64;
 
@@ -78,8 +87,7 @@ pub trait ContactDynamics<const N: usize> {
 /// α at (t, x): the share of the pushing branch that holds the tip on the surface.
 pub fn share_at<D: ContactDynamics<N>, const N: usize>(d: &D, t: f64, x: &SVector<f64, N>) -> f64 {
     let guards = d.law_guards(t, x);
-    let (_, a_free) = d.field(t, x, ContactMode::Free);
-    let (_, a_contact) = d.field(t, x, ContactMode::Pushing);
+    let [(_, a_free), (_, a_contact)] = d.free_and_pushing(t, x);
     resting_share(a_free, a_contact, guards.penetration, d.penetration_rate(x))
 }
 
@@ -119,8 +127,7 @@ impl<D: ContactDynamics<N>, const N: usize> Switched<N> for WithResting<'_, D> {
             ContactPhase::Law(from) => {
                 let to = self.0.law_guards(t, x).mode();
                 if from == ContactMode::Free && to != ContactMode::Free {
-                    let (_, a_free) = self.0.field(t, x, ContactMode::Free);
-                    let (_, a_contact) = self.0.field(t, x, ContactMode::Pushing);
+                    let [(_, a_free), (_, a_contact)] = self.0.free_and_pushing(t, x);
                     let speed = self.0.penetration_rate(x);
                     if comes_to_rest(speed, a_free, a_contact, self.0.min_bounce()) {
                         return ContactPhase::Resting;
@@ -136,8 +143,7 @@ impl<D: ContactDynamics<N>, const N: usize> Switched<N> for WithResting<'_, D> {
             ContactPhase::Law(m) => self.0.field(t, x, m).0,
             ContactPhase::Resting => {
                 let guards = self.0.law_guards(t, x);
-                let (free, a_free) = self.0.field(t, x, ContactMode::Free);
-                let (contact, a_contact) = self.0.field(t, x, ContactMode::Pushing);
+                let [(free, a_free), (contact, a_contact)] = self.0.free_and_pushing(t, x);
                 let alpha = resting_share(
                     a_free,
                     a_contact,
