@@ -29,6 +29,9 @@ const USAGE: &str = "usage:
    held over a step, as with a master that ignores them)
   cosim reference --scenario NAME [--set ...] [--stop T] [--out FILE.csv]
               (the converged answer: one ODE, every contact event located, 1 ms samples)
+  cosim converged --scenario NAME --result FILE.csv [--set ...] [--event-tolerance S]
+              (a result of any master against the reference by MODEL.md §8's rule;
+               exit status 1 if a statistic differs)
   cosim report [--results DIR] [--step H] [--no-halving]  (the report from a paper run's CSVs)
   cosim list  (the scenarios)";
 
@@ -44,6 +47,8 @@ struct Options {
     sets: Vec<Assignment>,
     out: Option<PathBuf>,
     reference: Option<PathBuf>,
+    result: Option<PathBuf>,
+    event_tolerance: f64,
     tolerance: Tolerance,
     jobs: usize,
     halving: bool,
@@ -73,6 +78,8 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
         sets: Vec::new(),
         out: None,
         reference: None,
+        result: None,
+        event_tolerance: cosim::report::convergence::EVENT_BETWEEN_MASTERS,
         tolerance: Tolerance::default(),
         jobs: paper::default_threads(),
         halving: true,
@@ -118,6 +125,13 @@ fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
                         MasterError("--reference needs a file".into())
                     })?))
             }
+            "--result" => {
+                o.result =
+                    Some(PathBuf::from(args.next().ok_or_else(|| {
+                        MasterError("--result needs a file".into())
+                    })?))
+            }
+            "--event-tolerance" => o.event_tolerance = number("--event-tolerance", args.next())?,
             "--step" => o.step = Some(number("--step", args.next())?),
             "--stop" => o.stop = Some(number("--stop", args.next())?),
             "--output-interval" => o.output_interval = number("--output-interval", args.next())?,
@@ -219,6 +233,21 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
             }
         }));
     }
+    // fixed-rigid with a Hunt–Crossley wall, with the models and held (the report's
+    // figure of what the models buy on a wall whose law is not linear).
+    for (csv, interface_models) in hunt_crossley_csvs(o) {
+        let mut overrides = o.sets.clone();
+        overrides.push(cosim::report::hunt_crossley());
+        jobs.push(Job {
+            scenario: cosim::report::hunt_crossley_scenario(),
+            step: step_of(o),
+            output_interval: o.output_interval,
+            csv,
+            overrides,
+            progress: !o.quiet,
+            interface_models,
+        });
+    }
     let results = paper::run_jobs(&o.fmu_dir, &jobs, o.jobs);
     let mut failed = false;
     for (job, result) in jobs.iter().zip(&results) {
@@ -245,6 +274,15 @@ fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
     report(o, wall_seconds)
 }
 
+/// Where `paper` writes the Hunt–Crossley runs: (CSV, with the interface models).
+fn hunt_crossley_csvs(o: &Options) -> [(PathBuf, bool); 2] {
+    let dir = o.results.join("hunt-crossley");
+    [
+        (dir.join("interface-models.csv"), true),
+        (dir.join("held-inputs.csv"), false),
+    ]
+}
+
 /// Writes the report from the CSVs of a `paper` run.
 fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
     let results = SCENARIOS
@@ -266,6 +304,11 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
             output_interval: o.output_interval,
             results,
             wall_seconds,
+            hunt_crossley: {
+                let [(models, _), (held, _)] = hunt_crossley_csvs(o);
+                (models.exists() && held.exists())
+                    .then_some(cosim::report::HuntCrossleyRuns { models, held })
+            },
         },
     )
     .map_err(MasterError)?;
@@ -297,6 +340,62 @@ fn reference(o: &Options) -> Result<ExitCode, MasterError> {
         out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// A result file of any master against the reference, statistic by statistic: one
+/// tab-separated line each (verdict, row, statistic, reference, result, allowed), then a
+/// summary line.
+fn converged(o: &Options) -> Result<ExitCode, MasterError> {
+    use cosim::report::convergence;
+    let scenario = o
+        .scenario
+        .ok_or_else(|| MasterError("converged needs --scenario NAME".into()))?;
+    let path = o
+        .result
+        .clone()
+        .ok_or_else(|| MasterError("converged needs --result FILE.csv".into()))?;
+    let result = cosim::csv::read(&path).map_err(MasterError)?;
+    let stop = *result
+        .time
+        .last()
+        .ok_or_else(|| MasterError(format!("{}: no data rows", path.display())))?;
+    let reference =
+        cosim::reference::run(scenario, &o.sets, Some(stop), &cosim::reference::SETTINGS)?;
+    // A master may have no row at the start time (libcosim, FMPy): compare its samples.
+    let reference = cosim::reference::at_times(reference, &result.time)
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    let (first, reference_rows) = (result.time[0], result.time.len());
+    let comparisons =
+        convergence::compare(reference, result, scenario.tool_kind, o.event_tolerance)
+            .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    for c in &comparisons {
+        let verdict = match (&c.left_out, c.agrees()) {
+            (Some(_), _) => "left-out",
+            (None, true) => "agrees",
+            (None, false) => "differs",
+        };
+        println!(
+            "{verdict}\t{}\t{}\t{}\t{}\t{}",
+            c.label,
+            c.stat_name().to_lowercase(),
+            c.base,
+            c.other,
+            c.allowed
+        );
+    }
+    let agree = comparisons.iter().filter(|c| c.agrees()).count();
+    println!(
+        "{}: {agree} of {} statistics agree with the reference (MODEL.md §8) over the {} \
+         samples from t = {first} to {stop} s",
+        path.display(),
+        comparisons.len(),
+        reference_rows
+    );
+    Ok(if agree == comparisons.len() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 fn check(o: &Options) -> Result<ExitCode, MasterError> {
@@ -381,9 +480,10 @@ fn main() -> ExitCode {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
         }
-        "run" | "paper" | "check" | "report" | "reference" => {
+        "run" | "paper" | "check" | "report" | "reference" | "converged" => {
             parse(args).and_then(|o| match command.as_str() {
                 "run" => run(&o),
+                "converged" => converged(&o),
                 "paper" => paper_command(&o),
                 "reference" => reference(&o),
                 "report" => report(&o, f64::NAN),

@@ -113,6 +113,35 @@ pub fn run(
     })
 }
 
+/// The rows of `table` at `times` (each a multiple of [`INTERVAL`]): a reference cut to
+/// another master's samples, which may begin after the start time.
+pub fn at_times(table: Table, times: &[f64]) -> Result<Table, String> {
+    let rows: Vec<usize> = times
+        .iter()
+        .map(|&t| {
+            let k = (t / INTERVAL).round();
+            let i = k as usize;
+            if (t - k * INTERVAL).abs() > 1e-9 || i >= table.time.len() {
+                Err(format!(
+                    "t = {t} s is not a sample of the reference (every {INTERVAL} s from 0 to {} s)",
+                    table.time.last().copied().unwrap_or(0.0)
+                ))
+            } else {
+                Ok(i)
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Table {
+        columns: table
+            .columns
+            .iter()
+            .map(|c| rows.iter().map(|&i| c[i]).collect())
+            .collect(),
+        time: rows.iter().map(|&i| table.time[i]).collect(),
+        headers: table.headers,
+    })
+}
+
 /// Writes `table` as a master's CSV.
 pub fn write(table: &Table, path: &Path) -> Result<(), MasterError> {
     let mut w = CsvWriter::create(path, &table.headers)
@@ -127,4 +156,28 @@ pub fn write(table: &Table, path: &Path) -> Result<(), MasterError> {
     }
     w.flush()
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(rows: usize) -> Table {
+        Table {
+            headers: vec!["a".to_owned()],
+            time: (0..rows).map(|k| k as f64 * INTERVAL).collect(),
+            columns: vec![(0..rows).map(|k| k as f64).collect()],
+        }
+    }
+
+    #[test]
+    fn a_reference_is_cut_to_the_samples_of_another_master() {
+        let cut = at_times(table(5), &[1e-3, 2e-3, 4e-3]).unwrap();
+        assert_eq!(cut.columns[0], vec![1.0, 2.0, 4.0]);
+        assert_eq!(cut.time.len(), 3);
+        let e = at_times(table(5), &[1.5e-3]).unwrap_err();
+        assert!(e.contains("0.0015") && e.contains("not a sample"), "{e}");
+        let e = at_times(table(5), &[9e-3]).unwrap_err();
+        assert!(e.contains("0.009"), "{e}");
+    }
 }

@@ -48,27 +48,39 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
         "Table XII",
         "Table XIII",
         "Communication step",
+        "The converged answer",
+        "A Hunt–Crossley wall at 1 ms",
     ] {
         assert!(report.contains(title), "report lacks {title}");
     }
-    // The halving rule for the fixed scenarios at their default steps: fixed-rigid and
-    // fixed-spring keep every statistic within 1 %; fixed-spring-damper's sampled impact
-    // overshoot is the one statistic that does not meet it at any affordable step, and
-    // the report says so (a second failing statistic would show up here).
-    for (name, over) in [
-        ("fixed-rigid", "0 of 72"),
-        ("fixed-spring", "0 of 72"),
-        ("fixed-spring-damper", "1 of 72"),
-    ] {
+    // MODEL.md §8's halving rule from 1 ms to 0.5 ms: every statistic of every fixed and
+    // variable run agrees (a knife-edge extreme left out is named, and counts as agreeing
+    // only when its event agrees).
+    for s in SCENARIOS
+        .iter()
+        .filter(|s| s.family != fmu_packer::system::Family::VariablePublishedGains)
+    {
         let line = report
             .lines()
-            .find(|l| l.starts_with(&format!("**{name}**: largest change")))
-            .unwrap_or_else(|| panic!("no step-halving summary for {name}"));
-        assert!(
-            line.contains(&format!("{over} statistics change by more than 1 %")),
-            "{line}"
-        );
+            .find(|l| l.starts_with(&format!("**{}**: ", s.name)))
+            .unwrap_or_else(|| panic!("no step-halving summary for {}", s.name));
+        assert!(line.contains("72 of 72 statistics agree"), "{line}");
     }
+    // And every one of them agrees with the converged answer.
+    for s in SCENARIOS
+        .iter()
+        .filter(|s| s.family != fmu_packer::system::Family::VariablePublishedGains)
+    {
+        let row = report
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} | ", s.name)) && l.contains(" of 72 |"))
+            .unwrap_or_else(|| panic!("no comparison with the reference for {}", s.name));
+        assert!(row.contains("| 72 of 72 |"), "{row}");
+    }
+    assert!(
+        report.contains("](figures/hunt-crossley.svg)"),
+        "the report lacks the Hunt–Crossley figure"
+    );
     // Every table row is filled: no empty cell, no NaN.
     for line in report
         .lines()

@@ -31,12 +31,13 @@ pub enum Col {
     Tau2,
     Onsets,
     LiftOffs,
+    FirstOnset,
     LastOnset,
     LastLiftOff,
 }
 
 impl Col {
-    pub const ALL: [Col; 20] = [
+    pub const ALL: [Col; 21] = [
         Col::TipX,
         Col::TipY,
         Col::TipVx,
@@ -55,6 +56,7 @@ impl Col {
         Col::Tau2,
         Col::Onsets,
         Col::LiftOffs,
+        Col::FirstOnset,
         Col::LastOnset,
         Col::LastLiftOff,
     ];
@@ -80,6 +82,7 @@ impl Col {
             Col::Tau2 => "controller.tau2",
             Col::Onsets => "robot.event.onsets",
             Col::LiftOffs => "robot.event.liftOffs",
+            Col::FirstOnset => "robot.event.firstOnset",
             Col::LastOnset => "robot.event.lastOnset",
             Col::LastLiftOff => "robot.event.lastLiftOff",
         }

@@ -112,9 +112,11 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                 let _ = write!(
                     s,
                     "Then the disturbance d = A sin(2πt/T) + B, with B = 50 N > f_D = 10 N \
-                     and acting only while in contact, pushes the tool out again and again \
-                     ({} contact onsets), so x chatters within a fraction of a millimetre \
-                     of the wall: FANDPT mean {} (paper {}), std {} (paper {}), max {} \
+                     and acting only while the tip penetrates, throws the tool out at once: \
+                     it bounces ({} located contact onsets), each bounce shorter than the \
+                     last, and comes to rest on the wall, where δ = 0 and the gated \
+                     disturbance does not act (the resting contact of README), so x stays \
+                     within a fraction of a millimetre of the wall: FANDPT mean {} (paper {}), std {} (paper {}), max {} \
                      (paper {}). The paper's mean normal gaps (FANDPE, SANDPE, TANDPE mean \
                      {} / {} / {} m against our {} / {} / {}) are much larger: a tip that \
                      approached at constant speed and then stayed at the wall would have \
@@ -189,7 +191,8 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
             } else {
                 let _ = write!(
                     s,
-                    "with the disturbance, chatters at the wall: FANDVT / SANDVT / TANDVT \
+                    "with the disturbance, bounces a few times before it comes to rest \
+                     at the wall: FANDVT / SANDVT / TANDVT \
                      std {} / {} / {} (paper {} / {} / {}), FANDVT max {} (paper {}); as in \
                      the fixed case the paper's normal speeds are several times ours. ",
                     v4(stat(fd, "FANDVT", q, m), |s| s.std),
@@ -238,13 +241,8 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                 "The largest |τ1| is {at_start} (rigid / spring / spring-damper): the \
                  initial tangential error of 0.34 m times k_TP = 1e3 commands a tangential \
                  acceleration of about 340 m/s². After the snap has settled the largest |τ1| \
-                 is {later}, {}. Our means (FAFJT {}, FASJT {} N·m) are well below the \
-                 paper's ({}, {}). ",
-                if fixed {
-                    "at the impact"
-                } else {
-                    "in the chatter at the wall"
-                },
+                 is {later}, at the impact. Our means (FAFJT {}, FASJT {} N·m) are well \
+                 below the paper's ({}, {}). ",
                 v4(stat(fd, "FAFJT", q, m), |s| s.mean),
                 v4(stat(fd, "FASJT", q, m), |s| s.mean),
                 p("FAFJT", 2),
@@ -278,7 +276,7 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                 if fixed {
                     ": the paper's larger stds go with its larger normal speeds (Table VI)."
                 } else {
-                    ": the chatter's inertial commands make ours several times the paper's."
+                    ": the paper's larger stds go with its larger normal speeds (Table X)."
                 }
             );
         }
@@ -319,15 +317,9 @@ fn force_discussion(s: &mut String, fd: &FamilyData, first: &str, fraction: &str
             "For the rigid tool the force law itself fixes the mean error: integrating \
              K̂_env ẍ = k_NP (f_D − fx) − k_NV K̂_env ẋ over the run gives mean(f_D − fx) = \
              K̂_env (k_NV Δx + Δẋ) / (k_NP T), with Δx the normal travel, {implied:.4} N here \
-             against our FANDFE mean {}{}. Under this law the paper's FANDFE mean of {} N \
+             against our FANDFE mean {}. Under this law the paper's FANDFE mean of {} N \
              would mean a normal travel of only {paper_travel} mm of the {:.0} mm gap. ",
             v4(stat(fd, "FANDFE", q, m), |s| s.mean),
-            if fixed {
-                ""
-            } else {
-                " (the rest is the chatter's: with the force jumping within a \
-                 communication step, ẍ no longer follows a_x exactly)"
-            },
             p("FANDFE", 2),
             1e3 * (rigid.run.col(Col::RefX)[0] - rigid.facts.start.0),
         );
@@ -359,11 +351,13 @@ fn force_discussion(s: &mut String, fd: &FamilyData, first: &str, fraction: &str
     } else {
         let _ = write!(
             s,
-            "While in contact fx averages {} N: the disturbance (B = 50 N) is part of the \
-             contact force, and the time mean comes out near f_D only because the tip is on \
-             the wall a fifth of the time. The chatter makes (a) spiky: FANDFT / SANDFT / \
-             TANDFT max {} / {} / {} N (paper {} / {} / {}), std {} / {} / {} (paper {} / {} \
-             / {}), statistics that depend on the communication step (see the step study). ",
+            "While in contact fx averages {} N: resting on the wall (δ = 0) the tip feels \
+             no disturbance, and the wall carries the controller's push. The impact and the \
+             bounces after it set (a)'s extremes: FANDFT / SANDFT / TANDFT max {} / {} / {} \
+             N (paper {} / {} / {}), std {} / {} / {} (paper {} / {} / {}). The paper's \
+             larger stds are those of a tip that keeps bouncing, as MODEL.md §7 expects; \
+             the exact dynamics of the gated law does not (the step study, variable \
+             environment). ",
             per_arm(fd, |l| {
                 l.facts
                     .fx_while_touching
@@ -413,9 +407,7 @@ fn force_discussion(s: &mut String, fd: &FamilyData, first: &str, fraction: &str
     } else {
         let _ = write!(
             s,
-            "from the snap and from the chatter, whose inertial commands make its std \
-             (FATDFT {} N) many times the paper's {} N: in the variable case the paper's \
-             force matches neither (a) nor our (b) sample by sample.",
+            "from the snap and from the impact, with a std of FATDFT {} N (paper {} N).",
             v4(stat(fd, "FATDFT", q, t), |s| s.std),
             p("FATDFT", 3),
         );

@@ -16,7 +16,7 @@ pub struct Facts {
     pub first_contact: Option<f64>,
     /// Share of the samples in contact.
     pub contact_fraction: f64,
-    /// Number of times contact begins.
+    /// Number of times contact begins (located by the robot).
     pub onsets: usize,
     /// Largest normal speed before the first contact (or over the whole run).
     pub approach_speed: f64,
@@ -50,11 +50,8 @@ impl Facts {
         let contact: Vec<bool> = run.col(Col::InContact).iter().map(|&c| c > 0.5).collect();
         let first = contact.iter().position(|&c| c);
         let n = run.len();
-        let onsets = contact
-            .iter()
-            .enumerate()
-            .filter(|&(i, &c)| c && (i == 0 || !contact[i - 1]))
-            .count();
+        // The robot counts every onset it locates, also those between two samples.
+        let onsets = run.col(Col::Onsets).last().map_or(0, |&k| k as usize);
         let before = first.unwrap_or(n);
         let approach_speed = vx[..before.max(1).min(n)]
             .iter()

@@ -1,28 +1,29 @@
 //! `report.md`: our Tables V–XIII beside the paper's, the published-gains runs, the
 //! communication-step study, the figure index and notes on the paper's tables.
 
+use super::converged::{self, References};
 use super::data::Col;
 use super::discussion::discussion;
 use super::facts::{SETTLE_TOLERANCE, approach_speed_bound, setting};
-use super::metrics::{ARM_NAMES, ForceSource, Quantity, Row, arm_rows, rows};
+use super::metrics::{ARM_NAMES, ForceSource, Quantity, rows};
 use super::paper::{self, PaperTable};
 use super::stats::{STAT_NAMES, Stats, fmt_percent, fmt_value, percent_change, relative_change};
-use super::{FAMILIES, FamilyData, Loaded, ReportInputs, family_slug, family_title};
+use super::step_study;
+use super::{FamilyData, Loaded, ReportInputs, family_slug, family_title};
 use fmu_packer::system::Family;
 use std::fmt::Write;
 use std::path::Path;
 
 /// A statistic smaller than this fraction of its signal's range (max − min) is judged
-/// against the fraction instead of its own magnitude in the step study.
+/// against the fraction instead of its own magnitude when set beside the paper's.
 pub const NOISE_FLOOR: f64 = 1e-2;
-/// The step study's target: no statistic changes by more than this (%).
-pub const STEP_TARGET: f64 = 1.0;
 
 type FigureList = [(Family, Vec<(String, String)>)];
 
 pub(crate) fn report(
     inputs: &ReportInputs,
     loaded: &[Loaded],
+    references: &References,
     figures: &FigureList,
     out_dir: &Path,
 ) -> String {
@@ -47,7 +48,8 @@ pub(crate) fn report(
     }
     table_xiii_section(o, loaded);
     published_gains_section(o, &FamilyData::new(Family::VariablePublishedGains, loaded));
-    step_section(o, loaded);
+    converged::section(o, loaded, references);
+    step_study::section(o, loaded);
     figures_section(o, figures);
     paper_notes_section(o);
     out
@@ -64,9 +66,12 @@ fn runs_section(o: &mut String, inputs: &ReportInputs, loaded: &[Loaded], out_di
     let _ = writeln!(o, "## Runs\n");
     let _ = writeln!(
         o,
-        "- Communication step h: every FMU is stepped over h with its inputs held (the robot \
-         integrates inside with RK4 substeps of at most `solver.maxStep`). {}.",
-        steps_text(loaded)
+        "- Communication step: {}. The interface models of MODEL.md §11 are connected: the \
+         environment publishes its normal law and the controller an affine model of its \
+         torques, and the robot evaluates both at every stage of its Dormand–Prince 5(4) \
+         steps (error-controlled to `solver.tolerance`) and locates every contact onset and \
+         lift-off inside them.",
+        step_study::steps_text(loaded)
     );
     let used = loaded
         .first()
@@ -597,302 +602,6 @@ fn published_gains_section(o: &mut String, fd: &FamilyData) {
 }
 
 /// One statistic's change between a run and its half-step run.
-struct Change {
-    label: String,
-    stat: usize,
-    full: f64,
-    half: f64,
-    percent: f64,
-}
-
-fn step_rows() -> Vec<(Quantity, ForceSource)> {
-    vec![
-        (Quantity::Position, ForceSource::Measured),
-        (Quantity::Velocity, ForceSource::Measured),
-        (Quantity::Force, ForceSource::Measured),
-        (Quantity::Force, ForceSource::Task),
-        (Quantity::Torque, ForceSource::Measured),
-    ]
-}
-
-fn row_label(row: &Row, q: Quantity, source: ForceSource) -> String {
-    if q == Quantity::Force {
-        format!("{} [{}]", row.label, source.tag())
-    } else {
-        row.label.clone()
-    }
-}
-
-/// Every statistic of `l`'s arm rows, full step against half step.
-fn step_changes(l: &Loaded, half: &super::data::Run) -> Vec<Vec<Change>> {
-    let arm = usize::try_from(l.scenario.tool_kind).unwrap_or(0);
-    let mut table = Vec::new();
-    for (q, source) in step_rows() {
-        for row in arm_rows(q, arm) {
-            let full = Stats::of(&row.signal.values(&l.run, source));
-            let halfs = Stats::of(&row.signal.values(half, source));
-            let floor = NOISE_FLOOR * full.range();
-            let label = row_label(&row, q, source);
-            table.push(
-                (0..4)
-                    .map(|i| {
-                        let (a, b) = (full.as_array()[i], halfs.as_array()[i]);
-                        Change {
-                            label: label.clone(),
-                            stat: i,
-                            full: a,
-                            half: b,
-                            percent: relative_change(a, b, floor),
-                        }
-                    })
-                    .collect(),
-            );
-        }
-    }
-    table
-}
-
-/// "h = 5e-7 s (fixed-rigid), 1e-6 s (fixed-spring, fixed-spring-damper) for the fixed
-/// runs, h = 1e-5 s for the variable runs" from the runs' steps.
-fn steps_text(loaded: &[Loaded]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    for family in FAMILIES {
-        let runs: Vec<&Loaded> = loaded
-            .iter()
-            .filter(|l| l.scenario.family == family)
-            .collect();
-        let Some(first) = runs.first() else {
-            continue;
-        };
-        let text = if runs.iter().all(|l| l.step == first.step) {
-            format!("h = {:e} s", first.step)
-        } else {
-            // Group the runs by step, in the order the steps first appear.
-            let mut groups: Vec<(f64, Vec<&str>)> = Vec::new();
-            for l in &runs {
-                match groups.iter_mut().find(|(h, _)| *h == l.step) {
-                    Some((_, names)) => names.push(l.scenario.name),
-                    None => groups.push((l.step, vec![l.scenario.name])),
-                }
-            }
-            let list: Vec<String> = groups
-                .iter()
-                .map(|(h, names)| format!("{h:e} s ({})", names.join(", ")))
-                .collect();
-            format!("h = {}", list.join(", "))
-        };
-        parts.push(format!("{text} for the {} runs", family_title(family)));
-    }
-    parts.join("; ")
-}
-
-fn step_section(o: &mut String, loaded: &[Loaded]) {
-    let _ = writeln!(
-        o,
-        "## Communication step\n\n\
-         {}. Each scenario that was also run at h/2 is compared \
-         here statistic by statistic: the change is (half-step − full-step) / \
-         max(|full-step|, {:.0} % of the signal's range max − min), in %. The floor keeps a \
-         statistic at the noise floor (a mean error of a few µm on a signal spanning \
-         0.34 m, a maximum of an error that is nearly zero) from turning a negligible \
-         absolute change into a large relative one; a constant signal (the tangential \
-         measured force, zero on a frictionless wall) changes by 0. The target for the \
-         fixed scenarios is that no statistic changes by more than {STEP_TARGET} %; the \
-         largest change of each run is in bold.\n",
-        steps_text(loaded),
-        100.0 * NOISE_FLOOR
-    );
-    let mut summary = Vec::new();
-    for family in FAMILIES {
-        let runs: Vec<&Loaded> = loaded
-            .iter()
-            .filter(|l| l.scenario.family == family)
-            .collect();
-        if runs.is_empty() {
-            continue;
-        }
-        let _ = writeln!(o, "### {}\n", capitalize(family_title(family)));
-        if family == Family::Fixed {
-            if let Some(l) = runs
-                .iter()
-                .find(|l| l.scenario.tool_kind == 0)
-                .or(runs.first())
-            {
-                let k_env = setting(l.scenario, "environment", "wall.k", 1e6);
-                let v = l.facts.approach_speed;
-                let _ = writeln!(
-                    o,
-                    "The tip hits the wall at about {v:.3} m/s, so within one step the wall \
-                     force K_env v h changes by up to {:.2} N (K_env = {k_env:.0e} N/m), and \
-                     at h/2 the contact begins at a different point of a step. The impact \
-                     lasts less than a millisecond: its peak falls between two 1 ms samples, \
-                     and the largest sample of fx (and so the min of the force error) lies on \
-                     its flank, where the force moves by tens of newtons per millisecond, so \
-                     a shift of the transient by a fraction of a microsecond moves that sample \
-                     by hundredths of a newton. The shift shrinks only in proportion to h. \
-                     Most of it is the controller's torque held over each step (a delay of h \
-                     inside a force loop with k_NP = {k_np:.0e}), less the held wall force: \
-                     `cargo run --release -p cosim --example step_sensitivity -- SCENARIO H` \
-                     runs the loop in-process with the torque held, the wall force held, both \
-                     and neither, and shows that about 1 % of change remains for the \
-                     spring-damper tool even as one ODE with nothing held. By default each \
-                     fixed scenario runs at the largest of 2e-6, 1e-6 and 5e-7 s that meets \
-                     the {STEP_TARGET} % target ({defaults}); the spring-damper's sampled \
-                     overshoot above f_D, a difference of two numbers near 10 N, meets it at \
-                     none of them (nor at 2.5e-7 s), so it runs at the spring's step and its \
-                     change is stated. The approach, the tangential snap and the steady contact change \
-                     far less. A force error's extremum is f_D minus the force's, so its \
-                     relative change is that of the small overshoot above f_D, a larger \
-                     percentage of a smaller number.\n",
-                    k_env * v * runs.iter().map(|r| r.step).fold(0.0, f64::max),
-                    k_np = setting(l.scenario, "controller", "gain.kNP", 1e7),
-                    defaults = runs
-                        .iter()
-                        .map(|r| format!("{} {:e} s", r.scenario.name, r.step))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            }
-        } else if runs.iter().any(|l| l.facts.onsets > 0) {
-            let onsets = runs
-                .iter()
-                .map(|l| l.facts.onsets.to_string())
-                .collect::<Vec<_>>()
-                .join(" / ");
-            let _ = writeln!(
-                o,
-                "Here the tip chatters at the wall ({onsets} contact onsets): which step a \
-                 bounce begins or ends in, and so the whole sequence of bounces, changes \
-                 with the step, and the force and velocity statistics are averages over a \
-                 different sample of bounces at h/2. They are to be compared as statistics, \
-                 not sample by sample (MODEL.md §7); no 1 % target applies.\n"
-            );
-        } else {
-            let _ = write!(
-                o,
-                "These runs never touch the wall: the changes are those of the free-space \
-                 motion alone."
-            );
-            if let Some((l, (_, half))) =
-                runs.iter().find_map(|l| l.halved.as_ref().map(|h| (l, h)))
-            {
-                let k_np = setting(l.scenario, "controller", "gain.kNP", 1e7);
-                let k_env = setting(l.scenario, "controller", "kEnv", 1e6);
-                let f_d = l.run.col(Col::RefFx)[0];
-                let _ = write!(
-                    o,
-                    " The normal command is only k_NP f_D / K̂_env = {:.0e} m/s², so the \
-                     O(h) error of sample and hold during the tangential snap (a small \
-                     spurious normal speed, which halves with h) is a visible share of the \
-                     normal motion: the {} tip's normal travel is {:.2} mm at h and {:.2} mm \
-                     at h/2.",
-                    k_np * f_d / k_env,
-                    tool_name(l.scenario.tool_kind),
-                    1e3 * l.facts.normal_travel,
-                    1e3 * super::facts::Facts::of(half).normal_travel
-                );
-            }
-            let _ = writeln!(o, "\n");
-        }
-        for l in runs {
-            let Some((_, half)) = &l.halved else {
-                let _ = writeln!(o, "**{}**: no half-step run.\n", l.scenario.name);
-                continue;
-            };
-            if half.len() != l.run.len() {
-                let _ = writeln!(
-                    o,
-                    "(The half-step CSV of {} has {} samples, the run {}.)\n",
-                    l.scenario.name,
-                    half.len(),
-                    l.run.len()
-                );
-            }
-            let table = step_changes(l, half);
-            let all: Vec<&Change> = table.iter().flatten().collect();
-            let worst = all
-                .iter()
-                .filter(|c| !c.percent.is_nan())
-                .max_by(|a, b| a.percent.abs().total_cmp(&b.percent.abs()))
-                .copied();
-            let over: Vec<&&Change> = all
-                .iter()
-                .filter(|c| c.percent.is_nan() || c.percent.abs() > STEP_TARGET)
-                .collect();
-            let _ = writeln!(
-                o,
-                "**{}**: largest change {}; {} of {} statistics change by more than \
-                 {STEP_TARGET} %{}\n",
-                l.scenario.name,
-                worst
-                    .map(|w| format!(
-                        "{} in {} {} ({} → {})",
-                        fmt_percent(w.percent),
-                        w.label,
-                        STAT_NAMES[w.stat].to_lowercase(),
-                        fmt_value(w.full),
-                        fmt_value(w.half)
-                    ))
-                    .unwrap_or_else(|| "—".to_owned()),
-                over.len(),
-                all.len(),
-                if over.is_empty() {
-                    ".".to_owned()
-                } else if family == Family::Fixed {
-                    format!(
-                        ": {}.",
-                        over.iter()
-                            .map(|c| format!(
-                                "{} {} {}",
-                                c.label,
-                                STAT_NAMES[c.stat].to_lowercase(),
-                                fmt_percent(c.percent)
-                            ))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
-                } else {
-                    ".".to_owned()
-                }
-            );
-            let _ = writeln!(
-                o,
-                "| Variable | Max | Min | Mean | Std |\n|---|---:|---:|---:|---:|"
-            );
-            for row in &table {
-                let _ = write!(o, "| {} |", row[0].label);
-                for c in row {
-                    let text = fmt_percent(c.percent);
-                    let is_worst = worst.is_some_and(|w| std::ptr::eq(w, c));
-                    if is_worst {
-                        let _ = write!(o, " **{text}** |");
-                    } else {
-                        let _ = write!(o, " {text} |");
-                    }
-                }
-                o.push('\n');
-            }
-            o.push('\n');
-            summary.push((
-                l.scenario.name,
-                worst.map(|w| w.percent.abs()).unwrap_or(f64::NAN),
-                over.len(),
-                all.len(),
-            ));
-        }
-    }
-    if !summary.is_empty() {
-        let _ = writeln!(
-            o,
-            "Summary:\n\n| scenario | largest change | statistics over {STEP_TARGET} % |\n|---|---:|---:|"
-        );
-        for (name, worst, over, all) in summary {
-            let _ = writeln!(o, "| {name} | {worst:.3} % | {over} of {all} |");
-        }
-        o.push('\n');
-    }
-}
-
 fn figures_section(o: &mut String, figures: &FigureList) {
     let _ = writeln!(
         o,

@@ -7,6 +7,7 @@
 //! with the same run at half the communication step, and draws the paper's Figs. 3–18
 //! as SVG. Everything it writes goes to `report.md` and `figures/*.svg`.
 
+mod converged;
 pub mod convergence;
 pub(crate) mod data;
 mod discussion;
@@ -16,6 +17,7 @@ mod markdown;
 pub(crate) mod metrics;
 mod paper;
 pub(crate) mod stats;
+mod step_study;
 mod svg;
 #[cfg(test)]
 mod testdata;
@@ -25,6 +27,7 @@ mod tests;
 use fmu_packer::system::{Family, Scenario};
 use std::path::{Path, PathBuf};
 
+pub use converged::{HuntCrossleyRuns, hunt_crossley, hunt_crossley_scenario};
 pub use stats::Stats;
 
 /// One scenario's results.
@@ -44,6 +47,8 @@ pub struct ReportInputs {
     pub results: Vec<ScenarioResult>,
     /// Wall-clock time of all the runs (s).
     pub wall_seconds: f64,
+    /// fixed-rigid with a Hunt–Crossley wall, with the interface models and held.
+    pub hunt_crossley: Option<HuntCrossleyRuns>,
 }
 
 /// A scenario's run, loaded.
@@ -188,7 +193,14 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
         }
         figure_list.push((family, list));
     }
-    let text = markdown::report(inputs, &loaded, &figure_list, out_dir);
+    let references = converged::References::compute(&loaded, inputs.hunt_crossley.as_ref())?;
+    if let Some(figure) = converged::hunt_crossley_figure(&references) {
+        let path = figure_dir.join("hunt-crossley.svg");
+        std::fs::write(&path, svg::render(&figure))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+    }
+    let text = markdown::report(inputs, &loaded, &references, &figure_list, out_dir);
     let path = out_dir.join("report.md");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     written.insert(0, path);

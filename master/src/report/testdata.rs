@@ -38,10 +38,44 @@ pub fn columns() -> Vec<(&'static str, &'static str)> {
     all
 }
 
-fn value(p: &SystemParams, s: &Signals, component: &str, name: &str) -> f64 {
+/// The contact events seen at the communication points (the robot's `event.*` outputs,
+/// located to the step).
+#[derive(Default)]
+struct Events {
+    onsets: u32,
+    lift_offs: u32,
+    first_onset: f64,
+    last_onset: f64,
+    last_lift_off: f64,
+    in_contact: bool,
+}
+
+impl Events {
+    fn update(&mut self, t: f64, in_contact: bool) {
+        if in_contact && !self.in_contact {
+            self.onsets += 1;
+            if self.onsets == 1 {
+                self.first_onset = t;
+            }
+            self.last_onset = t;
+        } else if !in_contact && self.in_contact {
+            self.lift_offs += 1;
+            self.last_lift_off = t;
+        }
+        self.in_contact = in_contact;
+    }
+}
+
+fn value(p: &SystemParams, s: &Signals, e: &Events, component: &str, name: &str) -> f64 {
     let b = |x: bool| f64::from(u8::from(x));
     let c = &s.control;
     match (component, name) {
+        ("robot", "event.inContact") => b(e.in_contact),
+        ("robot", "event.onsets") => f64::from(e.onsets),
+        ("robot", "event.liftOffs") => f64::from(e.lift_offs),
+        ("robot", "event.firstOnset") => e.first_onset,
+        ("robot", "event.lastOnset") => e.last_onset,
+        ("robot", "event.lastLiftOff") => e.last_lift_off,
         ("robot", "q1") => s.state.q.x,
         ("robot", "q2") => s.state.q.y,
         ("robot", "qd1") => s.state.qd.x,
@@ -100,12 +134,14 @@ pub fn write_csv(scenario: &Scenario, stop: f64, h: f64, interval: f64, path: &P
     let steps = (stop / h).round() as usize;
     let every = ((interval / h).round() as usize).max(1);
     let mut row = vec![0.0; columns.len()];
+    let mut events = Events::default();
     for i in 0..=steps {
         system.time = i as f64 * h;
+        let s = system.signals();
+        events.update(system.time, s.contact.in_contact);
         if i % every == 0 {
-            let s = system.signals();
             for (v, (c, n)) in row.iter_mut().zip(&columns) {
-                *v = value(&p, &s, c, n);
+                *v = value(&p, &s, &events, c, n);
             }
             csv.row(system.time, &row).unwrap();
         }

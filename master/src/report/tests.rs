@@ -42,6 +42,7 @@ fn synthetic_inputs(
         output_interval: 1e-3,
         results,
         wall_seconds: 1.0,
+        hunt_crossley: None,
     }
 }
 
@@ -155,8 +156,18 @@ fn report_from_short_synthetic_runs() {
     );
     assert!(last[7].starts_with("+12.3 %"), "{last:?}");
 
-    // The step study has a table for every scenario.
-    assert_eq!(text.matches("statistics change by more than").count(), 9);
+    // The step study has a verdict for every scenario, and the converged answer a row
+    // for each fixed and variable one.
+    assert_eq!(
+        text.matches(" statistics agree; closest to its limit")
+            .count(),
+        9
+    );
+    let compared = rows
+        .iter()
+        .filter(|r| r.len() == 7 && r[1].ends_with(" of 72"))
+        .count();
+    assert_eq!(compared, 6);
 
     // 8 figures for each of the three families, all valid XML, all linked.
     let figures: Vec<&PathBuf> = written
@@ -202,6 +213,7 @@ fn missing_runs_and_half_steps_are_reported_not_fatal() {
             halved_csv: None,
         }],
         wall_seconds: 0.1,
+        hunt_crossley: None,
     };
     let written = write_report(&dir.path().join("out"), &inputs).unwrap();
     assert_eq!(written.len(), 1 + 8);
@@ -228,6 +240,7 @@ fn a_bad_csv_is_an_error_naming_it() {
             halved_csv: None,
         }],
         wall_seconds: 0.0,
+        hunt_crossley: None,
     };
     let e = write_report(&dir.path().join("out"), &inputs).unwrap_err();
     assert!(e.contains("broken.csv") && e.contains("robot.tip.y"), "{e}");
