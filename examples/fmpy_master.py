@@ -4,10 +4,16 @@ Couples robot, environment and controller the way MODEL.md §6 says: at each
 communication point the robot's state outputs go to the environment and the
 controller, the environment's force goes back to the robot, the robot's sensor
 reading goes to the controller, and the controller's torques go to the robot; then
-every FMU steps. This is the loop many users write themselves.
+every FMU steps. This is the loop many users write themselves. With the signals, it
+connects the interface models of MODEL.md §11 (the environment's normal law and the
+controller's torque model, to the robot inputs of the same names), which let the robot
+integrate the contact and the force loop inside its step: that is what makes a step of
+1 ms as accurate as the converged answer. `--held-inputs` leaves them out (every input
+is then held over a step, as with a master that knows nothing of them).
 
-    python examples/fmpy_master.py [--fmu-dir dist] [--stop 0.5] [--step 1e-5]
-                                   [--scenario fixed-spring-damper] [--out run.csv]
+    python examples/fmpy_master.py [--fmu-dir dist] [--stop 0.5] [--step 1e-3]
+                                   [--scenario fixed-spring-damper] [--held-inputs]
+                                   [--out run.csv]
 """
 
 import argparse
@@ -28,6 +34,17 @@ ROUNDS = [
     [("robot", "sensor.fx", "controller", "force.fx"), ("robot", "sensor.fy", "controller", "force.fy")],
     [("controller", "tau1", "robot", "tau1"), ("controller", "tau2", "robot", "tau2")],
 ]
+
+# MODEL.md §11: the models, each to the robot input of the same name; the law settles
+# with the wall force (round 2), the torque model with the torques (round 4).
+LAW = ["law.valid", "law.x", "law.c0", "law.k", "law.d", "law.offset", "law.offsetRate",
+       "law.offsetGated", "law.mu", "law.vEps"]
+TORQUE_MODEL = ["torqueModel.valid"] + [
+    f"{prefix}{i}.{part}" for i in (1, 2)
+    for prefix, parts in (("tau", ["c0"]), ("dtau", ["dq1", "dq2", "dqd1", "dqd2", "dfx", "dfy", "dt"]))
+    for part in parts]
+MODEL_ROUNDS = {1: [("environment", n, "robot", n) for n in LAW],
+                3: [("controller", n, "robot", n) for n in TORQUE_MODEL]}
 
 # The parameter sets of the paper's fixed-environment runs (packer/src/system.rs).
 SCENARIOS = {
@@ -76,25 +93,31 @@ class Component:
             shutil.rmtree(self.unzipped, ignore_errors=True)
 
 
-def simulate(fmu_dir, scenario, stop, step, output_interval=1e-3):
+def simulate(fmu_dir, scenario, stop, step, output_interval=1e-3, interface_models=True):
     """Returns (headers, rows) with every output of every FMU every output_interval."""
     names = ["robot", "environment", "controller"]
     comps = {n: Component(n, os.path.join(fmu_dir, n + ".fmu")) for n in names}
     settings = {n: dict(COMMON.get(n, {}), **SCENARIOS[scenario].get(n, {})) for n in names}
-    # One getReal and one setReal per (from, to) pair and round, as a fast master would.
+    # One get and one set per (from, to, type) and round, as a fast master would.
     plan = []
-    for round_ in ROUNDS:
+    for r, round_ in enumerate(ROUNDS):
+        if interface_models:
+            round_ = round_ + MODEL_ROUNDS.get(r, [])
         groups = {}
         for src, out, dst, inp in round_:
-            groups.setdefault((src, dst), ([], []))
-            groups[(src, dst)][0].append(comps[src].vr(out))
-            groups[(src, dst)][1].append(comps[dst].vr(inp))
-        plan.append([(comps[s], comps[d], o, i) for (s, d), (o, i) in groups.items()])
+            kind = comps[src].vars[out].type
+            groups.setdefault((src, dst, kind), ([], []))
+            groups[(src, dst, kind)][0].append(comps[src].vr(out))
+            groups[(src, dst, kind)][1].append(comps[dst].vr(inp))
+        plan.append([(comps[s], comps[d], k, o, i) for (s, d, k), (o, i) in groups.items()])
 
     def settle():
         for round_ in plan:
-            for src, dst, outs, ins in round_:
-                dst.fmu.setReal(ins, src.fmu.getReal(outs))
+            for src, dst, kind, outs, ins in round_:
+                if kind == "Real":
+                    dst.fmu.setReal(ins, src.fmu.getReal(outs))
+                else:
+                    dst.fmu.setBoolean(ins, src.fmu.getBoolean(outs))
 
     # On a failure (FMPy raises on fmi2Error), the instances are still freed and the
     # unzipped FMUs removed; terminate only after a complete run.
@@ -144,10 +167,13 @@ def main():
     p.add_argument("--fmu-dir", default="dist")
     p.add_argument("--scenario", default="fixed-spring-damper", choices=sorted(SCENARIOS))
     p.add_argument("--stop", type=float, default=0.5)
-    p.add_argument("--step", type=float, default=1e-5)
+    p.add_argument("--step", type=float, default=1e-3)
+    p.add_argument("--held-inputs", action="store_true",
+                   help="leave the interface models of MODEL.md §11 unconnected")
     p.add_argument("--out", default="fmpy_master.csv")
     a = p.parse_args()
-    headers, rows = simulate(a.fmu_dir, a.scenario, a.stop, a.step)
+    headers, rows = simulate(a.fmu_dir, a.scenario, a.stop, a.step,
+                             interface_models=not a.held_inputs)
     with open(a.out, "w", newline="") as f:
         w = csv.writer(f, quoting=csv.QUOTE_NONNUMERIC)
         w.writerow(["time"] + headers)

@@ -2,10 +2,13 @@
 library (Python package libcosimpy), with one of the paper's scenarios.
 
     python examples/libcosim_ssp.py [--ssp dist/robot-contact.ssp] [--scenario fixed-spring-damper]
-                                    [--step 1e-5] [--stop 1.6] [--output-interval 1e-3]
+                                    [--step 1e-3] [--stop 2] [--output-interval 1e-3]
                                     [--out run.csv]
 
-libcosim loads the .ssp archive itself (the three FMUs and the 14 connections of the SSD).
+libcosim loads the .ssp archive itself (the three FMUs and the connections of the SSD:
+the signals and the interface models of MODEL.md section 11, which let the robot
+integrate the contact and the force loop inside its step, so that a step of 1 ms gives
+the converged answer).
 Two things it does differently from `cosim`, which a user of it should know:
 
 - It applies only the ParameterBindings of a component, not those of the system. The SSD
@@ -21,7 +24,8 @@ Two things it does differently from `cosim`, which a user of it should know:
 
 The CSV has a row every output interval from the first one on (libcosim initializes the
 FMUs in its first step, so there is no row at the start time), with the columns of
-`cosim`: `time`, then `<component>.<variable>` for every Real output.
+`cosim`: `time`, then `<component>.<variable>` for every output (Integers and Booleans
+as numbers).
 """
 
 import argparse
@@ -35,6 +39,12 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 
 SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
+# The output types recorded, each with how its last values are read.
+RECORDED = {
+    CosimVariableType.REAL.value: "last_real_values",
+    CosimVariableType.INTEGER.value: "last_integer_values",
+    CosimVariableType.BOOLEAN.value: "last_boolean_values",
+}
 
 
 def scenario_values(ssp, scenario):
@@ -78,7 +88,7 @@ class Run:
         self.outputs = sorted(
             (name, var_name)
             for (name, var_name), v in self.variables.items()
-            if v.type == CosimVariableType.REAL.value and v.causality == CosimVariableCausality.OUTPUT.value
+            if v.type in RECORDED and v.causality == CosimVariableCausality.OUTPUT.value
         )
 
     def set_initial(self, component, variable, kind, text):
@@ -95,10 +105,6 @@ class Run:
         if not ok:
             raise RuntimeError(f"libcosim refused {component}.{variable} = {text}")
 
-    def reals(self, component, names):
-        refs = [self.variables[(component, n)].reference for n in names]
-        return self.observer.last_real_values(slave_index=self.slaves[component], variable_references=refs)
-
     def integer(self, component, name):
         ref = self.variables[(component, name)].reference
         (value,) = self.observer.last_integer_values(slave_index=self.slaves[component], variable_references=[ref])
@@ -113,17 +119,24 @@ class Run:
         per_row = round(output_interval / self.step)
         if per_row < 1 or abs(per_row * self.step - output_interval) > 1e-9 * output_interval:
             raise ValueError("the output interval must be a whole number of steps")
-        by_component = {}
-        for component, name in self.outputs:
-            by_component.setdefault(component, []).append(name)
+        # One read per component and type; the columns in the order of self.outputs.
+        groups = {}
+        for column, (component, name) in enumerate(self.outputs):
+            v = self.variables[(component, name)]
+            group = groups.setdefault((component, v.type), ([], []))
+            group[0].append(v.reference)
+            group[1].append(column)
         rows = []
         for k in range(1, round(stop / output_interval) + 1):
             self.advance(per_row)
-            row = [k * output_interval]
-            for component, names in by_component.items():
-                row.extend(self.reals(component, names))
-            rows.append(row)
-        headers = ["time"] + [f"{c}.{n}" for c, names in by_component.items() for n in names]
+            row = [0.0] * len(self.outputs)
+            for (component, kind), (refs, columns) in groups.items():
+                read = getattr(self.observer, RECORDED[kind])
+                values = read(slave_index=self.slaves[component], variable_references=refs)
+                for column, value in zip(columns, values):
+                    row[column] = float(value)
+            rows.append([k * output_interval] + row)
+        headers = ["time"] + [f"{c}.{n}" for c, n in self.outputs]
         return headers, rows
 
 
@@ -131,8 +144,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ssp", default="dist/robot-contact.ssp")
     parser.add_argument("--scenario", default="fixed-spring-damper")
-    parser.add_argument("--step", type=float, default=1e-5)
-    parser.add_argument("--stop", type=float, default=1.6)
+    parser.add_argument("--step", type=float, default=1e-3)
+    parser.add_argument("--stop", type=float, default=2.0)
     parser.add_argument("--output-interval", type=float, default=1e-3)
     parser.add_argument("--out", default="libcosim.csv")
     args = parser.parse_args()

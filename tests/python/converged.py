@@ -85,3 +85,35 @@ def judge(scenario, path, extra_sets=()):
 
 def differing(stats):
     return [s for s in stats if s.verdict == "differs"]
+
+
+# What a Jacobi master (libcosim's fixed step, FMPy's simulate_ssp with its start-up
+# settled) gets at h = 1e-3 s beyond the rule, measured, by scenario: every one is a row
+# computed from the controller's outputs (tau, and the task-space force J^-T tau), which
+# such a master records one step behind the robot (its row at 1 ms holds the torque of
+# the start, -131.7 N.m, where the loop has -112.3 N.m), or an extreme of the impact,
+# where the torque model the robot evaluates was taken a step earlier than in `cosim`.
+JACOBI_DIFFERENCES = {
+    "fixed-rigid": {
+        "FANDFE [f] min", "FANDFT [J⁻ᵀτ] max", "FATDFT [J⁻ᵀτ] min", "FATDFT [J⁻ᵀτ] std",
+        "FANDFE [J⁻ᵀτ] min", "FATDFE [J⁻ᵀτ] max", "FATDFE [J⁻ᵀτ] std", "FAFJT min",
+        "FAFJT std", "FASJT min",
+    },
+    "fixed-spring": {
+        "SANDFT [f] max", "SANDFE [f] min", "SANDFT [J⁻ᵀτ] max", "SANDFT [J⁻ᵀτ] min",
+        "SATDFT [J⁻ᵀτ] min", "SATDFT [J⁻ᵀτ] std", "SANDFE [J⁻ᵀτ] max", "SANDFE [J⁻ᵀτ] min",
+        "SATDFE [J⁻ᵀτ] max", "SATDFE [J⁻ᵀτ] std", "SAFJT max", "SAFJT min", "SAFJT std",
+        "SASJT max", "SASJT min",
+    },
+    "fixed-spring-damper": {
+        "TANDFT [J⁻ᵀτ] max", "TATDFT [J⁻ᵀτ] min", "TATDFT [J⁻ᵀτ] std", "TANDFE [J⁻ᵀτ] min",
+        "TATDFE [J⁻ᵀτ] max", "TATDFE [J⁻ᵀτ] std", "TAFJT min", "TAFJT std", "TASJT min",
+    },
+}
+
+# The rows computed from the controller's outputs.
+CONTROLLER_ROWS = ("[J⁻ᵀτ]", "FJT", "SJT")
+
+
+def names(stats):
+    return {f"{s.row} {s.stat}" for s in stats}

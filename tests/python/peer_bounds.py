@@ -5,8 +5,8 @@ Both of those masters step every FMU and then copy every output to the connected
 (a Jacobi scheme), so each connection, direct feedthrough included, lags one step behind
 `cosim`, which settles them at the communication point (MODEL.md section 6). The runs
 differ most in the first 50 ms, where the torque command rises fastest, and at the
-impact, where the tip bounces off the wall and chatters for about 20 ms and the lags
-change the phase of that chatter. Outside the impact window every signal must stay within
+impact, where the tip bounces off the wall for a few milliseconds and the lags change
+the phase of those bounces. Outside the impact window every signal must stay within
 a fraction of its range over the run: REL_OF_RANGE up to START, REL_OF_RANGE_AFTER_START
 after it. Each test states the figures it measured.
 """

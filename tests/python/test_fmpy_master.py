@@ -3,11 +3,12 @@
 The example couples the three FMUs with FMPy's ``FMU2Slave`` in the order of MODEL.md
 section 6 (robot outputs -> environment -> robot sensor -> controller -> robot inputs, then
 every FMU steps). ``cosim run`` settles the same signals in the order the FMUs'
-ModelStructure dependencies imply, which is the same order. Both run fixed-spring-damper
-at a communication step of 1e-5 s and record every output every millisecond: for 0.5 s
-(50 000 steps: the approach along the double-S profile, in free space), and for 1.45 s
-(145 000 steps: the tip reaches the wall at about 1.36 s, so the contact force, the sensor
-and the force law are compared too).
+ModelStructure dependencies imply, which is the same order. Both connect the interface
+models of MODEL.md section 11 and run fixed-spring-damper at a communication step of
+1e-3 s, recording every output every millisecond: for 0.5 s (the approach along the
+double-S profile, in free space), and for 2 s (the whole run: the tip reaches the wall at
+1.352 s, so the contact force, the sensor and the force law are compared too). A third
+run leaves the models out on both sides (`--held-inputs`) at 1e-5 s for 1.45 s.
 
 Bound: every value of every column agrees within 1e-9 relative (with an absolute floor of
 1e-12 times the column's largest magnitude, for values crossing zero). What we measure is
@@ -30,7 +31,8 @@ PACKER = "cargo run --release -q -p fmu-packer -- --out dist"
 
 RTOL = 1e-9
 ATOL_OF_SCALE = 1e-12
-STEP = "1e-5"
+# (stop time, step, with the interface models)
+RUNS = [("0.5", "1e-3", True), ("2", "1e-3", True), ("1.45", "1e-5", False)]
 
 
 def read(path):
@@ -41,9 +43,10 @@ def read(path):
     return headers, values
 
 
-@pytest.fixture(scope="module", params=["0.5", "1.45"])
+@pytest.fixture(scope="module", params=RUNS, ids=lambda r: f"{r[0]}s-{r[1]}-{'models' if r[2] else 'held'}")
 def runs(request, tmp_path_factory):
-    stop = request.param
+    stop, step, models = request.param
+    held = [] if models else ["--held-inputs"]
     for model_id in ["robot", "controller", "environment"]:
         if not (DIST / f"{model_id}.fmu").is_file():
             pytest.fail(f"dist/{model_id}.fmu is missing: package the FMUs with `{PACKER}`")
@@ -56,11 +59,11 @@ def runs(request, tmp_path_factory):
     # cosim first: it repackages dist/ when the FMUs are older than their sources, and
     # FMPy must then load the same build.
     subprocess.run([str(COSIM), "run", "--fmu-dir", str(DIST),
-                    "--scenario", "fixed-spring-damper", "--stop", stop, "--step", STEP,
-                    "--out", str(cosim_csv), "--quiet"], cwd=ROOT, check=True)
+                    "--scenario", "fixed-spring-damper", "--stop", stop, "--step", step,
+                    "--out", str(cosim_csv), "--quiet"] + held, cwd=ROOT, check=True)
     subprocess.run([sys.executable, str(EXAMPLE), "--fmu-dir", str(DIST),
-                    "--scenario", "fixed-spring-damper", "--stop", stop, "--step", STEP,
-                    "--out", str(fmpy_csv)], cwd=out, check=True)
+                    "--scenario", "fixed-spring-damper", "--stop", stop, "--step", step,
+                    "--out", str(fmpy_csv)] + held, cwd=out, check=True)
     return stop, read(fmpy_csv), read(cosim_csv)
 
 

@@ -5,8 +5,9 @@ FMUs and packs the SSP into one container FMU, which FMPy then runs.
   against the standard's schema) and semantic checks (ModelStructure against causality,
   start values against `initial`, ...), written independently of FMPy's `validate_fmu`.
 - `fmucontainer -container robot-contact.ssp:1e-5`: a co-simulation FMU whose own C
-  runtime loads the three FMUs and steps them at 1e-5 s, with the SSD's 14 connections
-  inside and those signals exposed as its variables: the way a tool that imports one
+  runtime loads the three FMUs and steps them at 1e-5 s, with the SSD's connections
+  inside (the signals and the interface models of MODEL.md section 11) and their
+  sources exposed as its variables: the way a tool that imports one
   FMU at a time (Simulink's FMU Import block, say) can load the whole system (not tried
   in such a tool here: none is on this machine).
 
@@ -21,7 +22,13 @@ fixed-rigid --step 1e-5` over 1.6 s:
 - outside the impact window (1.345 s to 1.40 s), every connected signal agrees within
   5e-3 of its range over the run (measured: 2.7e-3, robot.tip.vx at 1 ms), and within
   1e-3 of it after the first 50 ms (measured: 1.2e-4, robot.qd2);
-- the first sample with a wall force is the same in both (1.352 s).
+- the first sample with a wall force is 1.352 s in `cosim` and at most one sample later
+  in the container: the tip touches the wall 0.6 us before that sample, and the
+  container's environment computes its force from the tip position of the step before.
+
+FMPy runs the container with a Python logger: the container logs from inside
+fmi2Instantiate with statuses that do not match its messages, and FMPy's C logger
+(fmpy/logging) has crashed the process on them once other FMUs had been loaded in it.
 """
 
 import csv
@@ -91,8 +98,10 @@ def runs(tmp_path_factory):
     assert container.is_file()
     md = read_model_description(str(container))
     names = [v.name for v in md.modelVariables if v.causality == "local"]
+    messages = []
     result = simulate_fmu(str(container), stop_time=STOP, step_size=OUTPUT_INTERVAL,
-                          output_interval=OUTPUT_INTERVAL, output=names)
+                          output_interval=OUTPUT_INTERVAL, output=names,
+                          logger=lambda *message: messages.append(message))
     with open(cosim_csv, newline="") as f:
         rows = list(csv.reader(f))
     cosim = {"headers": rows[0], "rows": [[float(x) for x in r] for r in rows[1:] if r]}
@@ -102,7 +111,7 @@ def runs(tmp_path_factory):
 def test_the_container_carries_the_ssp_connections(runs):
     names, result, _ = runs
     assert set(names) == connection_sources()
-    assert len(names) == 14
+    assert len(names) == len(connection_sources())
     assert len(result) == round(STOP / OUTPUT_INTERVAL) + 1
     assert result["time"][-1] == pytest.approx(STOP)
 
@@ -125,4 +134,4 @@ def test_the_same_first_contact(runs):
     theirs = next(float(t) for t, f in zip(result["time"], result["environment.force.fx"])
                   if f < 0.0)
     assert IMPACT[0] < ours < IMPACT[1]
-    assert theirs == pytest.approx(ours, abs=1e-9)
+    assert ours - 1e-9 <= theirs <= ours + OUTPUT_INTERVAL + 1e-9

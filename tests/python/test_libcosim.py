@@ -1,10 +1,11 @@
 """libcosim (Open Simulation Platform, package libcosimpy) runs dist/robot-contact.ssp.
 
 A second, independent co-simulation master, in C++, loads the SSP archive (its SSD, the
-three FMUs through the FMI Library, the 14 connections) and steps the FMUs from its own
+three FMUs through the FMI Library, the connections of the signals and of the interface
+models) and steps the FMUs from its own
 worker threads. examples/libcosim_ssp.py applies the scenario's parameter set (libcosim
 applies only component-level bindings; the SSD binds the scenario on the system) and
-records every Real output every millisecond.
+records every output every millisecond.
 
 Both masters run fixed-spring-damper at a communication step of 1e-5 s for 1.6 s: the
 approach along the double-S profile, the impact on the wall (the first sample in contact
@@ -15,11 +16,11 @@ libcosim's fixed-step algorithm steps every FMU and then copies outputs to input
 bounds of peer_bounds.py apply (the robot's sensor, one more link down the chain than the
 wall force, still reads 0 N at 1.352 s in libcosim):
 
-- outside the impact window (1.345 s to 1.40 s), every Real output agrees within 5e-3 of
+- outside the impact window (1.345 s to 1.40 s), every output agrees within 5e-3 of
   the column's range over the run (measured: 2.5e-3, robot.passive.sd at 1 ms), and
   within 1e-3 of it after the first 50 ms (measured: 1.2e-4, robot.energy.kinetic);
-- inside it, both runs come into contact, their first samples with a wall force at most
-  2 ms apart (measured: the same sample).
+- inside it, the robot locates the first contact onset at the same instant in both, to
+  within the 10 us MODEL.md section 8 allows between two masters.
 """
 
 import csv
@@ -39,9 +40,10 @@ sys.path.insert(0, str(ROOT / "examples"))
 from libcosim_ssp import Run  # noqa: E402  (the example is the code under test)
 
 from peer_bounds import IMPACT, OUTPUT_INTERVAL, STEP, STOP, disagreements  # noqa: E402
+import converged  # noqa: E402
 
 SCENARIO = "fixed-spring-damper"
-CONTACT_TIME_GAP = 2e-3
+ONSET_BETWEEN_MASTERS = 10e-6
 
 
 def read(path):
@@ -84,10 +86,8 @@ def test_libcosim_applies_the_scenario(runs):
 def test_libcosim_records_the_outputs_cosim_records(runs):
     _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
     assert lib_headers[0] == "time"
-    # Every Real output; cosim also records the Boolean ones.
-    assert set(lib_headers) <= set(cosim_headers)
-    assert set(cosim_headers) - set(lib_headers) == {
-        "robot.applied.saturated", "environment.inContact", "controller.singular"}
+    # Every output, as cosim records them.
+    assert set(lib_headers) == set(cosim_headers)
     assert len(lib_rows) == round(STOP / OUTPUT_INTERVAL)
     assert len(cosim_rows) == len(lib_rows) + 1, "cosim also writes the row at t = 0"
     for lib, ours in zip(lib_rows, cosim_rows[1:]):
@@ -107,19 +107,41 @@ def test_libcosim_agrees_with_cosim_outside_the_impact(runs):
     assert not failures, "\n".join(failures)
 
 
-def test_both_runs_come_into_contact_at_the_impact(runs):
+def test_both_runs_locate_the_same_first_onset(runs):
+    """The robot locates the onset inside its steps in both masters: the instants agree
+    within the 10 us MODEL.md section 8 asks of two masters (measured: a few ns)."""
     _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
+    ours = column(cosim_headers, cosim_rows, "robot.event.firstOnset")[-1]
+    lib = column(lib_headers, lib_rows, "robot.event.firstOnset")[-1]
+    print(f"first onset: cosim {ours!r} s, libcosim {lib!r} s")
+    assert IMPACT[0] < ours < IMPACT[1]
+    assert abs(lib - ours) <= ONSET_BETWEEN_MASTERS
 
-    def first_contact(headers, rows):
-        t = column(headers, rows, "time")
-        force = column(headers, rows, "environment.force.normal")
-        return next((ti for ti, f in zip(t, force) if f > 0.0), None)
 
-    ours = first_contact(cosim_headers, cosim_rows)
-    lib = first_contact(lib_headers, lib_rows)
-    assert ours is not None and IMPACT[0] < ours < IMPACT[1]
-    assert lib is not None and IMPACT[0] < lib < IMPACT[1]
-    assert abs(lib - ours) <= CONTACT_TIME_GAP
+@pytest.mark.parametrize("scenario", ["fixed-rigid", "fixed-spring", "fixed-spring-damper"])
+def test_libcosim_at_1_ms_gets_the_converged_answer(scenario, tmp_path):
+    """libcosim's fixed-step master at the SSD's default step of 1e-3 s, the interface
+    models connected by the SSP: every statistic of Tables V-VIII agrees with the
+    reference by MODEL.md section 8's rule, but those a Jacobi master records one step
+    late or moves at the impact (converged.JACOBI_DIFFERENCES, measured: 10 / 15 / 9 of
+    72; every one of them from the controller's outputs, the torques and the task-space
+    force, or an extreme of the impact)."""
+    if not SSP.is_file():
+        pytest.fail(f"{SSP} is missing: package the FMUs with `{PACKER}`")
+    converged.build_cosim()
+    run = Run(SSP, scenario, 1e-3)
+    headers, rows = run.record(2.0, 1e-3)
+    path = tmp_path / f"{scenario}.csv"
+    converged.write_csv(path, [r[0] for r in rows],
+                        lambda name: [r[headers.index(name)] for r in rows])
+    stats = converged.judge(scenario, path)
+    differing = converged.differing(stats)
+    print(f"{scenario}: {72 - len(differing)} of 72 agree; "
+          + "; ".join(str(s) for s in differing))
+    assert converged.names(differing) == converged.JACOBI_DIFFERENCES[scenario], (
+        "\n".join(str(s) for s in differing))
+    for s in differing:
+        assert s.row.endswith(converged.CONTROLLER_ROWS) or s.row.endswith("[f]"), s
 
 
 def test_the_example_names_a_bad_scenario_and_a_bad_step():

@@ -23,30 +23,33 @@ What `fmpy.ssp.simulation.simulate_ssp` (FMPy 0.3.32) does, and how this test co
   instead. During the first step every input is 0.0 (the controller sees q = 0, the
   environment a tip at the origin).
 - The row stamped `time` holds the outputs after the step from `time` to `time + h`.
-- There is no output interval: one row per step. The test keeps every 100th row
-  (1e-3 s at h = 1e-5 s).
+- There is no output interval: one row per step, here 1e-3 s (the SSD's default step),
+  which is the statistics' grid.
 - Parameter connectors are result columns too, but FMPy never reads them: they stay 0.0.
+
+The runs at 1e-3 s are judged against the converged answer by MODEL.md section 8's rule
+(converged.py, `cosim converged`), the interface models connected by the SSP.
 """
 
+import csv
 import os
 import time
 import zipfile
 from pathlib import Path
+from unittest import mock
 
-import numpy as np
 import pytest
 
-from fmpy.ssp.ssd import read_ssd
+import fmpy.ssp.simulation as sim
+from fmpy.ssp.ssd import read_ssd, read_ssv
 from fmpy.ssp.simulation import simulate_ssp
+
+import converged
 
 ROOT = Path(__file__).resolve().parents[2]
 SSP = ROOT / "dist" / "robot-contact.ssp"
-STEP = 1e-5
-STOP = 0.5
-OUTPUT_INTERVAL = 1e-3
-WALL_X = 0.5
-TIP_X0 = 0.3649
-TIP_Y0 = 0.3418
+STEP_1MS = 1e-3
+STOP_1MS = 2.0
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +105,8 @@ def test_fmpy_reads_the_system(ssp):
     for name, component in components.items():
         assert component.source == f"resources/{name}.fmu"
         assert component.type == "application/x-fmu-sharedlibrary"
-    assert len(ssd.system.connections) == 14
+    # MODEL.md section 6: 14 signals and 27 interface-model connections (section 11).
+    assert len(ssd.system.connections) == 41
     parameter_set = bound_parameter_set(ssd)
     values = {p.name: p.value for p in parameter_set.parameters}
     assert values["robot.tool.kind"] == "2"
@@ -111,50 +115,107 @@ def test_fmpy_reads_the_system(ssp):
     assert values["environment.disturbance.enabled"] is False
 
 
-def test_simulate_ssp_runs_fixed_spring_damper(ssp):
-    ssd = read_ssd(ssp)
-    parameter_set = bound_parameter_set(ssd)
+def scenario_set(ssp, scenario):
+    """resources/<scenario>.ssv with Booleans as Python bools (see the docstring)."""
+    parameter_set = read_ssv(ssp, resource=f"resources/{scenario}.ssv")
+    for parameter in parameter_set.parameters:
+        if parameter.type == "Boolean":
+            parameter.value = parameter.value in ("true", "1")
+    return parameter_set
 
+
+def settled_start():
+    """simulate_ssp with its start-up replaced: before the first step every connection
+    carries its source's value at the start time (three passes, the depth of the
+    system's dependency chain), as the FMI 2.0 co-simulation master of section 4.2.4
+    does, instead of 0.0. Everything else is simulate_ssp's own loop."""
+    components = {}
+    original_instantiate, original_step = sim.instantiate_fmu, sim.do_step
+
+    def instantiate(component, *args, **kwargs):
+        original_instantiate(component, *args, **kwargs)
+        components[component.name] = component
+
+    def do_step(component, time, step_size):
+        if components.pop("__unsettled__", None) is not None:
+            for _ in range(3):
+                for c in links:
+                    source = components[c.startElement]
+                    target = components[c.endElement]
+                    value = sim.get_value(source, c.startConnector)
+                    sim.set_value(target, c.endConnector, value)
+                    for connector in target.connectors:
+                        if connector.name == c.endConnector and connector.kind == "input":
+                            connector.value = value
+        return original_step(component, time, step_size)
+
+    links = read_ssd(str(SSP)).system.connections
+    components["__unsettled__"] = True
+    return mock.patch.multiple(sim, instantiate_fmu=instantiate, do_step=do_step)
+
+
+def run_at_1_ms(ssp, scenario, tmp_path, settled):
+    """simulate_ssp of `scenario` at 1e-3 s, written as a master's CSV for the rule."""
     started = time.perf_counter()
-    result = simulate_ssp(ssp, stop_time=STOP, step_size=STEP, parameter_set=parameter_set)
+    if settled:
+        with settled_start():
+            result = simulate_ssp(ssp, stop_time=STOP_1MS, step_size=STEP_1MS,
+                                  parameter_set=scenario_set(ssp, scenario))
+    else:
+        result = simulate_ssp(ssp, stop_time=STOP_1MS, step_size=STEP_1MS,
+                              parameter_set=scenario_set(ssp, scenario))
     elapsed = time.perf_counter() - started
-    print(f"simulate_ssp: {len(result)} steps of {STEP} s in {elapsed:.1f} s")
+    # One row per step, stamped with the step's start; the last step may end past the
+    # stop time (simulate_ssp steps while time < stop): keep the rows up to it.
+    times = result["time"] + STEP_1MS
+    keep = times <= STOP_1MS + 1e-9
+    path = tmp_path / f"{scenario}-{'settled' if settled else 'as-shipped'}.csv"
+    converged.write_csv(path, times[keep], lambda name: result[name][keep])
+    return converged.judge(scenario, path), elapsed
 
-    assert len(result) in (round(STOP / STEP), round(STOP / STEP) + 1)
-    every = round(OUTPUT_INTERVAL / STEP)
-    sampled = result[::every]
-    # Row k holds the outputs at time[k] + STEP (see the module docstring).
-    t = sampled["time"] + STEP
-    assert t[-1] == pytest.approx(STOP, abs=2 * OUTPUT_INTERVAL)
 
-    tip_x = sampled["robot.tip.x"]
-    tip_y = sampled["robot.tip.y"]
-    for name in result.dtype.names:
-        if result.dtype[name].kind == "f":
-            assert np.all(np.isfinite(result[name])), name
+FIXED = ["fixed-rigid", "fixed-spring", "fixed-spring-damper"]
 
-    # Starts at the initial pose of MODEL.md section 2.4 ...
-    assert tip_x[0] == pytest.approx(TIP_X0, abs=1e-4)
-    assert tip_y[0] == pytest.approx(TIP_Y0, abs=1e-4)
-    # ... and approaches the wall at x = 0.5 without passing it (no contact within 0.5 s:
-    # the free-space approach is bounded by the force-rate term, MODEL.md section 9.4).
-    assert np.all(np.diff(tip_x) > -1e-6), "the tip moves away from the wall"
-    assert tip_x[-1] > TIP_X0 + 0.03
-    assert np.max(result["robot.tip.x"]) < WALL_X + 1e-3
-    # The tangential reference starts at traj.y0 = 0: the tip is pulled down toward it.
-    assert abs(tip_y[-1]) < abs(tip_y[0])
 
-    # The controller's torques are finite and bounded.
-    for name in ("controller.tau1", "controller.tau2"):
-        tau = result[name]
-        assert np.all(np.isfinite(tau)), name
-        assert np.max(np.abs(tau)) < 1e3, name
-    assert result["controller.tau1"][-1] == pytest.approx(result["robot.tau1"][-1])
+@pytest.mark.parametrize("scenario", FIXED)
+def test_simulate_ssp_at_1_ms_with_a_settled_start_gets_the_converged_answer(
+        ssp, scenario, tmp_path):
+    """With the start-up settled, simulate_ssp is a Jacobi master like libcosim's fixed
+    step, and agrees with the reference on every statistic but the ones a Jacobi master
+    records one step late or moves at the impact (converged.JACOBI_DIFFERENCES)."""
+    stats, elapsed = run_at_1_ms(ssp, scenario, tmp_path, settled=True)
+    differing = converged.names(converged.differing(stats))
+    print(f"{scenario}: {72 - len(differing)} of 72 agree in {elapsed:.2f} s; "
+          + "; ".join(str(s) for s in converged.differing(stats)))
+    assert differing == converged.JACOBI_DIFFERENCES[scenario], (
+        "\n".join(str(s) for s in converged.differing(stats)))
 
-    # The bound parameters reached the FMUs: tool.kind = 2 (the FMU's default is 0, rigid)
-    # gives the passive joint a deflection; a rigid tool keeps passive.s at 0.
-    assert np.max(np.abs(result["robot.passive.s"])) > 1e-6
-    assert not np.any(result["environment.inContact"])
+
+@pytest.mark.parametrize("scenario", FIXED)
+def test_simulate_ssp_at_1_ms_as_shipped_is_moved_by_its_start_up(ssp, scenario, tmp_path):
+    """simulate_ssp as shipped holds every connector at 0.0 over the first step: the
+    controller computes its torque model for q = 0, a stretched arm, and the robot
+    applies it over the second step at its real pose (the tip leaves at up to 21 m/s).
+    That start-up, not the step, is what moves the statistics the settled run has right
+    (measured: 44 / 40 / 45 of them for rigid / spring / spring-damper; the first onset
+    comes 176 / 205 / 198 ms late); the run still reaches the wall and presses on it."""
+    stats, elapsed = run_at_1_ms(ssp, scenario, tmp_path, settled=False)
+    settled, _ = run_at_1_ms(ssp, scenario, tmp_path, settled=True)
+    moved = converged.names(converged.differing(stats)) - converged.names(
+        converged.differing(settled))
+    print(f"{scenario}: {72 - len(converged.differing(stats))} of 72 agree in "
+          f"{elapsed:.2f} s; the start-up moves {len(moved)} more: {sorted(moved)}")
+    assert moved, "the start-up moves nothing: the test's premise has changed"
+    path = tmp_path / f"{scenario}-as-shipped.csv"
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    fx = [float(r[header.index("robot.sensor.fx")]) for r in rows[1:]]
+    onset = float(rows[-1][header.index("robot.event.firstOnset")])
+    print(f"{scenario}: first onset at {onset:.6f} s, fx at the end {fx[-1]:.4f} N")
+    assert float(rows[-1][header.index("robot.event.onsets")]) >= 1
+    assert 1.352 < onset < STOP_1MS
+    assert 5.0 < fx[-1] < 15.0
 
 
 if __name__ == "__main__":
