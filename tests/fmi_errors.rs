@@ -743,6 +743,79 @@ fn bad_communication_points_and_step_sizes() {
     }
 }
 
+/// A Real input with a declared range (the wall law's stiffness, damping and friction
+/// coefficients, MODEL.md §11.1) refuses a value outside it when it is set, naming the
+/// input, the value and the bound, and keeps the instance as it was.
+#[test]
+fn inputs_outside_their_declared_range_are_refused_when_set() {
+    let mut checked = Vec::new();
+    for fmu in Fmu::all() {
+        for input in fmu.real_inputs() {
+            let (lo, hi) = fmu_tests::real_bounds(input);
+            let bad: Vec<(f64, &str)> = [
+                (lo.is_finite()).then(|| (lo - 1.0 - lo.abs(), "min")),
+                (hi.is_finite()).then(|| (hi + 1.0 + hi.abs(), "max")),
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            for (value, bound) in bad {
+                let inst = fmu.instantiate("bounded input");
+                inst.init(0.0, None);
+                assert_eq!(inst.doStep(0.0, 1e-3, 1), fmi2Status::Ok);
+                refused_unchanged(
+                    &inst,
+                    || inst.set_real(&input.name, value),
+                    &[
+                        "fmi2SetReal",
+                        &format!("input `{}` = {value}", input.name),
+                        &format!("(its declared {bound})"),
+                    ],
+                );
+                assert_eq!(inst.doStep(1e-3, 1e-3, 1), fmi2Status::Ok);
+                checked.push(format!("{}.{}", fmu.id, input.name));
+            }
+        }
+    }
+    for name in [
+        "robot.law.k",
+        "robot.law.d",
+        "robot.law.mu",
+        "robot.law.vEps",
+    ] {
+        assert!(
+            checked.iter().any(|c| c == name),
+            "{name} has no declared range: {checked:?}"
+        );
+    }
+    // law.vEps = 0 lies in its declared range [0, inf) but divides the friction law: a
+    // step with the law valid is discarded, naming it, with the state kept.
+    let robot = Fmu::all()
+        .into_iter()
+        .find(|f| f.id == "robot")
+        .expect("the robot");
+    let inst = robot.instantiate("vEps zero");
+    inst.init(0.0, None);
+    assert_eq!(inst.set_boolean("law.valid", true), fmi2Status::Ok);
+    assert_eq!(inst.set_real("law.vEps", 0.0), fmi2Status::Ok);
+    inst.log.take();
+    assert_eq!(inst.doStep(0.0, 1e-3, 1), fmi2Status::Discard);
+    assert_logged(
+        &inst.log.take(),
+        fmi2Status::Discard,
+        &[
+            "fmi2DoStep",
+            "input `law.vEps` = 0: must be > 0",
+            "state kept at t = 0",
+        ],
+    );
+    assert_eq!(
+        inst.time(),
+        0.0,
+        "the discarded step kept the time and the state"
+    );
+}
+
 #[test]
 fn non_finite_inputs_are_refused_at_do_step() {
     for fmu in Fmu::all() {

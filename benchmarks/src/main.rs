@@ -16,6 +16,7 @@
 //! to target/benchmarks.json.
 
 mod harness;
+mod interface_models;
 
 use contact_physics::system::Monolithic;
 use cosim::fmu::Fmu;
@@ -60,6 +61,10 @@ const SECTIONS: &[(&str, &str)] = &[
     (
         "libcosim",
         "libcosim (the Open Simulation Platform's master, libcosimpy) on dist/robot-contact.ssp against our master, fixed-rigid at its communication step, as installed and on one core (taskset -c 0)",
+    ),
+    (
+        "interface-models",
+        "fixed-spring-damper against the converged answer: inputs held at 1e-6 s and 1e-3 s, the interface models at 1e-3 s in cosim, FMPy and libcosim",
     ),
     (
         "paper-command",
@@ -848,7 +853,7 @@ fn paper_command(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         return Err(format!("cargo build -p cosim failed ({status})"));
     }
     let cosim = target_dir(&cfg.root).join("release/cosim");
-    for (halving, budget) in [(true, Budget::at_most(15.0)), (false, None)] {
+    for halving in [true, false] {
         let results = tempfile::tempdir().map_err(|e| e.to_string())?;
         let mut command = Command::new(&cosim);
         command
@@ -876,6 +881,26 @@ fn paper_command(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             .find(|l| l.starts_with("all runs:"))
             .unwrap_or("")
             .to_owned();
+        // "all runs: 1.85 s wall": the runs alone, without the report.
+        let runs_wall: f64 = runs
+            .trim_start_matches("all runs:")
+            .split_whitespace()
+            .next()
+            .and_then(|x| x.parse().ok())
+            .ok_or_else(|| format!("cosim paper printed no 'all runs: X s wall': {stderr}"))?;
+        let flag = if halving { "" } else { " --no-halving" };
+        rows.push(row(
+            S,
+            format!("cosim paper --quiet{flag}: the runs (report excluded)"),
+            "s",
+            Stats::of(vec![runs_wall], 1),
+            if halving { Budget::at_most(3.0) } else { None },
+            format!(
+                "{} runs at 1 ms on {} threads, as cosim reports them",
+                if halving { 17 } else { 11 },
+                cosim::paper::default_threads()
+            ),
+        ));
         rows.push(row(
             S,
             format!(
@@ -884,10 +909,10 @@ fn paper_command(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             ),
             "s",
             Stats::of(vec![wall], 1),
-            budget,
+            None,
             format!(
-                "{} runs on {} threads, CSVs + report + figures to a temp dir; cosim says '{runs}'; load average {} after",
-                if halving { 18 } else { 9 },
+                "{} runs on {} threads, CSVs + report (the references included) + figures to a temp dir; load average {} after",
+                if halving { 17 } else { 11 },
                 cosim::paper::default_threads(),
                 load_average()
             ),
@@ -1108,7 +1133,7 @@ fn main() -> ExitCode {
         if quick { " --quick" } else { "" }
     );
     type Section = fn(&Config, &mut Vec<Row>) -> Res<()>;
-    let sections: [(&str, Section); 8] = [
+    let sections: [(&str, Section); 9] = [
         ("fmi-calls", fmi_calls),
         ("robot-step", robot_step),
         ("controller", controller),
@@ -1116,6 +1141,7 @@ fn main() -> ExitCode {
         ("scenarios", scenarios),
         ("fmpy", fmpy),
         ("libcosim", libcosim),
+        ("interface-models", interface_models::section),
         ("paper-command", paper_command),
     ];
     let started = std::time::Instant::now();

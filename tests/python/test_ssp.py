@@ -33,18 +33,20 @@ The runs at 1e-3 s are judged against the converged answer by MODEL.md section 8
 
 import csv
 import os
+import sys
 import time
 import zipfile
 from pathlib import Path
-from unittest import mock
 
 import pytest
 
-import fmpy.ssp.simulation as sim
 from fmpy.ssp.ssd import read_ssd, read_ssv
 from fmpy.ssp.simulation import simulate_ssp
 
 import converged
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples"))
+from fmpy_ssp_settled import settled_start  # noqa: E402  (the example is code under test)
 
 ROOT = Path(__file__).resolve().parents[2]
 SSP = ROOT / "dist" / "robot-contact.ssp"
@@ -124,41 +126,11 @@ def scenario_set(ssp, scenario):
     return parameter_set
 
 
-def settled_start():
-    """simulate_ssp with its start-up replaced: before the first step every connection
-    carries its source's value at the start time (three passes, the depth of the
-    system's dependency chain), as the FMI 2.0 co-simulation master of section 4.2.4
-    does, instead of 0.0. Everything else is simulate_ssp's own loop."""
-    components = {}
-    original_instantiate, original_step = sim.instantiate_fmu, sim.do_step
-
-    def instantiate(component, *args, **kwargs):
-        original_instantiate(component, *args, **kwargs)
-        components[component.name] = component
-
-    def do_step(component, time, step_size):
-        if components.pop("__unsettled__", None) is not None:
-            for _ in range(3):
-                for c in links:
-                    source = components[c.startElement]
-                    target = components[c.endElement]
-                    value = sim.get_value(source, c.startConnector)
-                    sim.set_value(target, c.endConnector, value)
-                    for connector in target.connectors:
-                        if connector.name == c.endConnector and connector.kind == "input":
-                            connector.value = value
-        return original_step(component, time, step_size)
-
-    links = read_ssd(str(SSP)).system.connections
-    components["__unsettled__"] = True
-    return mock.patch.multiple(sim, instantiate_fmu=instantiate, do_step=do_step)
-
-
 def run_at_1_ms(ssp, scenario, tmp_path, settled):
     """simulate_ssp of `scenario` at 1e-3 s, written as a master's CSV for the rule."""
     started = time.perf_counter()
     if settled:
-        with settled_start():
+        with settled_start(SSP):
             result = simulate_ssp(ssp, stop_time=STOP_1MS, step_size=STEP_1MS,
                                   parameter_set=scenario_set(ssp, scenario))
     else:
