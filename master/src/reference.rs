@@ -12,9 +12,10 @@ use contact_physics::system::Signals;
 use fmu_packer::system::Scenario;
 use std::path::Path;
 
-/// The reference's error control: tight enough that dividing the tolerance by 100 and
-/// taking away the dwell moves no statistic of the report (the report's step section
-/// shows it), loose enough to run a variable scenario in about a second.
+/// The reference's error control: tight enough that a hundred times looser, with a
+/// dwell, moves no statistic by a tenth of what MODEL.md §8 allows
+/// (`tests/interface_models.rs::the_reference_is_converged`), loose enough to run a
+/// variable scenario in half a second.
 pub const SETTINGS: Settings = Settings {
     tolerance: 1e-12,
     max_step: f64::INFINITY,

@@ -202,3 +202,37 @@ fn with_the_models_unconnected_the_robot_holds_its_inputs_bit_for_bit() {
         }
     }
 }
+
+/// The reference is converged: a hundred times looser, and with the robot's dwell after a
+/// switch, it agrees with itself on every statistic to within a tenth of what MODEL.md §8
+/// allows between two runs, for a fixed and a variable scenario.
+#[test]
+fn the_reference_is_converged() {
+    let looser = contact_physics::dopri5::Settings {
+        tolerance: 100.0 * cosim::reference::SETTINGS.tolerance,
+        min_dwell: 1e-7,
+        ..cosim::reference::SETTINGS
+    };
+    for name in ["fixed-spring-damper", "variable-spring"] {
+        let s = scenario(name).unwrap();
+        let tight = reference(s, &[]);
+        let loose = cosim::reference::run(s, &[], None, &looser).unwrap();
+        let comparisons =
+            convergence::compare(tight, loose, s.tool_kind, convergence::EVENT_UNDER_HALVING)
+                .unwrap();
+        let worst = comparisons
+            .iter()
+            .max_by(|a, b| a.share_of_allowed().total_cmp(&b.share_of_allowed()))
+            .unwrap();
+        eprintln!(
+            "{name}: worst {} {} at {:.2e} of the allowed difference",
+            worst.label,
+            worst.stat_name(),
+            worst.share_of_allowed()
+        );
+        assert!(
+            comparisons.iter().all(|c| c.share_of_allowed() <= 0.1),
+            "{name}: {worst:?}"
+        );
+    }
+}
