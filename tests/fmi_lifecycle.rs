@@ -463,3 +463,100 @@ fn outputs_after_terminate_are_current() {
         );
     }
 }
+
+/// The controller's torque model is computed only when a get reads it
+/// (`Variable::on_demand`), yet every read gives the model of the current inputs and time,
+/// whatever was read before: only the torques, nothing, the model alone, after a step or
+/// after a state restore. And it is the model about that point: c0 + D y + dt t is tau.
+#[test]
+fn on_demand_outputs_follow_the_inputs_whatever_was_read_before() {
+    let fmu = Fmu::open("controller");
+    let vrs = |names: &[&str]| -> Vec<u32> { names.iter().map(|n| fmu.vr(n)).collect() };
+    let rows = [1, 2].map(|i| {
+        vrs(&[
+            &format!("tau{i}.c0"),
+            &format!("dtau{i}.dq1"),
+            &format!("dtau{i}.dq2"),
+            &format!("dtau{i}.dqd1"),
+            &format!("dtau{i}.dqd2"),
+            &format!("dtau{i}.dfx"),
+            &format!("dtau{i}.dfy"),
+            &format!("dtau{i}.dt"),
+        ])
+    });
+    let model = [rows[0].clone(), rows[1].clone()].concat();
+    let inputs = vrs(&["q1", "q2", "qd1", "qd2", "force.fx", "force.fy"]);
+    let torques = vrs(&["tau1", "tau2"]);
+    let read = |i: &fmu_tests::Instance<'_>, refs: &[u32]| -> Vec<f64> {
+        let mut v = vec![0.0; refs.len()];
+        assert_eq!(
+            i.getReal(refs, &mut v),
+            fmi2Status::Ok,
+            "{:#?}",
+            i.log.peek()
+        );
+        v
+    };
+    let lazy = fmu.instantiate("reads the model last");
+    let eager = fmu.instantiate("reads the model first");
+    for i in [&lazy, &eager] {
+        i.init(0.0, None);
+    }
+    assert_eq!(
+        read(&lazy, &model),
+        read(&eager, &model),
+        "after initialization"
+    );
+    let mut t = 0.0;
+    let mut saved = None;
+    for (k, &h) in STEPS.iter().enumerate() {
+        for i in [&lazy, &eager] {
+            i.set_inputs(t, 0.3);
+        }
+        let first = read(&eager, &model);
+        if k % 3 != 0 {
+            read(&lazy, &torques);
+        }
+        let at = |i: &fmu_tests::Instance<'_>| {
+            let mut together = read(i, &[torques.clone(), model.clone()].concat());
+            let m = together.split_off(2);
+            (together, m)
+        };
+        let (tau, m) = at(&lazy);
+        assert_eq!(
+            m, first,
+            "step {k}: the model read last equals the model read first"
+        );
+        let y = read(&lazy, &inputs);
+        for (i, row) in m.chunks(8).enumerate() {
+            let affine = row[0] + (0..6).map(|j| row[1 + j] * y[j]).sum::<f64>() + row[7] * t;
+            assert!(
+                (affine - tau[i]).abs() <= 1e-9 * (1.0 + tau[i].abs()),
+                "step {k}: the model gives tau{} = {affine} at its point, the controller {}",
+                i + 1,
+                tau[i]
+            );
+        }
+        if k == 2 {
+            let mut state = std::ptr::null_mut();
+            assert_eq!(lazy.getFMUstate(&mut state), fmi2Status::Ok);
+            saved = Some((state, t, m.clone()));
+        }
+        for i in [&lazy, &eager] {
+            assert_eq!(i.doStep(t, h, 1), fmi2Status::Ok);
+        }
+        t += h;
+        read(&lazy, &torques);
+        assert_eq!(read(&lazy, &model), read(&eager, &model), "after step {k}");
+    }
+    let (mut state, t_saved, m_saved) = saved.expect("saved at step 2");
+    assert_eq!(lazy.setFMUstate(state), fmi2Status::Ok);
+    assert_eq!(lazy.time(), t_saved);
+    read(&lazy, &torques);
+    assert_eq!(
+        read(&lazy, &model),
+        m_saved,
+        "after restoring the state of step 2"
+    );
+    assert_eq!(lazy.freeFMUstate(&mut state), fmi2Status::Ok);
+}

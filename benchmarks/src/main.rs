@@ -627,8 +627,10 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             format!("{} co-simulation step (no CSV)", sc.name),
             "ns/step",
             co.scaled(1e9),
-            Budget::at_most(1000.0),
-            "",
+            // The 1 µs budget of a master step is the master-step section's (held inputs at
+            // 1e-6 s); a 1 ms step with the models is the physics of a thousand of those.
+            None,
+            "the interface models connected; no per-step budget at 1 ms (the master-step section has it)",
         ));
         rows.push(row(
             S,

@@ -90,6 +90,8 @@ pub(crate) struct Core<M> {
     pub(crate) values: Values,
     pub(crate) model: Option<M>,
     pub(crate) outputs_stale: bool,
+    /// Set whenever the outputs are recomputed, cleared when the on-demand ones follow.
+    pub(crate) on_demand_stale: bool,
     /// Set when a Real input may have changed since the inputs were last found finite.
     pub(crate) inputs_unchecked: bool,
 }
@@ -188,6 +190,8 @@ mod flag {
     pub const SETTABLE_LATE: u8 = 32;
     /// A Real input with a declared min or max, checked when it is set.
     pub const BOUNDED_INPUT: u8 = 64;
+    /// An output computed only when read (`Variable::on_demand`).
+    pub const ON_DEMAND: u8 = 128;
 }
 
 fn flags_of(v: &Variable) -> u8 {
@@ -216,6 +220,7 @@ fn flags_of(v: &Variable) -> u8 {
                 && (v.min.is_some() || v.max.is_some()),
             flag::BOUNDED_INPUT,
         )
+        | bit(v.on_demand, flag::ON_DEMAND)
 }
 
 pub(crate) struct Instance<M: Model> {
@@ -226,13 +231,16 @@ pub(crate) struct Instance<M: Model> {
     by_reference: [Vec<usize>; 3],
     /// What each value reference may do (see `flag`), per type; 0 for an unknown one.
     flags: [Vec<u8>; 3],
-    /// The smallest range of Real slots holding every output and local.
+    /// The smallest range of Real slots holding every output and local `update_outputs`
+    /// computes (on-demand ones may lie inside it).
     results_span: std::ops::Range<usize>,
     real_inputs: Vec<usize>,
     /// The declared [min, max] of each Real value reference (infinite where none).
     real_bounds: Vec<(f64, f64)>,
-    /// Value references of the Real outputs and locals: what `update_outputs` computes.
+    /// Value references of the Real outputs and locals that `update_outputs` computes, and
+    /// of those `update_on_demand_outputs` computes.
     real_results: Vec<usize>,
+    on_demand_results: Vec<usize>,
     starts: Values,
     /// Scratch copy of the values, so a failed step restores them without allocating.
     backup: Values,
@@ -269,14 +277,18 @@ impl<M: Model> Instance<M> {
             .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.value_reference as usize)
             .collect();
-        let real_results: Vec<usize> = variables
-            .iter()
-            .filter(|v| {
-                v.var_type == VarType::Real
-                    && matches!(v.causality, Causality::Output | Causality::Local)
-            })
-            .map(|v| v.value_reference as usize)
-            .collect();
+        let computed_slots = |on_demand: bool| -> Vec<usize> {
+            variables
+                .iter()
+                .filter(|v| {
+                    v.var_type == VarType::Real
+                        && matches!(v.causality, Causality::Output | Causality::Local)
+                        && v.on_demand == on_demand
+                })
+                .map(|v| v.value_reference as usize)
+                .collect()
+        };
+        let (real_results, on_demand_results) = (computed_slots(false), computed_slots(true));
         let results_span = match (real_results.iter().min(), real_results.iter().max()) {
             (Some(&lo), Some(&hi)) => lo..hi + 1,
             _ => 0..0,
@@ -304,6 +316,7 @@ impl<M: Model> Instance<M> {
             by_reference,
             real_inputs,
             real_results,
+            on_demand_results,
             backup: starts.clone(),
             core: Core {
                 phase: Phase::Instantiated,
@@ -314,6 +327,7 @@ impl<M: Model> Instance<M> {
                 values: starts.clone(),
                 model: None,
                 outputs_stale: true,
+                on_demand_stale: true,
                 inputs_unchecked: true,
             },
             starts,
@@ -428,7 +442,12 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn first_nan_result(&self) -> Option<&'static str> {
-        self.real_results.iter().find_map(|&slot| {
+        self.first_nan_in(&self.real_results)
+    }
+
+    /// The first of `slots` that is NaN, by name.
+    fn first_nan_in(&self, slots: &[usize]) -> Option<&'static str> {
+        slots.iter().find_map(|&slot| {
             self.core.values.reals[slot]
                 .is_nan()
                 .then(|| self.variables[self.by_reference[0][slot]].name)
@@ -499,7 +518,32 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.core.outputs_stale = false;
+        self.core.on_demand_stale = true;
         Ok(if warned { Status::Warning } else { Status::Ok })
+    }
+
+    /// Brings the on-demand outputs up to date with the others (refreshed first).
+    fn refresh_on_demand_outputs(&mut self, function: &str) -> Result<(), Status> {
+        // Outputs left stale (an instance in error) or current on-demand ones: nothing to do.
+        if self.core.outputs_stale || !self.core.on_demand_stale {
+            return Ok(());
+        }
+        let time = self.core.time;
+        let Core { values, model, .. } = &mut self.core;
+        let Some(model) = model.as_mut() else {
+            return Ok(());
+        };
+        model.update_on_demand_outputs(values, time);
+        if let Some(name) = self.first_nan_in(&self.on_demand_results) {
+            return Err(self.error(
+                function,
+                format_args!(
+                    "output `{name}` is NaN at t = {time} for finite inputs: an input or parameter is outside the range the model can compute (the outputs stay unavailable until it changes)"
+                ),
+            ));
+        }
+        self.core.on_demand_stale = false;
+        Ok(())
     }
 
     /// Copies the values into the scratch backup (no allocation).
@@ -554,6 +598,11 @@ impl<M: Model> Instance<M> {
         } else {
             Status::Ok
         };
+        if any & flag::ON_DEMAND != 0
+            && let Err(status) = self.refresh_on_demand_outputs(function)
+        {
+            return status;
+        }
         let store = T::store(&self.core.values);
         for (slot, &vr) in out.iter_mut().zip(refs) {
             *slot = store[vr as usize].to_c();
@@ -946,6 +995,7 @@ impl<M: Model> Instance<M> {
             values: self.starts.clone(),
             model: None,
             outputs_stale: true,
+            on_demand_stale: true,
             inputs_unchecked: true,
         };
         Status::Ok

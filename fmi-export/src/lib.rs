@@ -96,6 +96,10 @@ pub trait Model: Sized + Clone + Send + 'static {
     /// Computes every output from the states and the current inputs at `time`.
     fn update_outputs(&mut self, values: &mut Values, time: f64, log: &mut Log);
 
+    /// Computes the outputs declared [`Variable::on_demand`], after `update_outputs` at the
+    /// same states, inputs and time; the layer calls it only when a get reads one of them.
+    fn update_on_demand_outputs(&mut self, _values: &mut Values, _time: f64) {}
+
     /// Advances the states from `time` to `time + step`, inputs held. On error it must
     /// leave `values` as they were (compute the new state aside, write it once it is
     /// known to be good): the step is discarded and the FMU keeps its state.

@@ -194,6 +194,7 @@ pub(crate) fn deserialize<M: Model>(
         values,
         model: None,
         outputs_stale: true,
+        on_demand_stale: true,
         inputs_unchecked: true,
     };
     instance.rebuild_model(&mut core)?;

@@ -125,6 +125,8 @@ pub struct Variable {
     pub dependencies: &'static [&'static str],
     /// Meaning of each value of an enumeration-like Integer, documented in the XML.
     pub choices: &'static [(i32, &'static str)],
+    /// Computed only when read (see [`Variable::on_demand`]).
+    pub on_demand: bool,
 }
 
 impl Variable {
@@ -149,6 +151,7 @@ impl Variable {
             max: None,
             dependencies: &[],
             choices: &[],
+            on_demand: false,
         }
     }
 
@@ -232,6 +235,15 @@ impl Variable {
 
     pub const fn choices(mut self, choices: &'static [(i32, &'static str)]) -> Self {
         self.choices = choices;
+        self
+    }
+
+    /// An output computed only when a get reads it, by
+    /// [`crate::Model::update_on_demand_outputs`]: for outputs that cost far more than the
+    /// others and that only some masters connect (the controller's torque model), so that a
+    /// master reading the rest does not pay for them.
+    pub const fn on_demand(mut self) -> Self {
+        self.on_demand = true;
         self
     }
 

@@ -66,37 +66,37 @@ fmi_export::declare_variables! {
             .describe("Task-space force J^-T tau, y (the paper's tangential 'force')").depends_on(ALL_INPUTS),
         TAU1_C0 = Variable::real("tau1.c0", Output, Continuous, 0.0).unit("N.m")
             .describe("Torque model (MODEL.md 11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped")
-            .depends_on(ALL_INPUTS),
+            .depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DQ1 = Variable::real("dtau1.dq1", Output, Continuous, 0.0).unit("N.m/rad")
-            .describe("Torque model: d tau1 / d q1 (0 where tau1 is clipped)").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d q1 (0 where tau1 is clipped)").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DQ2 = Variable::real("dtau1.dq2", Output, Continuous, 0.0).unit("N.m/rad")
-            .describe("Torque model: d tau1 / d q2").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d q2").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DQD1 = Variable::real("dtau1.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
-            .describe("Torque model: d tau1 / d qd1").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d qd1").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DQD2 = Variable::real("dtau1.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
-            .describe("Torque model: d tau1 / d qd2").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d qd2").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DFX = Variable::real("dtau1.dfx", Output, Continuous, 0.0).unit("m")
-            .describe("Torque model: d tau1 / d fx").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d fx").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DFY = Variable::real("dtau1.dfy", Output, Continuous, 0.0).unit("m")
-            .describe("Torque model: d tau1 / d fy").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d fy").depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DT = Variable::real("dtau1.dt", Output, Continuous, 0.0).unit("N.m/s")
-            .describe("Torque model: d tau1 / d t (the tangential reference and the force-rate filter)").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau1 / d t (the tangential reference and the force-rate filter)").depends_on(ALL_INPUTS).on_demand(),
         TAU2_C0 = Variable::real("tau2.c0", Output, Continuous, 0.0).unit("N.m")
-            .describe("Torque model: tau2 = c0 + sum_j dtau2/dy_j y_j + dtau2/dt t").depends_on(ALL_INPUTS),
+            .describe("Torque model: tau2 = c0 + sum_j dtau2/dy_j y_j + dtau2/dt t").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DQ1 = Variable::real("dtau2.dq1", Output, Continuous, 0.0).unit("N.m/rad")
-            .describe("Torque model: d tau2 / d q1 (0 where tau2 is clipped)").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d q1 (0 where tau2 is clipped)").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DQ2 = Variable::real("dtau2.dq2", Output, Continuous, 0.0).unit("N.m/rad")
-            .describe("Torque model: d tau2 / d q2").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d q2").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DQD1 = Variable::real("dtau2.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
-            .describe("Torque model: d tau2 / d qd1").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d qd1").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DQD2 = Variable::real("dtau2.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
-            .describe("Torque model: d tau2 / d qd2").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d qd2").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DFX = Variable::real("dtau2.dfx", Output, Continuous, 0.0).unit("m")
-            .describe("Torque model: d tau2 / d fx").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d fx").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DFY = Variable::real("dtau2.dfy", Output, Continuous, 0.0).unit("m")
-            .describe("Torque model: d tau2 / d fy").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d fy").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DT = Variable::real("dtau2.dt", Output, Continuous, 0.0).unit("N.m/s")
-            .describe("Torque model: d tau2 / d t").depends_on(ALL_INPUTS),
+            .describe("Torque model: d tau2 / d t").depends_on(ALL_INPUTS).on_demand(),
         FILTER_STATE = Variable::real("forceRate.filterState", Local, Continuous, 0.0).unit("N")
             .describe("Memory of the low-pass filter of the measured force (forceRate.source = 1)"),
         GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, 1e3).unit("1/s2").min(0.0)
@@ -181,6 +181,20 @@ impl Controller {
     pub fn reference(&self) -> &DoubleS {
         &self.reference
     }
+
+    /// What the law sees at `time`: the inputs, the reference and the filter memory.
+    fn point(&self, v: &Values, time: f64) -> ControllerPoint {
+        ControllerPoint {
+            time,
+            q: Vector2::new(v[Q1], v[Q2]),
+            qd: Vector2::new(v[QD1], v[QD2]),
+            force: Vector2::new(v[FORCE_FX], v[FORCE_FY]),
+            reference: self.reference.eval(time),
+            filter: ForceRateFilter {
+                state: v[FILTER_STATE],
+            },
+        }
+    }
 }
 
 impl Model for Controller {
@@ -251,20 +265,8 @@ impl Model for Controller {
     }
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, log: &mut Log) {
-        let reference = self.reference.eval(time);
-        let point = ControllerPoint {
-            time,
-            q: Vector2::new(v[Q1], v[Q2]),
-            qd: Vector2::new(v[QD1], v[QD2]),
-            force: Vector2::new(v[FORCE_FX], v[FORCE_FY]),
-            reference,
-            filter: ForceRateFilter {
-                state: v[FILTER_STATE],
-            },
-        };
-        // One evaluation in dual numbers gives the law's outputs (bit for bit those of
-        // its f64 evaluation) and the torque model.
-        let (out, model) = self.params.torque_model(&point);
+        let point = self.point(v, time);
+        let out = self.params.control_at(&point);
         if out.singular && !self.was_singular {
             log.warning(format_args!(
                 "t = {time}: |det J| < dls.threshold = {} at q = ({}, {}); using damped least squares (lambda = {})",
@@ -272,6 +274,31 @@ impl Model for Controller {
             ));
         }
         v[TORQUE_MODEL_VALID] = true;
+        self.was_singular = out.singular;
+        v[TAU1] = out.tau.x;
+        v[TAU2] = out.tau.y;
+        v[REF_X] = self.params.wall_x;
+        v[REF_Y] = point.reference.position;
+        v[REF_VY] = point.reference.velocity;
+        v[REF_AY] = point.reference.acceleration;
+        v[REF_FX] = self.params.force_ref;
+        v[ERROR_X] = out.error_x;
+        v[ERROR_Y] = out.error_y;
+        v[ERROR_VX] = out.error_vx;
+        v[ERROR_VY] = out.error_vy;
+        v[ERROR_FX] = out.error_fx;
+        v[ERROR_FY] = out.error_fy;
+        v[COMMAND_AX] = out.command.x;
+        v[COMMAND_AY] = out.command.y;
+        v[TASK_FORCE_FX] = out.task_force.x;
+        v[TASK_FORCE_FY] = out.task_force.y;
+        v[SINGULAR] = out.singular;
+    }
+
+    /// The torque model (MODEL.md §11.2), in dual numbers: nine times the cost of the law
+    /// itself, so it is computed only for the masters that read it.
+    fn update_on_demand_outputs(&mut self, v: &mut Values, time: f64) {
+        let (_, model) = self.params.torque_model(&self.point(v, time));
         let rows = [
             [
                 TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY,
@@ -289,25 +316,6 @@ impl Model for Controller {
             }
             v[row[7]] = model.dt[i];
         }
-        self.was_singular = out.singular;
-        v[TAU1] = out.tau.x;
-        v[TAU2] = out.tau.y;
-        v[REF_X] = self.params.wall_x;
-        v[REF_Y] = reference.position;
-        v[REF_VY] = reference.velocity;
-        v[REF_AY] = reference.acceleration;
-        v[REF_FX] = self.params.force_ref;
-        v[ERROR_X] = out.error_x;
-        v[ERROR_Y] = out.error_y;
-        v[ERROR_VX] = out.error_vx;
-        v[ERROR_VY] = out.error_vy;
-        v[ERROR_FX] = out.error_fx;
-        v[ERROR_FY] = out.error_fy;
-        v[COMMAND_AX] = out.command.x;
-        v[COMMAND_AY] = out.command.y;
-        v[TASK_FORCE_FX] = out.task_force.x;
-        v[TASK_FORCE_FY] = out.task_force.y;
-        v[SINGULAR] = out.singular;
     }
 
     fn do_step(
