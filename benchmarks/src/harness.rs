@@ -195,7 +195,8 @@ pub fn table(rows: &[Row]) -> String {
             out,
             "| {} | {} | {} | {} | {} | {} x {} | {} | {} |",
             r.section,
-            r.name,
+            // A `|` inside a cell (|Δ fx|) would end it.
+            r.name.replace('|', "\\|"),
             num(r.stats.median),
             num(r.stats.min),
             r.unit,
