@@ -1,14 +1,6 @@
-//! `cosim`: run the robot-contact co-simulation.
-//!
-//! ```text
-//! cosim run   [--scenario NAME] [--fmu-dir DIR] [--step H] [--stop T] [--output-interval DT]
-//!             [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv]
-//! cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving]
-//! cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
-//!             [--step H] [--set ...] [--out FILE.csv]
-//! cosim list
-//! ```
+//! `cosim`: run the robot-contact co-simulation (`cosim --help`, `cosim COMMAND --help`).
 
+use clap::{Args, Parser, Subcommand};
 use cosim::MasterError;
 use cosim::check::{Tolerance, compare};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
@@ -19,35 +11,226 @@ use fmu_packer::system::{Family, SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage:
-  cosim run   [--scenario NAME] [--fmu-dir DIR] [--step H] [--stop T] [--output-interval DT]
-              [--set COMPONENT.VARIABLE=VALUE]... [--out FILE.csv] [--held-inputs] [--quiet]
-  cosim paper [--fmu-dir DIR] [--results DIR] [--step H] [--jobs N] [--no-halving] [--quiet]
-  cosim check --scenario NAME --reference FILE.csv [--rtol R] [--atol A] [--fmu-dir DIR]
-              [--step H] [--set ...] [--out FILE.csv] [--held-inputs]
-  (--held-inputs leaves the interface models of MODEL.md §11 unconnected: every input is
-   held over a step, as with a master that ignores them)
-  cosim reference --scenario NAME [--set ...] [--stop T] [--out FILE.csv]
-              (the converged answer: one ODE, every contact event located, 1 ms samples)
-  cosim converged --scenario NAME --result FILE.csv [--set ...] [--event-tolerance S]
-              (a result of any master against the reference by MODEL.md §8's rule;
-               exit status 1 if a statistic differs)
-  cosim report [--results DIR] [--step H] [--no-halving]  (the report from a paper run's CSVs)
-  cosim list  (the scenarios)";
+#[derive(Parser)]
+#[command(
+    name = "cosim",
+    version,
+    about = "Co-simulation master of the robot-contact system: runs the paper's scenarios on \
+             the packaged FMUs, writes CSVs, the report and figures, and judges results \
+             against the converged answer"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-/// Command-line options shared by the commands.
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scenario (or the FMUs' defaults) and write its CSV
+    Run {
+        #[command(flatten)]
+        scenario: ScenarioArg,
+        #[command(flatten)]
+        system: SystemArgs,
+        #[command(flatten)]
+        timing: Timing,
+        /// Stop time in s (default: the scenario's, else 2)
+        #[arg(long, value_name = "T", value_parser = positive, allow_hyphen_values = true)]
+        stop: Option<f64>,
+        #[command(flatten)]
+        sets: Sets,
+        #[command(flatten)]
+        output: Output,
+        #[command(flatten)]
+        quiet: Quiet,
+    },
+    /// Every paper run at 1 ms (and at half of it), then the report in the results directory
+    Paper {
+        #[command(flatten)]
+        fmus: FmuDir,
+        #[command(flatten)]
+        timing: Timing,
+        #[command(flatten)]
+        results: Results,
+        /// Runs in parallel (default: the cores)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+        /// Leave out the halved-step study
+        #[arg(long)]
+        no_halving: bool,
+        #[command(flatten)]
+        sets: Sets,
+        #[command(flatten)]
+        quiet: Quiet,
+    },
+    /// Run a scenario and compare it with a reference CSV, signal by signal (exit 1 on a drift)
+    Check {
+        #[command(flatten)]
+        scenario: RequiredScenario,
+        /// The reference CSV
+        #[arg(long, value_name = "FILE.csv")]
+        reference: PathBuf,
+        /// Relative tolerance
+        #[arg(long, value_name = "R", value_parser = positive, allow_hyphen_values = true)]
+        rtol: Option<f64>,
+        /// Absolute tolerance, as a share of the signal's range
+        #[arg(long, value_name = "A", value_parser = positive, allow_hyphen_values = true)]
+        atol: Option<f64>,
+        #[command(flatten)]
+        system: SystemArgs,
+        #[command(flatten)]
+        timing: Timing,
+        #[command(flatten)]
+        sets: Sets,
+        #[command(flatten)]
+        output: Output,
+        #[command(flatten)]
+        quiet: Quiet,
+    },
+    /// The converged answer: the loop as one ODE, every contact event located, 1 ms samples
+    Reference {
+        #[command(flatten)]
+        scenario: RequiredScenario,
+        /// Stop time in s (default: the scenario's)
+        #[arg(long, value_name = "T", value_parser = positive, allow_hyphen_values = true)]
+        stop: Option<f64>,
+        #[command(flatten)]
+        sets: Sets,
+        #[command(flatten)]
+        output: Output,
+    },
+    /// A result of any master against the reference by MODEL.md §8's rule (exit 1 if a
+    /// statistic differs)
+    Converged {
+        #[command(flatten)]
+        scenario: RequiredScenario,
+        /// The result CSV (columns named COMPONENT.VARIABLE)
+        #[arg(long, value_name = "FILE.csv")]
+        result: PathBuf,
+        /// How far apart two onsets may be, in s (default: MODEL.md §8's between masters)
+        #[arg(long, value_name = "S", value_parser = positive, allow_hyphen_values = true)]
+        event_tolerance: Option<f64>,
+        #[command(flatten)]
+        sets: Sets,
+    },
+    /// The report from the CSVs of a `paper` run
+    Report {
+        #[command(flatten)]
+        timing: Timing,
+        #[command(flatten)]
+        results: Results,
+        /// The paper run had no halved-step study
+        #[arg(long)]
+        no_halving: bool,
+    },
+    /// The scenarios
+    List {
+        /// As JSON, for scripts
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Args)]
+struct ScenarioArg {
+    /// A scenario (`cosim list`); none runs the FMUs' defaults
+    #[arg(long, value_name = "NAME", value_parser = named_scenario)]
+    scenario: Option<&'static Scenario>,
+}
+
+#[derive(Args)]
+struct RequiredScenario {
+    /// A scenario (`cosim list`)
+    #[arg(long, value_name = "NAME", value_parser = named_scenario)]
+    scenario: &'static Scenario,
+}
+
+#[derive(Args)]
+struct FmuDir {
+    /// The directory with robot.fmu, controller.fmu and environment.fmu (default: dist/)
+    #[arg(long, value_name = "DIR")]
+    fmu_dir: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct SystemArgs {
+    #[command(flatten)]
+    fmus: FmuDir,
+    /// Leave the interface models of MODEL.md §11 unconnected: every input is held over a
+    /// step, as with a master that ignores them
+    #[arg(long)]
+    held_inputs: bool,
+}
+
+#[derive(Args)]
+struct Timing {
+    /// Communication step in s (default: 1e-3)
+    #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true)]
+    step: Option<f64>,
+    /// Interval of the CSV rows in s (default: 1e-3)
+    #[arg(long, value_name = "DT", value_parser = positive, allow_hyphen_values = true)]
+    output_interval: Option<f64>,
+}
+
+#[derive(Args)]
+struct Sets {
+    /// A parameter of one FMU, after the scenario's (repeatable)
+    #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = assignment)]
+    sets: Vec<Assignment>,
+}
+
+#[derive(Args)]
+struct Results {
+    /// Where the CSVs and the report go (default: results/)
+    #[arg(long, value_name = "DIR")]
+    results: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct Output {
+    /// The CSV to write (default: a file named after the scenario under --results)
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    results: Results,
+}
+
+#[derive(Args)]
+struct Quiet {
+    /// No progress lines
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err("expected a positive number".into()),
+    }
+}
+
+fn named_scenario(name: &str) -> Result<&'static Scenario, String> {
+    scenario(name).ok_or_else(|| {
+        let names: Vec<&str> = SCENARIOS.iter().map(|s| s.name).collect();
+        format!("unknown scenario (scenarios: {})", names.join(", "))
+    })
+}
+
+fn assignment(text: &str) -> Result<Assignment, String> {
+    Assignment::parse(text).map_err(|e| e.0)
+}
+
+/// What the commands read, with every default filled in.
 struct Options {
     scenario: Option<&'static Scenario>,
     fmu_dir: PathBuf,
     results: PathBuf,
-    /// Communication step override; by default each scenario's family step.
+    /// Communication step override; by default [`DEFAULT_STEP`].
     step: Option<f64>,
     stop: Option<f64>,
     output_interval: f64,
     sets: Vec<Assignment>,
     out: Option<PathBuf>,
-    reference: Option<PathBuf>,
-    result: Option<PathBuf>,
     event_tolerance: f64,
     tolerance: Tolerance,
     jobs: usize,
@@ -56,100 +239,58 @@ struct Options {
     interface_models: bool,
 }
 
-fn number(flag: &str, value: Option<String>) -> Result<f64, MasterError> {
-    let text = value.ok_or_else(|| MasterError(format!("{flag} needs a value")))?;
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        _ => Err(MasterError(format!(
-            "{flag} '{text}': expected a positive number"
-        ))),
-    }
-}
-
-fn parse(args: impl Iterator<Item = String>) -> Result<Options, MasterError> {
-    let root = fmu_packer::workspace_root();
-    let mut o = Options {
-        scenario: None,
-        fmu_dir: root.join("dist"),
-        results: root.join("results"),
-        step: None,
-        stop: None,
-        output_interval: DEFAULT_OUTPUT_INTERVAL,
-        sets: Vec::new(),
-        out: None,
-        reference: None,
-        result: None,
-        event_tolerance: cosim::report::convergence::EVENT_BETWEEN_MASTERS,
-        tolerance: Tolerance::default(),
-        jobs: paper::default_threads(),
-        halving: true,
-        quiet: false,
-        interface_models: true,
-    };
-    let mut args = args.peekable();
-    while let Some(flag) = args.next() {
-        match flag.as_str() {
-            "--scenario" => {
-                let name = args
-                    .next()
-                    .ok_or_else(|| MasterError("--scenario needs a name".into()))?;
-                o.scenario = Some(scenario(&name).ok_or_else(|| {
-                    let names: Vec<&str> = SCENARIOS.iter().map(|s| s.name).collect();
-                    MasterError(format!(
-                        "unknown scenario '{name}' (scenarios: {})",
-                        names.join(", ")
-                    ))
-                })?);
-            }
-            "--fmu-dir" => {
-                o.fmu_dir = PathBuf::from(
-                    args.next()
-                        .ok_or_else(|| MasterError("--fmu-dir needs a directory".into()))?,
-                )
-            }
-            "--results" => {
-                o.results = PathBuf::from(
-                    args.next()
-                        .ok_or_else(|| MasterError("--results needs a directory".into()))?,
-                )
-            }
-            "--out" => {
-                o.out = Some(PathBuf::from(
-                    args.next()
-                        .ok_or_else(|| MasterError("--out needs a file".into()))?,
-                ))
-            }
-            "--reference" => {
-                o.reference =
-                    Some(PathBuf::from(args.next().ok_or_else(|| {
-                        MasterError("--reference needs a file".into())
-                    })?))
-            }
-            "--result" => {
-                o.result =
-                    Some(PathBuf::from(args.next().ok_or_else(|| {
-                        MasterError("--result needs a file".into())
-                    })?))
-            }
-            "--event-tolerance" => o.event_tolerance = number("--event-tolerance", args.next())?,
-            "--step" => o.step = Some(number("--step", args.next())?),
-            "--stop" => o.stop = Some(number("--stop", args.next())?),
-            "--output-interval" => o.output_interval = number("--output-interval", args.next())?,
-            "--rtol" => o.tolerance.relative = number("--rtol", args.next())?,
-            "--atol" => o.tolerance.absolute = number("--atol", args.next())?,
-            "--jobs" => o.jobs = number("--jobs", args.next())? as usize,
-            "--set" => {
-                o.sets.push(Assignment::parse(&args.next().ok_or_else(|| {
-                    MasterError("--set needs COMPONENT.VARIABLE=VALUE".into())
-                })?)?)
-            }
-            "--no-halving" => o.halving = false,
-            "--quiet" => o.quiet = true,
-            "--held-inputs" => o.interface_models = false,
-            other => return Err(MasterError(format!("unknown option '{other}'\n{USAGE}"))),
+impl Options {
+    fn defaults() -> Options {
+        let root = fmu_packer::workspace_root();
+        Options {
+            scenario: None,
+            fmu_dir: root.join("dist"),
+            results: root.join("results"),
+            step: None,
+            stop: None,
+            output_interval: DEFAULT_OUTPUT_INTERVAL,
+            sets: Vec::new(),
+            out: None,
+            event_tolerance: cosim::report::convergence::EVENT_BETWEEN_MASTERS,
+            tolerance: Tolerance::default(),
+            jobs: paper::default_threads(),
+            halving: true,
+            quiet: false,
+            interface_models: true,
         }
     }
-    Ok(o)
+
+    fn fmus(mut self, f: FmuDir) -> Self {
+        if let Some(dir) = f.fmu_dir {
+            self.fmu_dir = dir;
+        }
+        self
+    }
+
+    fn system(mut self, s: SystemArgs) -> Self {
+        self.interface_models = !s.held_inputs;
+        self.fmus(s.fmus)
+    }
+
+    fn timing(mut self, t: Timing) -> Self {
+        self.step = t.step;
+        if let Some(dt) = t.output_interval {
+            self.output_interval = dt;
+        }
+        self
+    }
+
+    fn results(mut self, r: Results) -> Self {
+        if let Some(dir) = r.results {
+            self.results = dir;
+        }
+        self
+    }
+
+    fn output(mut self, o: Output) -> Self {
+        self.out = o.out;
+        self.results(o.results)
+    }
 }
 
 /// Whether `paper` also runs `scenario` at half its step. The published-gains runs never
@@ -320,10 +461,7 @@ fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn reference(o: &Options) -> Result<ExitCode, MasterError> {
-    let scenario = o
-        .scenario
-        .ok_or_else(|| MasterError("reference needs --scenario NAME".into()))?;
+fn reference(o: &Options, scenario: &Scenario) -> Result<ExitCode, MasterError> {
     let out = o.out.clone().unwrap_or_else(|| {
         o.results
             .join("reference")
@@ -345,16 +483,13 @@ fn reference(o: &Options) -> Result<ExitCode, MasterError> {
 /// A result file of any master against the reference, statistic by statistic: one
 /// tab-separated line each (verdict, row, statistic, reference, result, allowed), then a
 /// summary line.
-fn converged(o: &Options) -> Result<ExitCode, MasterError> {
+fn converged(
+    o: &Options,
+    scenario: &Scenario,
+    path: &std::path::Path,
+) -> Result<ExitCode, MasterError> {
     use cosim::report::convergence;
-    let scenario = o
-        .scenario
-        .ok_or_else(|| MasterError("converged needs --scenario NAME".into()))?;
-    let path = o
-        .result
-        .clone()
-        .ok_or_else(|| MasterError("converged needs --result FILE.csv".into()))?;
-    let result = cosim::csv::read(&path).map_err(MasterError)?;
+    let result = cosim::csv::read(path).map_err(MasterError)?;
     let stop = *result
         .time
         .last()
@@ -398,15 +533,9 @@ fn converged(o: &Options) -> Result<ExitCode, MasterError> {
     })
 }
 
-fn check(o: &Options) -> Result<ExitCode, MasterError> {
-    let scenario = o
-        .scenario
-        .ok_or_else(|| MasterError("check needs --scenario NAME".into()))?;
-    let reference_path = o
-        .reference
-        .clone()
-        .ok_or_else(|| MasterError("check needs --reference FILE.csv".into()))?;
-    let reference = cosim::csv::read(&reference_path).map_err(MasterError)?;
+fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, MasterError> {
+    let scenario = o.scenario.expect("check has a required --scenario");
+    let reference = cosim::csv::read(reference_path).map_err(MasterError)?;
     paper::ensure_fmus(&o.fmu_dir)?;
     let out = o.out.clone().unwrap_or_else(|| {
         o.results
@@ -460,37 +589,150 @@ fn check(o: &Options) -> Result<ExitCode, MasterError> {
     Ok(ExitCode::FAILURE)
 }
 
-fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let Some(command) = args.next() else {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
+/// One setting as `{"component", "name", "value"}` with the value in its own JSON type.
+fn setting_json(s: &fmu_packer::system::Setting) -> serde_json::Value {
+    use fmu_packer::system::Value;
+    let value = match s.value {
+        Value::Real(x) => serde_json::json!(x),
+        Value::Integer(i) => serde_json::json!(i),
+        Value::Boolean(b) => serde_json::json!(b),
     };
-    let result = match command.as_str() {
-        "list" => {
-            for s in SCENARIOS {
-                println!(
-                    "{:<40} tool.kind {}  stop {} s",
-                    s.name, s.tool_kind, s.stop_time
-                );
-            }
+    serde_json::json!({"component": s.component, "name": s.name, "value": value})
+}
+
+fn list(json: bool) {
+    if json {
+        let scenarios: Vec<serde_json::Value> = SCENARIOS
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "name": s.name,
+                    "family": format!("{:?}", s.family),
+                    "tool_kind": s.tool_kind,
+                    "stop_time": s.stop_time,
+                    "settings": s.settings.iter().map(setting_json).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(scenarios));
+        return;
+    }
+    for s in SCENARIOS {
+        println!(
+            "{:<40} tool.kind {}  stop {} s",
+            s.name, s.tool_kind, s.stop_time
+        );
+    }
+}
+
+fn main() -> ExitCode {
+    let o = Options::defaults();
+    let result = match Cli::parse().command {
+        Command::List { json } => {
+            list(json);
             return ExitCode::SUCCESS;
         }
-        "-h" | "--help" | "help" => {
-            println!("{USAGE}");
-            return ExitCode::SUCCESS;
-        }
-        "run" | "paper" | "check" | "report" | "reference" | "converged" => {
-            parse(args).and_then(|o| match command.as_str() {
-                "run" => run(&o),
-                "converged" => converged(&o),
-                "paper" => paper_command(&o),
-                "reference" => reference(&o),
-                "report" => report(&o, f64::NAN),
-                _ => check(&o),
+        Command::Run {
+            scenario,
+            system,
+            timing,
+            stop,
+            sets,
+            output,
+            quiet,
+        } => run(&Options {
+            scenario: scenario.scenario,
+            stop,
+            sets: sets.sets,
+            quiet: quiet.quiet,
+            ..o.system(system).timing(timing).output(output)
+        }),
+        Command::Paper {
+            fmus,
+            timing,
+            results,
+            jobs,
+            no_halving,
+            sets,
+            quiet,
+        } => {
+            let o = o.fmus(fmus).timing(timing).results(results);
+            paper_command(&Options {
+                jobs: jobs.map_or(o.jobs, usize::from),
+                halving: !no_halving,
+                sets: sets.sets,
+                quiet: quiet.quiet,
+                ..o
             })
         }
-        other => Err(MasterError(format!("unknown command '{other}'\n{USAGE}"))),
+        Command::Check {
+            scenario,
+            reference,
+            rtol,
+            atol,
+            system,
+            timing,
+            sets,
+            output,
+            quiet,
+        } => {
+            let o = o.system(system).timing(timing).output(output);
+            let tolerance = Tolerance {
+                relative: rtol.unwrap_or(o.tolerance.relative),
+                absolute: atol.unwrap_or(o.tolerance.absolute),
+            };
+            check(
+                &Options {
+                    scenario: Some(scenario.scenario),
+                    sets: sets.sets,
+                    quiet: quiet.quiet,
+                    tolerance,
+                    ..o
+                },
+                &reference,
+            )
+        }
+        Command::Reference {
+            scenario,
+            stop,
+            sets,
+            output,
+        } => reference(
+            &Options {
+                stop,
+                sets: sets.sets,
+                ..o.output(output)
+            },
+            scenario.scenario,
+        ),
+        Command::Converged {
+            scenario,
+            result,
+            event_tolerance,
+            sets,
+        } => converged(
+            &Options {
+                sets: sets.sets,
+                event_tolerance: event_tolerance.unwrap_or(o.event_tolerance),
+                ..o
+            },
+            scenario.scenario,
+            &result,
+        ),
+        Command::Report {
+            timing,
+            results,
+            no_halving,
+        } => {
+            let o = o.timing(timing).results(results);
+            report(
+                &Options {
+                    halving: !no_halving,
+                    ..o
+                },
+                f64::NAN,
+            )
+        }
     };
     match result {
         Ok(code) => code,

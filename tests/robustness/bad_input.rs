@@ -1775,7 +1775,8 @@ fn master_refuses_non_finite_options_and_values() {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{flag} {value}: {stderr}");
         assert!(
-            stderr.contains(&format!("{flag} '{value}': expected a positive number")),
+            stderr.contains(&format!("invalid value '{value}' for '{flag} <"))
+                && stderr.contains("expected a positive number"),
             "{stderr}"
         );
     }

@@ -1,0 +1,122 @@
+//! The command line: help on every command, the version, clap's refusals, `list --json`.
+
+use fmu_packer::system::{SCENARIOS, Value};
+use std::process::{Command, Output};
+
+fn cosim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn every_command_has_help_listing_its_options() {
+    for (command, options) in [
+        (
+            "run",
+            &[
+                "--scenario",
+                "--step",
+                "--stop",
+                "--set",
+                "--out",
+                "--held-inputs",
+            ][..],
+        ),
+        ("paper", &["--results", "--jobs", "--no-halving", "--quiet"]),
+        ("check", &["--scenario", "--reference", "--rtol", "--atol"]),
+        ("reference", &["--scenario", "--stop", "--out"]),
+        (
+            "converged",
+            &["--scenario", "--result", "--event-tolerance"],
+        ),
+        ("report", &["--results", "--no-halving"]),
+        ("list", &["--json"]),
+    ] {
+        let out = cosim(&[command, "--help"]);
+        let help = text(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{command} --help: {}",
+            text(&out.stderr)
+        );
+        for option in options {
+            assert!(
+                help.contains(option),
+                "{command} --help lacks {option}:\n{help}"
+            );
+        }
+    }
+    let out = cosim(&["--version"]);
+    assert!(out.status.success());
+    assert_eq!(
+        text(&out.stdout).trim(),
+        format!("cosim {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn bad_options_are_refused_in_one_form_with_status_2() {
+    for (args, needle) in [
+        (
+            &["run", "--no-such-option"][..],
+            "unexpected argument '--no-such-option'",
+        ),
+        (
+            &["run", "--scenario", "nope"],
+            "invalid value 'nope' for '--scenario <NAME>': unknown scenario (scenarios: fixed-rigid,",
+        ),
+        (
+            &["run", "--step", "0"],
+            "invalid value '0' for '--step <H>': expected a positive number",
+        ),
+        (
+            &["run", "--set", "robot.L1"],
+            "invalid value 'robot.L1' for '--set <COMPONENT.VARIABLE=VALUE>'",
+        ),
+        (
+            &["converged", "--result", "x.csv"],
+            "the following required arguments were not provided",
+        ),
+        (
+            &["paper", "--jobs", "0"],
+            "invalid value '0' for '--jobs <N>'",
+        ),
+        (&["fly"], "unrecognized subcommand 'fly'"),
+    ] {
+        let out = cosim(args);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn list_json_gives_every_scenario_with_its_settings() {
+    let out = cosim(&["list", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let listed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let listed = listed.as_array().unwrap();
+    assert_eq!(listed.len(), SCENARIOS.len());
+    for (json, s) in listed.iter().zip(SCENARIOS) {
+        assert_eq!(json["name"], s.name);
+        assert_eq!(json["tool_kind"], s.tool_kind);
+        assert_eq!(json["stop_time"], s.stop_time);
+        let settings = json["settings"].as_array().unwrap();
+        assert_eq!(settings.len(), s.settings.len(), "{}", s.name);
+        for (j, setting) in settings.iter().zip(s.settings) {
+            assert_eq!(j["component"], setting.component);
+            assert_eq!(j["name"], setting.name);
+            match setting.value {
+                Value::Real(x) => assert_eq!(j["value"].as_f64(), Some(x)),
+                Value::Integer(i) => assert_eq!(j["value"].as_i64(), Some(i64::from(i))),
+                Value::Boolean(b) => assert_eq!(j["value"].as_bool(), Some(b)),
+            }
+        }
+    }
+}
