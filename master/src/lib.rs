@@ -8,6 +8,7 @@ pub mod fmu;
 pub mod monolithic;
 pub mod order;
 pub mod paper;
+pub mod progress;
 pub mod reference;
 pub mod report;
 pub mod run;

@@ -197,7 +197,7 @@ struct Output {
 
 #[derive(Args)]
 struct Quiet {
-    /// No progress lines
+    /// No progress bar (one is drawn only when stderr is a terminal)
     #[arg(long)]
     quiet: bool,
 }
@@ -329,7 +329,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
             step: step_of(o),
             output_interval: o.output_interval,
             csv: Some(out.clone()),
-            progress: (!o.quiet).then_some(label),
+            progress: (!o.quiet).then(|| cosim::progress::bar(&label, None)),
         },
     )?;
     eprintln!(

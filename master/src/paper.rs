@@ -5,6 +5,7 @@ use crate::MasterError;
 use crate::run::{RunOptions, RunSummary, System};
 use crate::system::{Assignment, SystemSpec};
 use fmu_packer::system::Scenario;
+use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
@@ -84,8 +85,22 @@ pub struct Job {
     pub interface_models: bool,
 }
 
-/// Runs one job with its own FMU instances.
+/// Runs one job with its own FMU instances (a progress bar on a terminal if the job asks).
 pub fn run_job(fmu_dir: &Path, job: &Job) -> Result<RunSummary, MasterError> {
+    run_job_in(fmu_dir, job, None)
+}
+
+/// The label of a job's progress bar.
+fn label(job: &Job) -> String {
+    format!("{} h={}", job.scenario.name, job.step)
+}
+
+/// Runs one job, its progress bar (if it asks for one) in `group` or on its own.
+fn run_job_in(
+    fmu_dir: &Path,
+    job: &Job,
+    group: Option<&MultiProgress>,
+) -> Result<RunSummary, MasterError> {
     let spec = if job.interface_models {
         SystemSpec::paper(fmu_dir)
     } else {
@@ -105,35 +120,43 @@ pub fn run_job(fmu_dir: &Path, job: &Job) -> Result<RunSummary, MasterError> {
                 csv: Some(job.csv.clone()),
                 progress: job
                     .progress
-                    .then(|| format!("{} h={}", job.scenario.name, job.step)),
+                    .then(|| crate::progress::bar(&label(job), group)),
             },
         )
         .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))
 }
 
-/// Runs the jobs on `threads` worker threads, longest first; results in job order.
+/// Runs the jobs on `threads` worker threads, longest first (a FIFO pool), one progress
+/// bar per running job on a terminal; results in job order.
 pub fn run_jobs(
     fmu_dir: &Path,
     jobs: &[Job],
     threads: usize,
 ) -> Vec<Result<RunSummary, MasterError>> {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+    {
+        Ok(pool) => pool,
+        Err(e) => {
+            let e = MasterError(format!("cannot start {threads} worker threads: {e}"));
+            return jobs.iter().map(|_| Err(e.clone())).collect();
+        }
+    };
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by(|&a, &b| {
         let cost = |j: &Job| j.scenario.stop_time / j.step;
         cost(&jobs[b]).total_cmp(&cost(&jobs[a]))
     });
-    let queue = Mutex::new(order.into_iter());
+    let group = MultiProgress::new();
     let results: Mutex<Vec<Option<Result<RunSummary, MasterError>>>> =
         Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|scope| {
-        for _ in 0..threads.max(1) {
-            scope.spawn(|| {
-                loop {
-                    let next = queue.lock().expect("queue lock").next();
-                    let Some(i) = next else { break };
-                    let result = run_job(fmu_dir, &jobs[i]);
-                    results.lock().expect("results lock")[i] = Some(result);
-                }
+    pool.scope_fifo(|scope| {
+        for &i in &order {
+            let (group, results) = (&group, &results);
+            scope.spawn_fifo(move |_| {
+                let result = run_job_in(fmu_dir, &jobs[i], Some(group));
+                results.lock().expect("results lock")[i] = Some(result);
             });
         }
     });

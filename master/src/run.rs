@@ -147,8 +147,8 @@ pub struct RunOptions {
     pub step: f64,
     pub output_interval: f64,
     pub csv: Option<PathBuf>,
-    /// Label for progress lines; None runs silently.
-    pub progress: Option<String>,
+    /// The bar the run advances (`crate::progress::bar`); None runs silently.
+    pub progress: Option<indicatif::ProgressBar>,
 }
 
 /// What a run did.
@@ -563,7 +563,10 @@ impl System {
         let mut row = vec![0.0; self.headers.len()];
         let (mut reals, mut ints) = (Vec::new(), Vec::new());
         let mut rows = 0;
-        let progress_every = (steps / 10).max(1);
+        let progress_every = (steps / 200).max(1);
+        if let Some(bar) = &options.progress {
+            bar.set_length(steps);
+        }
         let result = (|| -> Result<(), MasterError> {
             for k in 0..=steps {
                 let time = start_time + k as f64 * step;
@@ -578,14 +581,10 @@ impl System {
                 if k == steps {
                     break;
                 }
-                if let Some(label) = &options.progress
-                    && k > 0
+                if let Some(bar) = &options.progress
                     && k % progress_every == 0
                 {
-                    eprintln!(
-                        "[{label}] t = {time:.3} / {stop_time} s ({:.0} %)",
-                        100.0 * k as f64 / steps as f64
-                    );
+                    bar.set_position(k);
                 }
                 for fmu in &self.fmus {
                     check(fmu, "fmi2DoStep", time, fmu.instance.doStep(time, step, 1))?;
@@ -593,6 +592,9 @@ impl System {
             }
             Ok(())
         })();
+        if let Some(bar) = &options.progress {
+            bar.finish_and_clear();
+        }
         if let Some(w) = writer.as_mut() {
             w.flush()?;
         }
