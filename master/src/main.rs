@@ -147,7 +147,8 @@ struct RequiredScenario {
 
 #[derive(Args)]
 struct FmuDir {
-    /// The directory with robot.fmu, controller.fmu and environment.fmu (default: dist/)
+    /// The directory with robot.fmu, controller.fmu and environment.fmu, used as it is
+    /// (default: the workspace's dist/, packaged again when older than the sources)
     #[arg(long, value_name = "DIR")]
     fmu_dir: Option<PathBuf>,
 }
@@ -224,6 +225,8 @@ fn assignment(text: &str) -> Result<Assignment, String> {
 struct Options {
     scenario: Option<&'static Scenario>,
     fmu_dir: PathBuf,
+    /// Whether `fmu_dir` is the user's (`--fmu-dir`), which the master never rebuilds into.
+    fmu_dir_given: bool,
     results: PathBuf,
     /// Communication step override; by default [`DEFAULT_STEP`].
     step: Option<f64>,
@@ -245,6 +248,7 @@ impl Options {
         Options {
             scenario: None,
             fmu_dir: root.join("dist"),
+            fmu_dir_given: false,
             results: root.join("results"),
             step: None,
             stop: None,
@@ -263,6 +267,7 @@ impl Options {
     fn fmus(mut self, f: FmuDir) -> Self {
         if let Some(dir) = f.fmu_dir {
             self.fmu_dir = dir;
+            self.fmu_dir_given = true;
         }
         self
     }
@@ -293,6 +298,16 @@ impl Options {
     }
 }
 
+/// The workspace's own `dist/` is packaged again when its FMUs are older than their
+/// sources; a directory given with `--fmu-dir` is used as it is.
+fn fmus_ready(o: &Options) -> Result<(), MasterError> {
+    if o.fmu_dir_given {
+        Ok(())
+    } else {
+        paper::ensure_fmus(&o.fmu_dir)
+    }
+}
+
 /// Whether `paper` also runs `scenario` at half its step. The published-gains runs never
 /// reach the wall (MODEL.md §9 item 7): they are smooth free-space runs at the variable
 /// family's step, whose halving the variable runs already show, so they are not repeated.
@@ -306,7 +321,7 @@ fn step_of(o: &Options) -> f64 {
 }
 
 fn run(o: &Options) -> Result<ExitCode, MasterError> {
-    paper::ensure_fmus(&o.fmu_dir)?;
+    fmus_ready(o)?;
     let spec = if o.interface_models {
         SystemSpec::paper(&o.fmu_dir)
     } else {
@@ -344,7 +359,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
 }
 
 fn paper_command(o: &Options) -> Result<ExitCode, MasterError> {
-    paper::ensure_fmus(&o.fmu_dir)?;
+    fmus_ready(o)?;
     let started = std::time::Instant::now();
     let mut jobs: Vec<Job> = SCENARIOS
         .iter()
@@ -536,7 +551,7 @@ fn converged(
 fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, MasterError> {
     let scenario = o.scenario.expect("check has a required --scenario");
     let reference = cosim::csv::read(reference_path).map_err(MasterError)?;
-    paper::ensure_fmus(&o.fmu_dir)?;
+    fmus_ready(o)?;
     let out = o.out.clone().unwrap_or_else(|| {
         o.results
             .join("check")

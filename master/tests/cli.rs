@@ -120,3 +120,61 @@ fn list_json_gives_every_scenario_with_its_settings() {
         }
     }
 }
+
+/// A directory given with `--fmu-dir` is the user's: used as it is, never packaged into,
+/// however old its FMUs; a missing one is named.
+#[test]
+fn a_given_fmu_dir_is_never_rebuilt_into() {
+    let dir = tempfile::tempdir().unwrap();
+    let dist = fmu_packer::workspace_root().join("dist");
+    let old = std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(1_600_000_000);
+    for id in ["robot", "controller"] {
+        let file = dir.path().join(format!("{id}.fmu"));
+        std::fs::copy(dist.join(format!("{id}.fmu")), &file).unwrap();
+        std::fs::File::options()
+            .write(true)
+            .open(&file)
+            .unwrap()
+            .set_modified(old)
+            .unwrap();
+    }
+    let listing = || {
+        let mut entries: Vec<(String, std::time::SystemTime)> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    e.metadata().unwrap().modified().unwrap(),
+                )
+            })
+            .collect();
+        entries.sort();
+        entries
+    };
+    let before = listing();
+    let out = cosim(&[
+        "run",
+        "--scenario",
+        "fixed-rigid",
+        "--stop",
+        "0.01",
+        "--quiet",
+        "--fmu-dir",
+        dir.path().to_str().unwrap(),
+        "--out",
+        dir.path().join("run.csv").to_str().unwrap(),
+    ]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("environment.fmu") && stderr.contains("no such FMU file"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("packaging"), "{stderr}");
+    assert_eq!(
+        listing(),
+        before,
+        "nothing written into the user's directory"
+    );
+}
