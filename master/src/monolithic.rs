@@ -2,7 +2,8 @@
 //! configures the FMUs: a scenario's settings go through each model's own `configure`.
 
 use crate::MasterError;
-use crate::system::{Assignment, ParamValue};
+use crate::fmu::Kind;
+use crate::system::{Assignment, convert};
 use contact_physics::plant::PlantState;
 use contact_physics::system::{Monolithic, SystemParams};
 use fmi_export::{Model, Values, VarType, Variable};
@@ -22,36 +23,15 @@ fn values_for<M: Model>(
                 MasterError(format!("unknown parameter `{component}.{}`", a.variable))
             })?;
         let slot = v.value_reference as usize;
-        let text = |t: &str| {
-            MasterError(format!(
-                "`{component}.{}` = '{t}': not a {}",
-                a.variable,
-                v.var_type.as_str()
-            ))
+        let kind = match v.var_type {
+            VarType::Real => Kind::Real,
+            VarType::Integer => Kind::Integer,
+            VarType::Boolean => Kind::Boolean,
         };
-        match (&a.value, v.var_type) {
-            (ParamValue::Typed(Value::Real(x)), VarType::Real) => values.reals[slot] = *x,
-            (ParamValue::Typed(Value::Integer(x)), VarType::Real) => {
-                values.reals[slot] = f64::from(*x)
-            }
-            (ParamValue::Typed(Value::Integer(x)), VarType::Integer) => values.integers[slot] = *x,
-            (ParamValue::Typed(Value::Boolean(x)), VarType::Boolean) => values.booleans[slot] = *x,
-            (ParamValue::Text(t), VarType::Real) => {
-                values.reals[slot] = t.parse().map_err(|_| text(t))?
-            }
-            (ParamValue::Text(t), VarType::Integer) => {
-                values.integers[slot] = t.parse().map_err(|_| text(t))?
-            }
-            (ParamValue::Text(t), VarType::Boolean) => {
-                values.booleans[slot] = matches!(t.as_str(), "true" | "1")
-            }
-            (other, _) => {
-                return Err(MasterError(format!(
-                    "`{component}.{}` is {} but got {other:?}",
-                    a.variable,
-                    v.var_type.as_str()
-                )));
-            }
+        match convert(kind, &a.value, &format!("`{component}.{}`", a.variable))? {
+            Value::Real(x) => values.reals[slot] = x,
+            Value::Integer(x) => values.integers[slot] = x,
+            Value::Boolean(x) => values.booleans[slot] = x,
         }
     }
     Ok(values)
@@ -83,4 +63,29 @@ pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
     };
     let initial: PlantState = robot::Robot::initial_state(&robot_values);
     Ok(Monolithic::new(params, initial))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The monolithic loop reads `--set` texts with the master's own parser: what the FMUs
+    /// refuse, it refuses with the same message.
+    #[test]
+    fn set_texts_are_read_as_the_fmus_read_them() {
+        let set = |text: &str| system(&[Assignment::parse(text).unwrap()]).err();
+        assert_eq!(
+            set("environment.disturbance.enabled=yes").map(|e| e.0),
+            Some(
+                "`environment.disturbance.enabled` is Boolean: 'yes' is not true/false/1/0"
+                    .to_owned()
+            )
+        );
+        assert_eq!(
+            set("robot.tool.k=nan").map(|e| e.0),
+            Some("`robot.tool.k` is Real: 'nan' is not a finite number".to_owned())
+        );
+        assert_eq!(set("environment.disturbance.enabled=1"), None);
+        assert_eq!(set("robot.tool.k=2e4"), None);
+    }
 }

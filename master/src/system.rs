@@ -106,15 +106,10 @@ impl Assignment {
     }
 }
 
-/// A value converted to what the FMU's `fmi2Set*` takes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Native {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-}
-
-fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Native, MasterError> {
+/// `value` as a value of the variable `what` of type `kind`: the one place where a
+/// `--set` text is read (the FMUs through [`apply`], the monolithic loop through
+/// `crate::monolithic`), so both accept and refuse the same texts.
+pub fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Value, MasterError> {
     let mismatch = |v: &dyn std::fmt::Debug| {
         MasterError(format!(
             "{what} is {} but the value {v:?} is not",
@@ -122,24 +117,24 @@ fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Native, MasterE
         ))
     };
     Ok(match (kind, value) {
-        (Kind::Real, ParamValue::Typed(Value::Real(x))) => Native::Real(*x),
-        (Kind::Real, ParamValue::Typed(Value::Integer(x))) => Native::Real(f64::from(*x)),
-        (Kind::Integer, ParamValue::Typed(Value::Integer(x))) => Native::Integer(*x),
-        (Kind::Boolean, ParamValue::Typed(Value::Boolean(x))) => Native::Boolean(*x),
+        (Kind::Real, ParamValue::Typed(Value::Real(x))) => Value::Real(*x),
+        (Kind::Real, ParamValue::Typed(Value::Integer(x))) => Value::Real(f64::from(*x)),
+        (Kind::Integer, ParamValue::Typed(Value::Integer(x))) => Value::Integer(*x),
+        (Kind::Boolean, ParamValue::Typed(Value::Boolean(x))) => Value::Boolean(*x),
         (_, ParamValue::Typed(v)) => return Err(mismatch(v)),
         (Kind::Real, ParamValue::Text(t)) => match t.parse::<f64>() {
-            Ok(x) if x.is_finite() => Native::Real(x),
+            Ok(x) if x.is_finite() => Value::Real(x),
             _ => {
                 return Err(MasterError(format!(
                     "{what} is Real: '{t}' is not a finite number"
                 )));
             }
         },
-        (Kind::Integer, ParamValue::Text(t)) => Native::Integer(
+        (Kind::Integer, ParamValue::Text(t)) => Value::Integer(
             t.parse::<i32>()
                 .map_err(|_| MasterError(format!("{what} is Integer: '{t}' is not an integer")))?,
         ),
-        (Kind::Boolean, ParamValue::Text(t)) => Native::Boolean(match t.as_str() {
+        (Kind::Boolean, ParamValue::Text(t)) => Value::Boolean(match t.as_str() {
             "true" | "1" => true,
             "false" | "0" => false,
             _ => {
@@ -191,9 +186,9 @@ pub fn apply(fmus: &[Fmu], assignments: &[Assignment]) -> Result<(), MasterError
     }
     for (fmu, vr, value, what) in resolved {
         let status = match value {
-            Native::Real(x) => fmu.instance.setReal(&[vr], &[x]),
-            Native::Integer(x) => fmu.instance.setInteger(&[vr], &[x]),
-            Native::Boolean(x) => fmu.instance.setBoolean(&[vr], &[i32::from(x)]),
+            Value::Real(x) => fmu.instance.setReal(&[vr], &[x]),
+            Value::Integer(x) => fmu.instance.setInteger(&[vr], &[x]),
+            Value::Boolean(x) => fmu.instance.setBoolean(&[vr], &[i32::from(x)]),
         };
         if status != fmi2Status::Ok {
             return Err(MasterError(format!(
