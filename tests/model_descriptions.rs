@@ -152,7 +152,7 @@ fn variables_and_model_structure_follow_the_declaration() {
                 .iter()
                 .find(|d| d.name == variable.name)
                 .expect("declared");
-            let want: BTreeSet<u32> = d.dependencies.iter().map(|n| index(n)).collect();
+            let want: BTreeSet<u32> = d.declared_dependencies().iter().map(|n| index(n)).collect();
             let got: BTreeSet<u32> = unknown
                 .dependencies
                 .as_ref()

@@ -43,11 +43,15 @@ fn page(info: &ModelInfo, variables: &[Variable], equations: &str) -> String {
                 .collect();
             description.push_str(&format!(" ({})", choices.join(", ")));
         }
-        if !v.dependencies.is_empty() {
-            description.push_str(&format!(
+        match v.dependencies {
+            Some(inputs) if !inputs.is_empty() => description.push_str(&format!(
                 "<br><small>direct feedthrough from: {}</small>",
-                escape(&v.dependencies.join(", "))
-            ));
+                escape(&inputs.join(", "))
+            )),
+            None if v.causality == crate::Causality::Output => {
+                description.push_str("<br><small>direct feedthrough from: every input</small>")
+            }
+            _ => {}
         }
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

@@ -253,13 +253,13 @@ pub fn check_declaration(variables: &[Variable]) -> Result<(), DeclarationError>
                 ));
             }
         }
-        if !v.dependencies.is_empty() && v.causality != Causality::Output {
+        if v.dependencies.is_some_and(|d| !d.is_empty()) && v.causality != Causality::Output {
             return err(format!(
                 "variable `{}` lists dependencies but is not an output",
                 v.name
             ));
         }
-        for dep in v.dependencies {
+        for dep in v.declared_dependencies() {
             match variables.iter().find(|w| w.name == *dep) {
                 Some(w) if w.causality == Causality::Input => {}
                 Some(_) => {
@@ -384,17 +384,17 @@ fn model_structure(variables: &[Variable]) -> ModelStructure {
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| {
-            let mut deps: Vec<usize> = v
-                .dependencies
-                .iter()
-                .map(|d| one_based_index(variables, d))
-                .collect();
-            deps.sort_unstable();
-            Unknown {
-                index: i + 1,
-                dependencies: Some(index_list(&deps)),
-            }
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            // No attribute: every input (FMI's default).
+            dependencies: v.dependencies.map(|inputs| {
+                let mut deps: Vec<usize> = inputs
+                    .iter()
+                    .map(|d| one_based_index(variables, d))
+                    .collect();
+                deps.sort_unstable();
+                index_list(&deps)
+            }),
         })
         .collect();
     // FMI 2.0 §2.2.8: InitialUnknowns lists the outputs and calculated parameters with
@@ -418,19 +418,20 @@ fn model_structure(variables: &[Variable]) -> ModelStructure {
                 Causality::Output | Causality::CalculatedParameter
             )
         })
-        .map(|(i, v)| {
-            let mut deps: Vec<usize> = v
-                .dependencies
-                .iter()
-                .map(|d| one_based_index(variables, d))
-                .chain(parameters.iter().copied())
-                .collect();
-            deps.sort_unstable();
-            deps.dedup();
-            Unknown {
-                index: i + 1,
-                dependencies: Some(index_list(&deps)),
-            }
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            // No attribute: every known (FMI's default), for an output that depends on
+            // every input.
+            dependencies: v.dependencies.map(|inputs| {
+                let mut deps: Vec<usize> = inputs
+                    .iter()
+                    .map(|d| one_based_index(variables, d))
+                    .chain(parameters.iter().copied())
+                    .collect();
+                deps.sort_unstable();
+                deps.dedup();
+                index_list(&deps)
+            }),
         })
         .collect();
     ModelStructure {
@@ -579,7 +580,7 @@ mod tests {
             Variable::integer("mode", Parameter, Fixed, 1)
                 .min(0.0)
                 .max(3.0),
-            Variable::boolean("on", Output, Discrete, false),
+            Variable::boolean("on", Output, Discrete, false).depends_on_nothing(),
         ])
     }
 
@@ -730,5 +731,24 @@ mod tests {
             "{xml}"
         );
         assert!(!xml.contains("index=\"3\""), "parameters are not unknowns");
+    }
+
+    /// An output declared without dependencies depends on every input, FMI's default:
+    /// no `dependencies` attribute in either list, so no master can miss a loop through it.
+    #[test]
+    fn an_output_without_declared_dependencies_depends_on_every_input() {
+        let (xml, _) = generate(
+            &INFO,
+            &declare(vec![
+                Variable::real("u", Input, Continuous, 0.0),
+                Variable::real("y", Output, Continuous, 0.0),
+            ]),
+        )
+        .unwrap();
+        let outputs = &xml[xml.find("<Outputs>").unwrap()..xml.find("</Outputs>").unwrap()];
+        let initial = &xml[xml.find("<InitialUnknowns>").unwrap()..];
+        for list in [outputs, initial] {
+            assert!(list.contains(r#"<Unknown index="2"/>"#), "{xml}");
+        }
     }
 }

@@ -121,8 +121,10 @@ pub struct Variable {
     pub display_unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// Names of the inputs an output depends on directly (FMI `ModelStructure`).
-    pub dependencies: &'static [&'static str],
+    /// Names of the inputs an output depends on directly (FMI `ModelStructure`); None
+    /// means every input, FMI's own default, so a forgotten declaration can only show a
+    /// master a loop that is not there, never hide one that is.
+    pub dependencies: Option<&'static [&'static str]>,
     /// Meaning of each value of an enumeration-like Integer, documented in the XML.
     pub choices: &'static [(i32, &'static str)],
     /// Computed only when read (see [`Variable::on_demand`]).
@@ -149,7 +151,7 @@ impl Variable {
             display_unit: None,
             min: None,
             max: None,
-            dependencies: &[],
+            dependencies: None,
             choices: &[],
             on_demand: false,
         }
@@ -228,9 +230,22 @@ impl Variable {
         self
     }
 
+    /// The inputs an output depends on directly.
     pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
-        self.dependencies = inputs;
+        self.dependencies = Some(inputs);
         self
+    }
+
+    /// An output that depends on no input (a state, a parameter's image), said so: an
+    /// output declared without dependencies depends on every input.
+    pub const fn depends_on_nothing(self) -> Self {
+        self.depends_on(&[])
+    }
+
+    /// The inputs the output is declared to depend on (empty if every input: see
+    /// [`Variable::dependencies`]).
+    pub fn declared_dependencies(&self) -> &'static [&'static str] {
+        self.dependencies.unwrap_or(&[])
     }
 
     pub const fn choices(mut self, choices: &'static [(i32, &'static str)]) -> Self {

@@ -34,15 +34,15 @@ fmi_export::declare_variables! {
             .describe("Joint 2 torque command (after limits.tau2)").depends_on(ALL_INPUTS),
         REF_X = Variable::real("ref.x", Output, Continuous, 0.0).unit("m")
             .describe("Desired normal position x_D = wall.x (reported only: the normal axis is force-controlled)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         REF_Y = Variable::real("ref.y", Output, Continuous, 0.0).unit("m")
-            .describe("Desired tangential position y_D(t) (double-S profile)").depends_on(&[]),
+            .describe("Desired tangential position y_D(t) (double-S profile)").depends_on_nothing(),
         REF_VY = Variable::real("ref.vy", Output, Continuous, 0.0).unit("m/s")
-            .describe("Desired tangential velocity").depends_on(&[]),
+            .describe("Desired tangential velocity").depends_on_nothing(),
         REF_AY = Variable::real("ref.ay", Output, Continuous, 0.0).unit("m/s2")
-            .describe("Desired tangential acceleration").depends_on(&[]),
+            .describe("Desired tangential acceleration").depends_on_nothing(),
         REF_FX = Variable::real("ref.fx", Output, Continuous, 0.0).unit("N")
-            .describe("Desired normal force f_D = ref.fN").depends_on(&[]),
+            .describe("Desired normal force f_D = ref.fN").depends_on_nothing(),
         ERROR_X = Variable::real("error.x", Output, Continuous, 0.0).unit("m")
             .describe("Normal position error wall.x - x at the wrist estimate W(q)").depends_on(&["q1", "q2"]),
         ERROR_Y = Variable::real("error.y", Output, Continuous, 0.0).unit("m")
@@ -158,7 +158,7 @@ fmi_export::declare_variables! {
             .depends_on(&["q1", "q2"]),
         TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Output, Discrete, false)
             .describe("Torque model: true, tau<i>.c0 and dtau<i>.* model the torques (connect to robot.torqueModel.valid)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
     }
 }
 

@@ -37,7 +37,7 @@ fmi_export::declare_variables! {
             .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
         LAW_X = Variable::real("law.x", Output, Continuous, 0.0).unit("m")
             .describe("Interface model (MODEL.md 11.1): the surface x_s; delta = tip.x - law.x")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_C0 = Variable::real("law.c0", Output, Continuous, 0.0).unit("N")
             .describe("Interface model: Fn = max(0, c0 + k delta + d delta_dot) while delta > 0 (0 for the linear walls; Hunt-Crossley's tangent or chord)")
             .depends_on(&["tip.x", "tip.vx"]),
@@ -49,16 +49,16 @@ fmi_export::declare_variables! {
             .depends_on(&["tip.x", "tip.vx"]),
         LAW_OFFSET = Variable::real("law.offset", Output, Continuous, 0.0).unit("N")
             .describe("Interface model: the disturbance as offset + offsetRate * t (its tangent at the communication point, absolute time)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_OFFSET_RATE = Variable::real("law.offsetRate", Output, Continuous, 0.0).unit("N/s")
             .describe("Interface model: rate of the disturbance's tangent")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_MU = Variable::real("law.mu", Output, Continuous, 0.0)
             .describe("Interface model: friction coefficient of Ft = -mu (Fn + d) tanh(v_y / vEps) on the surface")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_V_EPS = Variable::real("law.vEps", Output, Continuous, 0.0).unit("m/s")
             .describe("Interface model: velocity scale of the friction law")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_HORIZON = Variable::real("law.horizon", Local, Continuous, DEFAULT_STEP).unit("s")
             .describe("The last communication step: how far ahead the free-space Hunt-Crossley chord looks"),
         WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
@@ -98,10 +98,10 @@ fmi_export::declare_variables! {
             .depends_on(&["tip.x"]),
         LAW_VALID = Variable::boolean("law.valid", Output, Discrete, false)
             .describe("Interface model: true, the law.* signals model the normal law (connect to robot.law.valid)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Output, Discrete, false)
             .describe("Interface model: the disturbance acts only while delta > 0")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         DISTURBANCE_ENABLED = Variable::boolean("disturbance.enabled", Parameter, Fixed, false)
             .describe("Switches the normal disturbance d(t) of the variable-environment scenarios on"),
     }

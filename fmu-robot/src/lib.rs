@@ -133,21 +133,21 @@ fmi_export::declare_variables! {
         DTAU2_DFY = Variable::real("dtau2.dfy", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fy"),
         DTAU2_DT = Variable::real("dtau2.dt", Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau2 / d t"),
         Q1 = Variable::real("q1", Output, Continuous, 0.0).unit("rad").display_unit("deg")
-            .describe("Joint 1 angle, from +x").depends_on(&[]),
+            .describe("Joint 1 angle, from +x").depends_on_nothing(),
         Q2 = Variable::real("q2", Output, Continuous, 0.0).unit("rad").display_unit("deg")
-            .describe("Joint 2 angle, relative to link 1").depends_on(&[]),
+            .describe("Joint 2 angle, relative to link 1").depends_on_nothing(),
         QD1 = Variable::real("qd1", Output, Continuous, 0.0).unit("rad/s").display_unit("deg/s")
-            .describe("Joint 1 velocity"),
+            .describe("Joint 1 velocity").depends_on_nothing(),
         QD2 = Variable::real("qd2", Output, Continuous, 0.0).unit("rad/s").display_unit("deg/s")
-            .describe("Joint 2 velocity"),
+            .describe("Joint 2 velocity").depends_on_nothing(),
         TIP_X = Variable::real("tip.x", Output, Continuous, 0.0).unit("m")
-            .describe("Tool tip position x (wall normal): T = W(q) - (s, 0)"),
+            .describe("Tool tip position x (wall normal): T = W(q) - (s, 0)").depends_on_nothing(),
         TIP_Y = Variable::real("tip.y", Output, Continuous, 0.0).unit("m")
-            .describe("Tool tip position y (along the wall)"),
+            .describe("Tool tip position y (along the wall)").depends_on_nothing(),
         TIP_VX = Variable::real("tip.vx", Output, Continuous, 0.0).unit("m/s")
-            .describe("Tool tip velocity x"),
+            .describe("Tool tip velocity x").depends_on_nothing(),
         TIP_VY = Variable::real("tip.vy", Output, Continuous, 0.0).unit("m/s")
-            .describe("Tool tip velocity y"),
+            .describe("Tool tip velocity y").depends_on_nothing(),
         SENSOR_FX = Variable::real("sensor.fx", Output, Continuous, 0.0).unit("N")
             .describe("Measured interaction force f on the environment, x (pushing the wall gives fx > 0); from the normal-law model at this FMU's own state while law.valid")
             .depends_on(SENSOR_FX_DEPENDS),
@@ -155,9 +155,9 @@ fmi_export::declare_variables! {
             .describe("Measured interaction force f on the environment, y")
             .depends_on(SENSOR_FY_DEPENDS),
         PASSIVE_S = Variable::real("passive.s", Output, Continuous, 0.0).unit("m").display_unit("mm")
-            .describe("Compression s of the passive element (0 for the rigid tool)"),
+            .describe("Compression s of the passive element (0 for the rigid tool)").depends_on_nothing(),
         PASSIVE_SD = Variable::real("passive.sd", Output, Continuous, 0.0).unit("m/s")
-            .describe("Compression rate of the passive element"),
+            .describe("Compression rate of the passive element").depends_on_nothing(),
         APPLIED_TAU1 = Variable::real("applied.tau1", Output, Continuous, 0.0).unit("N.m")
             .describe("Torque applied at joint 1 after the actuator limit (from the torque model at this FMU's own state while torqueModel.valid)")
             .depends_on(APPLIED_DEPENDS),
@@ -165,18 +165,18 @@ fmi_export::declare_variables! {
             .describe("Torque applied at joint 2 after the actuator limit")
             .depends_on(APPLIED_DEPENDS),
         ENERGY_KINETIC = Variable::real("energy.kinetic", Output, Continuous, 0.0).unit("J")
-            .describe("Kinetic energy of arm and tool"),
+            .describe("Kinetic energy of arm and tool").depends_on_nothing(),
         ENERGY_POTENTIAL = Variable::real("energy.potential", Output, Continuous, 0.0).unit("J")
-            .describe("Potential energy: gravity of links and tool, the passive spring and end stops"),
+            .describe("Potential energy: gravity of links and tool, the passive spring and end stops").depends_on_nothing(),
         EVENT_FIRST_ONSET = Variable::real("event.firstOnset", Output, Continuous, 0.0).unit("s")
             .describe("Time of the first contact onset (delta rising through 0) located inside a step with law.valid (the start time while event.onsets = 0)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         EVENT_LAST_ONSET = Variable::real("event.lastOnset", Output, Continuous, 0.0).unit("s")
             .describe("Time of the latest located contact onset (the start time while event.onsets = 0)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         EVENT_LAST_LIFT_OFF = Variable::real("event.lastLiftOff", Output, Continuous, 0.0).unit("s")
             .describe("Time of the latest located lift-off (delta falling through 0; the start time while event.liftOffs = 0)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         SOLVER_STEP = Variable::real("solver.step", Local, Continuous, 0.0).unit("s")
             .describe("The error control's proposal for its next internal step (carried from one communication step to the next)"),
         SOLVER_ERROR = Variable::real("solver.error", Local, Continuous, 0.0)
@@ -244,15 +244,15 @@ fmi_export::declare_variables! {
             .choices(&[(0, "tool tip"), (1, "wrist, between flange and passive module")]),
         EVENT_ONSETS = Variable::integer("event.onsets", Output, Discrete, 0)
             .describe("Contact onsets located so far (delta rising through 0 inside a step with law.valid)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         EVENT_LIFT_OFFS = Variable::integer("event.liftOffs", Output, Discrete, 0)
             .describe("Lift-offs located so far (delta falling through 0)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         SOLVER_MODE = Variable::integer("solver.mode", Local, Discrete, -1)
             .describe("The contact phase the steps hold: 0 free, 1 pushing, 2 clipped, 3 resting on the surface (-1 before the first driven step)"),
         SOLVER_STEPS = Variable::integer("solver.steps", Output, Discrete, 0)
             .describe("Internal Dormand-Prince steps taken so far (0 while every input is held and RK4 substeps are taken)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
     }
     boolean {
         SATURATED = Variable::boolean("applied.saturated", Output, Discrete, false)
@@ -260,7 +260,7 @@ fmi_export::declare_variables! {
             .depends_on(APPLIED_DEPENDS),
         EVENT_IN_CONTACT = Variable::boolean("event.inContact", Output, Discrete, false)
             .describe("True while the tip touches the wall in the driven steps: pushing, let go of inside it, or resting on it (false while every input is held)")
-            .depends_on(&[]),
+            .depends_on_nothing(),
         LAW_VALID = Variable::boolean("law.valid", Input, Discrete, false)
             .describe("Normal-law model valid (from environment.law.valid): the contact force comes from law.* at this FMU's own state inside its steps; false holds contact.*"),
         LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Input, Discrete, true)

@@ -38,11 +38,11 @@ fmi_export::declare_variables! {
         FAULT_KIND = Variable::integer("fault.kind", Parameter, Fixed, 0).min(0.0).max(3.0)
             .describe("How to fail: 0 never, 1 fmi2Discard, 2 panic in fmi2DoStep, 3 panic computing the outputs"),
         STEPS = Variable::integer("steps", Output, Discrete, 0)
-            .describe("Completed steps").depends_on(&[]),
+            .describe("Completed steps").depends_on_nothing(),
     }
     boolean {
         ARMED = Variable::boolean("armed", Output, Discrete, false)
-            .describe("True when fault.kind is not 0").depends_on(&[]),
+            .describe("True when fault.kind is not 0").depends_on_nothing(),
     }
 }
 
