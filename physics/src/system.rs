@@ -3,9 +3,9 @@
 //! `step_sample_and_hold` does exactly what a co-simulation master does at a fixed
 //! communication step (settle robot outputs → environment → sensor → controller, then
 //! advance with inputs held), so it is both the benchmark of the FMI boundary's price and a
-//! bit-for-bit reference for the FMUs. `step_continuous` couples all three as one ODE (the
-//! controller and the wall evaluated inside every RK4 stage), the reference for the
-//! coupling error of the co-simulation.
+//! bit-for-bit reference for the FMUs. `step_located` couples all three as one ODE (the
+//! controller and the wall evaluated inside every error-controlled stage, every contact
+//! event located), the converged answer the co-simulation is judged against.
 
 use crate::contact::{ContactMode, Guards};
 use crate::controller::{
@@ -201,58 +201,6 @@ impl Monolithic {
         self.time += h;
         Ok(())
     }
-
-    /// One RK4 step of length `h` of the loop as a single ODE (no sample and hold).
-    pub fn step_continuous(&mut self, h: f64) {
-        let p = &self.params;
-        let x0 = Flat::of(&self.state, self.filter.state);
-        let rate = |t: f64, x: &Flat| -> Flat {
-            let state = x.state();
-            let s = evaluate(p, t, &state, x.1);
-            let inputs = PlantInputs {
-                tau: s.control.tau,
-                contact: s.contact.force,
-                tau_dist: Vector2::zeros(),
-            };
-            let (qdd, sdd) = p.plant.accelerations(&state, &inputs);
-            let filter_rate = match p.controller.force_rate_source {
-                ForceRateSource::Measured => (s.sensor.x - x.1) / p.controller.force_rate_tau,
-                ForceRateSource::Model => 0.0,
-            };
-            Flat(
-                [
-                    state.qd.x,
-                    state.qd.y,
-                    if p.plant.tool.kind.is_compliant() {
-                        state.sd
-                    } else {
-                        0.0
-                    },
-                    qdd.x,
-                    qdd.y,
-                    if p.plant.tool.kind.is_compliant() {
-                        sdd
-                    } else {
-                        0.0
-                    },
-                ],
-                filter_rate,
-            )
-        };
-        let t = self.time;
-        let k1 = rate(t, &x0);
-        let k2 = rate(t + 0.5 * h, &x0.plus(&k1, 0.5 * h));
-        let k3 = rate(t + 0.5 * h, &x0.plus(&k2, 0.5 * h));
-        let k4 = rate(t + h, &x0.plus(&k3, h));
-        let mut x = x0;
-        for i in 0..6 {
-            x.0[i] += h / 6.0 * (k1.0[i] + 2.0 * (k2.0[i] + k3.0[i]) + k4.0[i]);
-        }
-        x.1 += h / 6.0 * (k1.1 + 2.0 * (k2.1 + k3.1) + k4.1);
-        self.state = x.state();
-        self.filter.state = x.1;
-        self.time += h;
-    }
 }
 
 /// The loop's state as numbers: (q1, q2, s, qd1, qd2, sd) and the filter memory.
@@ -285,15 +233,6 @@ impl Flat {
             qd: Vector2::new(self.0[3], self.0[4]),
             sd: self.0[5],
         }
-    }
-
-    fn plus(&self, rate: &Flat, h: f64) -> Flat {
-        let mut out = *self;
-        for i in 0..6 {
-            out.0[i] += h * rate.0[i];
-        }
-        out.1 += h * rate.1;
-        out
     }
 }
 
