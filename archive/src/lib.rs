@@ -21,16 +21,16 @@
 //! through a symlink and never over an existing file (`extract`). Every error is an
 //! [`ArchiveError`] naming the archive, the entry and the rule.
 
-// The reader that uses these modules comes in the next commit.
-#![allow(dead_code)]
-
+mod archive;
 mod bounded;
 mod central;
 mod error;
+mod extract;
 mod limits;
 mod names;
 #[cfg(test)]
 mod testzip;
 
+pub use archive::Archive;
 pub use error::ArchiveError;
 pub use limits::Limits;
