@@ -6,6 +6,7 @@ use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2};
 use fmi_rs::model_description::fmi2::{Causality, ModelDescription, ScalarVariable, VariableType};
+use fmu_archive::{Archive, Limits};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -80,6 +81,10 @@ fn kind_of(v: &ScalarVariable) -> Option<Kind> {
     }
 }
 
+/// The largest modelDescription.xml the master parses: one of ten thousand variables is
+/// a few MB, and the whole file is held in memory while it is parsed.
+pub const MAX_MODEL_DESCRIPTION_BYTES: u64 = 64 << 20;
+
 /// FMI platform folder of the machine the master runs on.
 pub const PLATFORM: &str = fmi_rs::fmi2::PLATFORM;
 
@@ -93,11 +98,20 @@ impl Fmu {
             return Err(fail("no such FMU file".to_owned()));
         }
         let unzipped = tempfile::TempDir::new().map_err(|e| fail(e.to_string()))?;
-        fmi_rs::zip::extract_zip_archive(path, unzipped.path())
+        // An FMU is a zip from someone else: entries that would leave the folder, links,
+        // duplicates and sizes beyond the limits are refused before anything is written.
+        Archive::open(path, Limits::default())
+            .and_then(|mut archive| archive.extract_all(unzipped.path()))
             .map_err(|e| fail(format!("not a valid FMU archive: {e}")))?;
         let md_path = unzipped.path().join("modelDescription.xml");
         if !md_path.is_file() {
             return Err(fail("the archive has no modelDescription.xml".to_owned()));
+        }
+        let md_bytes = std::fs::metadata(&md_path).map(|m| m.len()).unwrap_or(0);
+        if md_bytes > MAX_MODEL_DESCRIPTION_BYTES {
+            return Err(fail(format!(
+                "modelDescription.xml has {md_bytes} bytes, more than the {MAX_MODEL_DESCRIPTION_BYTES} the master reads"
+            )));
         }
         let model_description = ModelDescription::from_path(&md_path)
             .map_err(|e| fail(format!("invalid modelDescription.xml: {e}")))?;
@@ -173,10 +187,17 @@ impl Fmu {
 
     /// Every output variable, in modelDescription order.
     pub fn outputs(&self) -> Vec<VarInfo> {
+        self.variables()
+            .into_iter()
+            .filter(|v| v.causality == Causality::Output)
+            .collect()
+    }
+
+    /// Every variable, in modelDescription order.
+    pub fn variables(&self) -> Vec<VarInfo> {
         self.model_description
             .modelVariables
             .iter()
-            .filter(|v| v.causality == Causality::Output)
             .map(|v| VarInfo {
                 name: v.name.clone(),
                 value_reference: v.valueReference,

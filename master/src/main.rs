@@ -5,8 +5,8 @@ use cosim::MasterError;
 use cosim::check::{Tolerance, compare};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use cosim::report::{ReportInputs, ScenarioResult, write_report};
-use cosim::run::{RunOptions, System};
-use cosim::system::{Assignment, SystemSpec};
+use cosim::run::{Recording, RunOptions};
+use cosim::system::Assignment;
 use fmu_packer::system::{Family, SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,8 +26,24 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run one scenario (or the FMUs' defaults) and write its CSV
+    /// Run any SSP 1.0 system of Co-Simulation FMUs (default: the paper's, with
+    /// --scenario) and write every output to a CSV
     Run {
+        /// The system to run: an SSP, or one FMU on its own (default: robot-contact.ssp in
+        /// the FMU directory)
+        #[arg(value_name = "SYSTEM.ssp|MODEL.fmu")]
+        ssp: Option<PathBuf>,
+        /// The system-level parameter set: a .ssv of the archive by name, or a .ssv file
+        /// (default: the one the SSD binds)
+        #[arg(long, value_name = "NAME|FILE.ssv", conflicts_with = "scenario")]
+        parameter_set: Option<String>,
+        /// A component's FMU from a file instead of the archive (repeatable)
+        #[arg(long = "fmu", value_name = "COMPONENT=FILE.fmu", value_parser = fmu_override)]
+        fmus: Vec<(String, PathBuf)>,
+        /// What the CSV holds: every output, or the locals too (a container FMU's
+        /// connected signals are locals)
+        #[arg(long, value_enum, default_value = "outputs")]
+        record: Record,
         #[command(flatten)]
         scenario: ScenarioArg,
         #[command(flatten)]
@@ -131,9 +147,17 @@ enum Command {
     },
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Record {
+    /// The outputs of every FMU
+    Outputs,
+    /// The outputs and the locals
+    All,
+}
+
 #[derive(Args)]
 struct ScenarioArg {
-    /// A scenario (`cosim list`); none runs the FMUs' defaults
+    /// A scenario of the paper's system (`cosim list`): its parameter set and stop time
     #[arg(long, value_name = "NAME", value_parser = named_scenario)]
     scenario: Option<&'static Scenario>,
 }
@@ -147,8 +171,8 @@ struct RequiredScenario {
 
 #[derive(Args)]
 struct FmuDir {
-    /// The directory with robot.fmu, controller.fmu and environment.fmu, used as it is
-    /// (default: the workspace's dist/, packaged again when older than the sources)
+    /// The directory with robot-contact.ssp (and the three FMUs), used as it is (default:
+    /// the workspace's dist/, packaged again when older than the sources)
     #[arg(long, value_name = "DIR")]
     fmu_dir: Option<PathBuf>,
 }
@@ -190,7 +214,7 @@ struct Results {
 #[derive(Args)]
 struct Output {
     /// The CSV to write (default: a file named after the scenario under --results)
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(long = "output", visible_alias = "out", value_name = "FILE.csv")]
     out: Option<PathBuf>,
     #[command(flatten)]
     results: Results,
@@ -221,9 +245,18 @@ fn assignment(text: &str) -> Result<Assignment, String> {
     Assignment::parse(text).map_err(|e| e.0)
 }
 
+fn fmu_override(text: &str) -> Result<(String, PathBuf), String> {
+    cosim::ssp::load::parse_fmu_override(text).map_err(|e| e.0)
+}
+
 /// What the commands read, with every default filled in.
 struct Options {
     scenario: Option<&'static Scenario>,
+    /// `run`'s system, when not the paper's.
+    ssp: Option<PathBuf>,
+    parameter_set: Option<String>,
+    fmu_overrides: Vec<(String, PathBuf)>,
+    recording: Recording,
     fmu_dir: PathBuf,
     /// Whether `fmu_dir` is the user's (`--fmu-dir`), which the master never rebuilds into.
     fmu_dir_given: bool,
@@ -247,6 +280,10 @@ impl Options {
         let root = fmu_packer::workspace_root();
         Options {
             scenario: None,
+            ssp: None,
+            parameter_set: None,
+            fmu_overrides: Vec::new(),
+            recording: Recording::Outputs,
             fmu_dir: root.join("dist"),
             fmu_dir_given: false,
             results: root.join("results"),
@@ -321,17 +358,77 @@ fn step_of(o: &Options) -> f64 {
 }
 
 fn run(o: &Options) -> Result<ExitCode, MasterError> {
-    fmus_ready(o)?;
-    let spec = if o.interface_models {
-        SystemSpec::paper(&o.fmu_dir)
-    } else {
-        SystemSpec::paper_held(&o.fmu_dir)
+    use cosim::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
+    let ssp = match &o.ssp {
+        Some(path) => path.clone(),
+        None => {
+            fmus_ready(o)?;
+            o.fmu_dir.join(fmu_packer::ssp::SSP_FILE)
+        }
     };
-    let mut system = System::load(&spec)?;
-    let mut assignments = o.scenario.map(Assignment::of_scenario).unwrap_or_default();
+    let parameter_set = match (&o.parameter_set, o.scenario) {
+        (Some(text), _) => ParameterSetChoice::parse(text),
+        (None, Some(s)) => ParameterSetChoice::Named(s.name.to_owned()),
+        (None, None) => ParameterSetChoice::Bound,
+    };
+    let one_fmu = ssp
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
+    let (mut system, mut assignments, experiment) = if one_fmu {
+        if o.parameter_set.is_some() || !o.fmu_overrides.is_empty() || o.scenario.is_some() {
+            return Err(MasterError(format!(
+                "{}: a single FMU has no parameter sets or components to replace \
+                 (--parameter-set, --fmu and --scenario are for SSP systems); use --set",
+                ssp.display()
+            )));
+        }
+        let f = cosim::ssp::load::load_fmu(&ssp)?;
+        (
+            f.system,
+            Vec::new(),
+            (f.start_time, f.stop_time, f.step_size),
+        )
+    } else {
+        let LoadedSsp {
+            system,
+            assignments,
+            ssp: read,
+        } = load(
+            &ssp,
+            &SspOptions {
+                parameter_set: parameter_set.clone(),
+                fmus: o.fmu_overrides.clone(),
+                leave_out: if o.interface_models {
+                    Vec::new()
+                } else {
+                    paper::interface_model_inputs()
+                },
+            },
+        )?;
+        (
+            system,
+            assignments,
+            (read.start_time, read.stop_time, read.step_size),
+        )
+    };
     assignments.extend(o.sets.iter().cloned());
-    let stop = o.stop.or(o.scenario.map(|s| s.stop_time)).unwrap_or(2.0);
-    let label = o.scenario.map_or("run", |s| s.name).to_owned();
+    system.set_recording(o.recording);
+    let start = experiment.0.unwrap_or(0.0);
+    let stop = o
+        .stop
+        .or(o.scenario.map(|s| s.stop_time))
+        .or(experiment.1)
+        .unwrap_or(2.0);
+    let label = match (o.scenario, &parameter_set) {
+        (Some(s), _) => s.name.to_owned(),
+        (None, ParameterSetChoice::Named(name)) => name.clone(),
+        (None, ParameterSetChoice::File(file)) => file
+            .file_stem()
+            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
+        (None, ParameterSetChoice::Bound) => ssp
+            .file_stem()
+            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
+    };
     let out = o
         .out
         .clone()
@@ -339,9 +436,9 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
     let summary = system.run(
         &assignments,
         &RunOptions {
-            start_time: 0.0,
+            start_time: start,
             stop_time: stop,
-            step: step_of(o),
+            step: o.step.or(experiment.2).unwrap_or(DEFAULT_STEP),
             output_interval: o.output_interval,
             csv: Some(out.clone()),
             progress: (!o.quiet).then(|| cosim::progress::bar(&label, None)),
@@ -352,7 +449,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
         summary.steps,
         summary.rows,
         summary.wall.as_secs_f64(),
-        stop / summary.wall.as_secs_f64(),
+        (stop - start) / summary.wall.as_secs_f64(),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -648,6 +745,10 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Command::Run {
+            ssp,
+            parameter_set,
+            fmus,
+            record,
             scenario,
             system,
             timing,
@@ -657,6 +758,13 @@ fn main() -> ExitCode {
             quiet,
         } => run(&Options {
             scenario: scenario.scenario,
+            ssp,
+            parameter_set,
+            fmu_overrides: fmus,
+            recording: match record {
+                Record::Outputs => Recording::Outputs,
+                Record::All => Recording::OutputsAndLocals,
+            },
             stop,
             sets: sets.sets,
             quiet: quiet.quiet,

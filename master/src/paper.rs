@@ -2,9 +2,14 @@
 //! the CSVs, and the report.
 
 use crate::MasterError;
-use crate::run::{RunOptions, RunSummary, System};
-use crate::system::{Assignment, SystemSpec};
-use fmu_packer::system::Scenario;
+use crate::run::{RunOptions, RunSummary};
+use crate::ssp::{
+    self,
+    load::{LoadedSsp, ParameterSetChoice, SspOptions},
+};
+use crate::system::Assignment;
+use fmu_packer::ssp::SSP_FILE;
+use fmu_packer::system::{CONNECTIONS, Scenario};
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -46,7 +51,7 @@ pub fn fmus_stale(fmu_dir: &Path) -> bool {
     if let Ok(m) = std::fs::metadata(root.join("Cargo.lock")).and_then(|m| m.modified()) {
         newest = newest.max(m);
     }
-    ["robot.fmu", "controller.fmu", "environment.fmu"]
+    ["robot.fmu", "controller.fmu", "environment.fmu", SSP_FILE]
         .iter()
         .any(|f| {
             std::fs::metadata(fmu_dir.join(f))
@@ -71,7 +76,18 @@ pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
     .map_err(|e| MasterError(format!("packaging the FMUs failed: {e}")))
 }
 
-/// One scenario run of the paper's system.
+/// The inputs the interface models of MODEL.md §11 feed, as (component, input): what
+/// `--held-inputs` leaves unconnected, so every input is held over a step.
+pub fn interface_model_inputs() -> Vec<(String, String)> {
+    CONNECTIONS
+        .iter()
+        .filter(|c| c.interface_model)
+        .map(|c| (c.to.0.to_owned(), c.to.1.to_owned()))
+        .collect()
+}
+
+/// One scenario run of the paper's system (the SSP in the FMU directory with the
+/// scenario's parameter set).
 #[derive(Clone, Debug)]
 pub struct Job {
     pub scenario: &'static Scenario,
@@ -101,13 +117,22 @@ fn run_job_in(
     job: &Job,
     group: Option<&MultiProgress>,
 ) -> Result<RunSummary, MasterError> {
-    let spec = if job.interface_models {
-        SystemSpec::paper(fmu_dir)
-    } else {
-        SystemSpec::paper_held(fmu_dir)
-    };
-    let mut system = System::load(&spec)?;
-    let mut assignments = Assignment::of_scenario(job.scenario);
+    let LoadedSsp {
+        mut system,
+        mut assignments,
+        ..
+    } = ssp::load::load(
+        &fmu_dir.join(SSP_FILE),
+        &SspOptions {
+            parameter_set: ParameterSetChoice::Named(job.scenario.name.to_owned()),
+            fmus: Vec::new(),
+            leave_out: if job.interface_models {
+                Vec::new()
+            } else {
+                interface_model_inputs()
+            },
+        },
+    )?;
     assignments.extend(job.overrides.iter().cloned());
     system
         .run(

@@ -5,7 +5,7 @@ use crate::MasterError;
 use crate::csv::CsvWriter;
 use crate::fmu::{Fmu, Kind, ok};
 use crate::order::{self, Link};
-use crate::system::{Assignment, SystemSpec, apply};
+use crate::system::{Affine, Assignment, SystemSpec, apply};
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::model_description::fmi2::Causality;
 use std::path::PathBuf;
@@ -16,9 +16,14 @@ struct Move {
     kind: Kind,
     from: usize,
     from_refs: Vec<u32>,
-    /// (destination, its value references, the range of `from_refs` they take).
-    targets: Vec<(usize, Vec<u32>, std::ops::Range<usize>)>,
+    /// (destination, its value references, the range of `from_refs` they take, the
+    /// conversion of each value on the way).
+    targets: Vec<Target>,
 }
+
+/// One destination of a [`Move`]: (FMU, value references, range of the read values,
+/// conversion of each).
+type Target = (usize, Vec<u32>, std::ops::Range<usize>, Vec<Affine>);
 
 /// One call of the settling sequence, with its value references and buffer positions
 /// fixed when the system is loaded, so a communication point only makes the calls.
@@ -40,6 +45,9 @@ enum Op {
         contiguous: Option<std::ops::Range<usize>>,
         gathered: Vec<f64>,
         gathered_ints: Vec<i32>,
+        /// The conversion of each value (empty when every one is the identity, the
+        /// usual case, which then moves the values as they are).
+        conversions: Vec<Affine>,
     },
 }
 
@@ -52,18 +60,19 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
     let (mut real_len, mut int_len) = (0, 0);
     // Pending writes per (destination, type): (value references, buffer positions).
     let kinds = [Kind::Real, Kind::Integer, Kind::Boolean];
-    let mut pending: Vec<(Vec<u32>, Vec<usize>)> = vec![(Vec::new(), Vec::new()); fmu_count * 3];
+    let mut pending: Vec<Pending> = vec![(Vec::new(), Vec::new(), Vec::new()); fmu_count * 3];
     let slot =
         |fmu: usize, kind: Kind| fmu * 3 + kinds.iter().position(|k| *k == kind).expect("a kind");
-    let flush = |ops: &mut Vec<Op>, pending: &mut Vec<(Vec<u32>, Vec<usize>)>, fmu: usize| {
+    let flush = |ops: &mut Vec<Op>, pending: &mut Vec<Pending>, fmu: usize| {
         for kind in kinds {
-            let (refs, from) = std::mem::take(&mut pending[slot(fmu, kind)]);
+            let (refs, from, mut conversions) = std::mem::take(&mut pending[slot(fmu, kind)]);
             if refs.is_empty() {
                 continue;
             }
-            let contiguous = from
-                .windows(2)
-                .all(|w| w[1] == w[0] + 1)
+            if conversions.iter().all(Affine::is_identity) {
+                conversions.clear();
+            }
+            let contiguous = (conversions.is_empty() && from.windows(2).all(|w| w[1] == w[0] + 1))
                 .then(|| from[0]..from[0] + from.len());
             // Scratch for a gathered write, of the kind's own type.
             let scratch = if contiguous.is_some() { 0 } else { refs.len() };
@@ -80,6 +89,7 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
                 contiguous,
                 gathered,
                 gathered_ints,
+                conversions,
             });
         }
     };
@@ -99,10 +109,11 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
                 refs: m.from_refs.clone(),
                 at,
             });
-            for (to, refs, range) in &m.targets {
+            for (to, refs, range, conversions) in &m.targets {
                 let p = &mut pending[slot(*to, m.kind)];
                 p.0.extend_from_slice(refs);
                 p.1.extend(range.clone().map(|i| at + i));
+                p.2.extend_from_slice(conversions);
             }
         }
     }
@@ -113,8 +124,12 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
 }
 
 /// The connections of a round between one source and one destination: (from, to, type,
-/// (source value reference, destination value reference) of each).
-type Pair = (usize, usize, Kind, Vec<(u32, u32)>);
+/// (source value reference, destination value reference, conversion) of each).
+type Pair = (usize, usize, Kind, Vec<(u32, u32, Affine)>);
+
+/// The writes waiting for one destination and type: value references, buffer positions,
+/// conversions.
+type Pending = (Vec<u32>, Vec<usize>, Vec<Affine>);
 
 /// The outputs of one FMU that go into the result file.
 struct Recorded {
@@ -124,6 +139,57 @@ struct Recorded {
     bool_refs: Vec<u32>,
     /// Column of each value, in the order real, integer, boolean.
     columns: Vec<usize>,
+}
+
+/// Which variables of each FMU a run writes to its CSV.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recording {
+    /// The outputs (the default).
+    Outputs,
+    /// The outputs and the locals: what a container FMU, whose connected signals are
+    /// all locals, has to show.
+    OutputsAndLocals,
+}
+
+/// The recorded variables of every FMU, and the CSV's headers.
+fn recording(fmus: &[Fmu], which: Recording) -> (Vec<Recorded>, Vec<String>) {
+    let mut headers = Vec::new();
+    let mut recorded = Vec::new();
+    for (i, fmu) in fmus.iter().enumerate() {
+        let variables: Vec<_> = fmu
+            .variables()
+            .into_iter()
+            .filter(|v| {
+                v.kind.is_some()
+                    && (v.causality == Causality::Output
+                        || (which == Recording::OutputsAndLocals
+                            && v.causality == Causality::Local))
+            })
+            .collect();
+        let mut r = Recorded {
+            fmu: i,
+            real_refs: Vec::new(),
+            int_refs: Vec::new(),
+            bool_refs: Vec::new(),
+            columns: Vec::new(),
+        };
+        let first = headers.len();
+        headers.extend(variables.iter().map(|v| format!("{}.{}", fmu.name, v.name)));
+        for kind in [Kind::Real, Kind::Integer, Kind::Boolean] {
+            for (j, v) in variables.iter().enumerate() {
+                if v.kind == Some(kind) {
+                    match kind {
+                        Kind::Real => r.real_refs.push(v.value_reference),
+                        Kind::Integer => r.int_refs.push(v.value_reference),
+                        Kind::Boolean => r.bool_refs.push(v.value_reference),
+                    }
+                    r.columns.push(first + j);
+                }
+            }
+        }
+        recorded.push(r);
+    }
+    (recorded, headers)
 }
 
 /// A loaded, connected system ready to run.
@@ -215,31 +281,41 @@ impl System {
         };
         let mut links = Vec::new();
         let mut kinds = Vec::new();
-        for (from, output, to, input) in &spec.connections {
-            let (a, b) = (index(from)?, index(to)?);
-            let out = fmus[a].variable(output).map_err(|e| {
-                MasterError(format!("connection {from}.{output} -> {to}.{input}: {e}"))
-            })?;
-            let inp = fmus[b].variable(input).map_err(|e| {
-                MasterError(format!("connection {from}.{output} -> {to}.{input}: {e}"))
-            })?;
+        for connection in &spec.connections {
+            let ((from, output), (to, input)) = (&connection.from, &connection.to);
+            let what = connection.describe();
+            let (a, b) = (
+                index(from).map_err(|e| MasterError(format!("connection {what}: {e}")))?,
+                index(to).map_err(|e| MasterError(format!("connection {what}: {e}")))?,
+            );
+            let out = fmus[a]
+                .variable(output)
+                .map_err(|e| MasterError(format!("connection {what}: {e}")))?;
+            let inp = fmus[b]
+                .variable(input)
+                .map_err(|e| MasterError(format!("connection {what}: {e}")))?;
             if out.causality != Causality::Output {
                 return Err(MasterError(format!(
-                    "connection {from}.{output} -> {to}.{input}: `{from}.{output}` is not an output (causality {:?})",
+                    "connection {what}: `{from}.{output}` is not an output (causality {:?})",
                     out.causality
                 )));
             }
             if inp.causality != Causality::Input {
                 return Err(MasterError(format!(
-                    "connection {from}.{output} -> {to}.{input}: `{to}.{input}` is not an input (causality {:?})",
+                    "connection {what}: `{to}.{input}` is not an input (causality {:?})",
                     inp.causality
                 )));
             }
             if out.kind != inp.kind || out.kind.is_none() {
                 return Err(MasterError(format!(
-                    "connection {from}.{output} -> {to}.{input}: type mismatch ({} to {})",
+                    "connection {what}: type mismatch ({} to {})",
                     out.kind.map_or("String", |k| k.name()),
                     inp.kind.map_or("String", |k| k.name())
+                )));
+            }
+            if !connection.conversion.is_identity() && out.kind != Some(Kind::Real) {
+                return Err(MasterError(format!(
+                    "connection {what}: a conversion applies only to Real variables"
                 )));
             }
             if let Some(j) = links.iter().position(|l: &Link| l.to == (b, input.clone())) {
@@ -257,6 +333,7 @@ impl System {
                 out.kind.expect("checked"),
                 out.value_reference,
                 inp.value_reference,
+                connection.conversion,
             ));
         }
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
@@ -269,14 +346,14 @@ impl System {
                 let mut moves: Vec<Move> = Vec::new();
                 let mut pairs: Vec<Pair> = Vec::new();
                 for &i in round {
-                    let (kind, from_ref, to_ref) = kinds[i];
+                    let (kind, from_ref, to_ref, conversion) = kinds[i];
                     let (from, to) = (links[i].from.0, links[i].to.0);
                     match pairs
                         .iter_mut()
                         .find(|p| p.0 == from && p.1 == to && p.2 == kind)
                     {
-                        Some(p) => p.3.push((from_ref, to_ref)),
-                        None => pairs.push((from, to, kind, vec![(from_ref, to_ref)])),
+                        Some(p) => p.3.push((from_ref, to_ref, conversion)),
+                        None => pairs.push((from, to, kind, vec![(from_ref, to_ref, conversion)])),
                     }
                 }
                 for (from, to, kind, refs) in pairs {
@@ -301,42 +378,14 @@ impl System {
                         to,
                         refs.iter().map(|r| r.1).collect(),
                         start..m.from_refs.len(),
+                        refs.iter().map(|r| r.2).collect(),
                     ));
                 }
                 moves
             })
             .collect::<Vec<Vec<Move>>>();
         let (plan, real_len, int_len) = compile(&rounds, fmus.len());
-        let mut headers = Vec::new();
-        let mut recorded = Vec::new();
-        for (i, fmu) in fmus.iter().enumerate() {
-            let outputs = fmu.outputs();
-            let mut r = Recorded {
-                fmu: i,
-                real_refs: Vec::new(),
-                int_refs: Vec::new(),
-                bool_refs: Vec::new(),
-                columns: Vec::new(),
-            };
-            let first = headers.len();
-            for (j, v) in outputs.iter().enumerate() {
-                headers.push(format!("{}.{}", fmu.name, v.name));
-                let _ = j;
-            }
-            for kind in [Kind::Real, Kind::Integer, Kind::Boolean] {
-                for (j, v) in outputs.iter().enumerate() {
-                    if v.kind == Some(kind) {
-                        match kind {
-                            Kind::Real => r.real_refs.push(v.value_reference),
-                            Kind::Integer => r.int_refs.push(v.value_reference),
-                            Kind::Boolean => r.bool_refs.push(v.value_reference),
-                        }
-                        r.columns.push(first + j);
-                    }
-                }
-            }
-            recorded.push(r);
-        }
+        let (recorded, headers) = recording(&fmus, Recording::Outputs);
         Ok(System {
             fmus,
             plan,
@@ -345,6 +394,11 @@ impl System {
             recorded,
             headers,
         })
+    }
+
+    /// Chooses what the run writes to its CSV.
+    pub fn set_recording(&mut self, which: Recording) {
+        (self.recorded, self.headers) = recording(&self.fmus, which);
     }
 
     /// Transfers every connected value, round after round.
@@ -395,15 +449,24 @@ impl System {
                     contiguous,
                     gathered,
                     gathered_ints,
+                    conversions,
                 } => {
                     let dst = &fmus[*fmu];
                     match kind {
                         Kind::Real => {
                             let values: &[f64] = match contiguous {
                                 Some(r) => &reals[r.clone()],
-                                None => {
+                                None if conversions.is_empty() => {
                                     for (g, &i) in gathered.iter_mut().zip(from.iter()) {
                                         *g = reals[i];
+                                    }
+                                    gathered
+                                }
+                                None => {
+                                    for ((g, &i), c) in
+                                        gathered.iter_mut().zip(from.iter()).zip(conversions.iter())
+                                    {
+                                        *g = c.apply(reals[i]);
                                     }
                                     gathered
                                 }
@@ -628,7 +691,14 @@ mod tests {
             from_refs: refs.to_vec(),
             targets: targets
                 .iter()
-                .map(|(to, r, range)| (*to, r.to_vec(), range.clone()))
+                .map(|(to, r, range)| {
+                    (
+                        *to,
+                        r.to_vec(),
+                        range.clone(),
+                        vec![Affine::IDENTITY; r.len()],
+                    )
+                })
                 .collect(),
         }
     }

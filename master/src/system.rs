@@ -12,8 +12,70 @@ use std::path::{Path, PathBuf};
 pub struct SystemSpec {
     /// (instance name, FMU file).
     pub components: Vec<(String, PathBuf)>,
-    /// (from component, output, to component, input).
-    pub connections: Vec<(String, String, String, String)>,
+    pub connections: Vec<Connection>,
+}
+
+/// A conversion `target = factor · source + offset`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Affine {
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl Affine {
+    pub const IDENTITY: Affine = Affine {
+        factor: 1.0,
+        offset: 0.0,
+    };
+
+    pub fn is_identity(&self) -> bool {
+        *self == Affine::IDENTITY
+    }
+
+    pub fn apply(&self, x: f64) -> f64 {
+        self.factor * x + self.offset
+    }
+}
+
+/// A connection from a component's output to another's input, by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connection {
+    /// (component, output).
+    pub from: (String, String),
+    /// (component, input).
+    pub to: (String, String),
+    /// What the value goes through on the way (a unit conversion or an SSP linear
+    /// transformation; the identity for the paper's system).
+    pub conversion: Affine,
+    /// Where the connection is declared (`file line N`), for messages.
+    pub origin: Option<String>,
+}
+
+impl Connection {
+    /// A plain connection `from -> to`.
+    pub fn new(from: (&str, &str), to: (&str, &str)) -> Connection {
+        Connection {
+            from: (from.0.to_owned(), from.1.to_owned()),
+            to: (to.0.to_owned(), to.1.to_owned()),
+            conversion: Affine::IDENTITY,
+            origin: None,
+        }
+    }
+
+    /// `from.output -> to.input`, as messages name it.
+    pub fn describe(&self) -> String {
+        format!(
+            "{}{}.{} -> {}.{}",
+            self.origin
+                .as_ref()
+                .map(|o| format!("{o}: "))
+                .unwrap_or_default(),
+            self.from.0,
+            self.from.1,
+            self.to.0,
+            self.to.1
+        )
+    }
 }
 
 impl SystemSpec {
@@ -43,14 +105,7 @@ impl SystemSpec {
             connections: CONNECTIONS
                 .iter()
                 .filter(|c| interface_models || !c.interface_model)
-                .map(|c| {
-                    (
-                        c.from.0.to_owned(),
-                        c.from.1.to_owned(),
-                        c.to.0.to_owned(),
-                        c.to.1.to_owned(),
-                    )
-                })
+                .map(|c| Connection::new(c.from, c.to))
                 .collect(),
         }
     }

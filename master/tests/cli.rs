@@ -168,7 +168,7 @@ fn a_given_fmu_dir_is_never_rebuilt_into() {
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("environment.fmu") && stderr.contains("no such FMU file"),
+        stderr.contains("robot-contact.ssp") && stderr.contains("cannot be opened"),
         "{stderr}"
     );
     assert!(!stderr.contains("packaging"), "{stderr}");

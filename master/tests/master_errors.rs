@@ -4,7 +4,7 @@ mod common;
 
 use common::{fmu_dir, set};
 use cosim::run::{RunOptions, System};
-use cosim::system::{Assignment, SystemSpec};
+use cosim::system::{Assignment, Connection, SystemSpec};
 
 fn load_error(spec: &SystemSpec) -> String {
     match System::load(spec) {
@@ -48,7 +48,7 @@ fn connection_errors_name_the_variables() {
     let with = |c: (&str, &str, &str, &str)| {
         let mut spec = base.clone();
         spec.connections
-            .push((c.0.into(), c.1.into(), c.2.into(), c.3.into()));
+            .push(Connection::new((c.0, c.1), (c.2, c.3)));
         load_error(&spec)
     };
     let e = with(("robot", "tip.z", "environment", "tip.x"));
@@ -68,12 +68,10 @@ fn an_algebraic_loop_is_refused_with_its_variables() {
     // applied.tau1 depends on tau1, tau1 (controller) on force.fx: a loop.
     let mut spec = SystemSpec::paper(&fmu_dir());
     spec.connections
-        .retain(|c| !(c.0 == "robot" && c.1 == "sensor.fx"));
-    spec.connections.push((
-        "robot".into(),
-        "applied.tau1".into(),
-        "controller".into(),
-        "force.fx".into(),
+        .retain(|c| c.from != ("robot".into(), "sensor.fx".into()));
+    spec.connections.push(Connection::new(
+        ("robot", "applied.tau1"),
+        ("controller", "force.fx"),
     ));
     let e = load_error(&spec);
     assert!(e.contains("algebraic loop"), "{e}");

@@ -55,6 +55,6 @@ pub fn robot_and_controller() -> SystemSpec {
     let mut spec = SystemSpec::paper(&fmu_dir());
     spec.components.retain(|(name, _)| name != "environment");
     spec.connections
-        .retain(|(from, _, to, _)| from != "environment" && to != "environment");
+        .retain(|c| c.from.0 != "environment" && c.to.0 != "environment");
     spec
 }

@@ -1,0 +1,305 @@
+//! An SSP made runnable: its FMUs extracted (or replaced with `--fmu`), checked against
+//! their modelDescriptions, its parameter bindings turned into assignments.
+
+use super::parameters::RawSet;
+use super::{ConnectorType, Ssp, read_set_from_disk};
+use crate::MasterError;
+use crate::fmu::{Fmu, Kind};
+use crate::run::System;
+use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
+use fmi_rs::model_description::fmi2::Causality;
+use fmu_archive::{Archive, Limits};
+use std::path::{Path, PathBuf};
+
+/// Which parameter set a run applies at the system level.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterSetChoice {
+    /// What the SSD binds on the system (none if it binds nothing).
+    Bound,
+    /// A `.ssv` of the archive, by its file name without `.ssv` or its `name`.
+    Named(String),
+    /// A `.ssv` file on the disk, names `<component>.<variable>`.
+    File(PathBuf),
+}
+
+impl ParameterSetChoice {
+    /// `--parameter-set` as written: a path ending in `.ssv` is a file, else a name.
+    pub fn parse(text: &str) -> ParameterSetChoice {
+        if text.ends_with(".ssv") {
+            ParameterSetChoice::File(PathBuf::from(text))
+        } else {
+            ParameterSetChoice::Named(text.to_owned())
+        }
+    }
+}
+
+/// How to make an SSP runnable.
+#[derive(Clone, Debug)]
+pub struct SspOptions {
+    pub parameter_set: ParameterSetChoice,
+    /// `--fmu COMPONENT=FILE.fmu`: a component's FMU taken from the disk instead of the
+    /// archive.
+    pub fmus: Vec<(String, PathBuf)>,
+    /// Connections to leave out, as (component, input) of their destination.
+    pub leave_out: Vec<(String, String)>,
+}
+
+impl Default for SspOptions {
+    fn default() -> Self {
+        SspOptions {
+            parameter_set: ParameterSetChoice::Bound,
+            fmus: Vec::new(),
+            leave_out: Vec::new(),
+        }
+    }
+}
+
+/// A loaded SSP: the system ready to run and the assignments its bindings make.
+pub struct LoadedSsp {
+    pub system: System,
+    /// Component bindings first, then the system's (a higher level overrides a lower).
+    pub assignments: Vec<Assignment>,
+    pub ssp: Ssp,
+}
+
+/// `--fmu COMPONENT=FILE.fmu` as written.
+pub fn parse_fmu_override(text: &str) -> Result<(String, PathBuf), MasterError> {
+    let (name, file) = text.split_once('=').ok_or_else(|| {
+        MasterError(format!(
+            "--fmu '{text}': expected COMPONENT=FILE.fmu, e.g. environment=wall.fmu"
+        ))
+    })?;
+    if name.trim().is_empty() || file.trim().is_empty() {
+        return Err(MasterError(format!(
+            "--fmu '{text}': expected COMPONENT=FILE.fmu"
+        )));
+    }
+    Ok((name.trim().to_owned(), PathBuf::from(file.trim())))
+}
+
+/// Reads `path`, extracts its FMUs, loads them and checks the SSD against them.
+pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError> {
+    let ssp = Ssp::read(path)?;
+    for (name, file) in &options.fmus {
+        if !ssp.components.iter().any(|c| &c.name == name) {
+            let names: Vec<&str> = ssp.components.iter().map(|c| c.name.as_str()).collect();
+            return Err(MasterError(format!(
+                "--fmu {name}={}: {} has no component '{name}' (components: {})",
+                file.display(),
+                path.display(),
+                names.join(", ")
+            )));
+        }
+    }
+    // The archive's FMUs are copied out only for loading: each FMU is unzipped again into
+    // its own folder by `Fmu::load`, so this one can go once the system is loaded.
+    let extracted = tempfile::TempDir::new()?;
+    let mut archive =
+        Archive::open(path, Limits::default()).map_err(|e| MasterError(e.to_string()))?;
+    let mut components = Vec::new();
+    for (i, c) in ssp.components.iter().enumerate() {
+        let file = match options.fmus.iter().find(|(name, _)| name == &c.name) {
+            Some((_, file)) => file.clone(),
+            None => {
+                let file = extracted.path().join(format!("{i}.fmu"));
+                archive
+                    .extract_entry(&c.source, &file)
+                    .map_err(|e| MasterError(format!("component '{}' ({}): {e}", c.name, c.at)))?;
+                file
+            }
+        };
+        components.push((c.name.clone(), file));
+    }
+    let connections: Vec<Connection> = ssp
+        .connections
+        .iter()
+        .filter(|c| !options.leave_out.contains(&c.to))
+        .cloned()
+        .collect();
+    // A component replaced with --fmu need not have the connectors the run leaves
+    // unconnected (an environment without the interface models, run with held inputs).
+    let unused = |component: &str, connector: &str| {
+        options.fmus.iter().any(|(name, _)| name == component)
+            && !connections.iter().any(|c| {
+                (c.from.0 == component && c.from.1 == connector)
+                    || (c.to.0 == component && c.to.1 == connector)
+            })
+    };
+    let system = System::load(&SystemSpec {
+        components,
+        connections: connections.clone(),
+    })
+    .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    check_connectors(&ssp, &system.fmus, &unused)
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    let mut assignments = Vec::new();
+    for c in &ssp.components {
+        for set in &c.bindings {
+            assignments.extend(set.parameters.iter().map(|p| Assignment {
+                component: c.name.clone(),
+                variable: p.name.clone(),
+                value: ParamValue::Typed(p.value),
+            }));
+        }
+    }
+    let system_sets: Vec<RawSet> = match &options.parameter_set {
+        ParameterSetChoice::Bound => ssp.system_bindings.clone(),
+        ParameterSetChoice::Named(name) => vec![ssp.parameter_set(name)?],
+        ParameterSetChoice::File(file) => vec![read_set_from_disk(file)?],
+    };
+    for set in &system_sets {
+        for p in &set.parameters {
+            let component = ssp
+                .components
+                .iter()
+                .filter(|c| {
+                    p.name.len() > c.name.len() + 1
+                        && p.name.starts_with(c.name.as_str())
+                        && p.name.as_bytes()[c.name.len()] == b'.'
+                })
+                .max_by_key(|c| c.name.len())
+                .ok_or_else(|| {
+                    MasterError(format!(
+                        "{}: {}: parameter '{}' of set '{}' names no component of the system (expected <component>.<variable>)",
+                        path.display(),
+                        p.at,
+                        p.name,
+                        set.name
+                    ))
+                })?;
+            assignments.push(Assignment {
+                component: component.name.clone(),
+                variable: p.name[component.name.len() + 1..].to_owned(),
+                value: ParamValue::Typed(p.value),
+            });
+        }
+    }
+    check_assignments(&system.fmus, &assignments)
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    Ok(LoadedSsp {
+        system,
+        assignments,
+        ssp,
+    })
+}
+
+/// Every parameter a set names exists in its FMU, so a typo in a `.ssv` is refused when
+/// the system is loaded, not silently ignored.
+fn check_assignments(fmus: &[Fmu], assignments: &[Assignment]) -> Result<(), MasterError> {
+    for a in assignments {
+        let fmu = fmus
+            .iter()
+            .find(|f| f.name == a.component)
+            .expect("resolved against the components");
+        fmu.variable(&a.variable).map_err(|_| {
+            MasterError(format!(
+                "unknown parameter `{}.{}`: the FMU of component '{}' ({}) has no variable '{}'",
+                a.component, a.variable, a.component, fmu.model_description.modelName, a.variable
+            ))
+        })?;
+    }
+    Ok(())
+}
+
+/// Each connector of the SSD is a variable of its FMU with the causality its kind says
+/// and the type it declares.
+fn check_connectors(
+    ssp: &Ssp,
+    fmus: &[Fmu],
+    unused: &dyn Fn(&str, &str) -> bool,
+) -> Result<(), MasterError> {
+    for (c, fmu) in ssp.components.iter().zip(fmus) {
+        for k in c.connectors.iter().filter(|k| !unused(&c.name, &k.name)) {
+            let v = fmu.variable(&k.name).map_err(|_| {
+                MasterError(format!(
+                    "{}: connector '{}' of component '{}': its FMU ({}) has no variable of that name",
+                    k.at, k.name, c.name, fmu.model_description.modelName
+                ))
+            })?;
+            let causality = match k.kind.as_str() {
+                "input" => Some(Causality::Input),
+                "output" => Some(Causality::Output),
+                "parameter" => Some(Causality::Parameter),
+                "calculatedParameter" => Some(Causality::CalculatedParameter),
+                _ => None,
+            };
+            if causality != Some(v.causality) {
+                return Err(MasterError(format!(
+                    "{}: connector '{}' of component '{}' is of kind {}, but the FMU's variable has causality {:?}",
+                    k.at, k.name, c.name, k.kind, v.causality
+                )));
+            }
+            let fits = matches!(
+                (k.connector_type, v.kind),
+                (None, _)
+                    | (Some(ConnectorType::Real), Some(Kind::Real))
+                    | (
+                        Some(ConnectorType::Integer | ConnectorType::Enumeration),
+                        Some(Kind::Integer)
+                    )
+                    | (Some(ConnectorType::Boolean), Some(Kind::Boolean))
+                    | (Some(ConnectorType::String), None)
+            );
+            if !fits {
+                return Err(MasterError(format!(
+                    "{}: connector '{}' of component '{}' is declared {:?}, but the FMU's variable is {}",
+                    k.at,
+                    k.name,
+                    c.name,
+                    k.connector_type.expect("a type"),
+                    v.kind.map_or("String", |k| k.name())
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One FMU run on its own (`cosim run model.fmu`): a system of one component named after
+/// the file, with the FMU's DefaultExperiment for start, stop and step.
+pub struct LoadedFmu {
+    pub system: System,
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+pub fn load_fmu(path: &Path) -> Result<LoadedFmu, MasterError> {
+    let name = path
+        .file_stem()
+        .map_or("fmu".to_owned(), |s| s.to_string_lossy().into_owned());
+    let system = System::load(&SystemSpec {
+        components: vec![(name, path.to_path_buf())],
+        connections: Vec::new(),
+    })?;
+    let experiment = system.fmus[0].model_description.defaultExperiment.as_ref();
+    let read = |what: &str, text: Option<&String>| {
+        text.map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    MasterError(format!(
+                        "{}: DefaultExperiment {what}=\"{t}\" is not a finite number",
+                        path.display()
+                    ))
+                })
+        })
+        .transpose()
+    };
+    let (start_time, stop_time, step_size) = match experiment {
+        Some(e) => (
+            read("startTime", e.startTime.as_ref())?,
+            read("stopTime", e.stopTime.as_ref())?,
+            read("stepSize", e.stepSize.as_ref())?,
+        ),
+        None => (None, None, None),
+    };
+    Ok(LoadedFmu {
+        system,
+        start_time,
+        stop_time,
+        step_size,
+    })
+}
