@@ -1,0 +1,159 @@
+"""External models in `cosim`: FMUs nobody on the team wrote, built here with PythonFMU
+(tests/python/foreign/), and the FMU Manipulation Toolbox's container of our SSP.
+
+- (a) A Kelvin-Voigt wall written in Python swapped in for our environment with
+  `cosim run dist/robot-contact.ssp --parameter-set fixed-rigid --held-inputs
+  --fmu environment=kelvin_voigt_wall.fmu`: every common column equals our environment's
+  run to 1e-9 relative (measured: equal to the last bit).
+- (b) The container FMU of the SSP (`fmucontainer`) run by `cosim run robot-contact.fmu`
+  as a single component (`--record all`: a container's connected signals are locals):
+  every signal is the number FMPy's run of that container gives.
+- (c) Two masses and a spring split across two FMUs, against the closed form
+  (analytical.two_masses) within the bound a Jacobi master reaches at each step.
+- An algebraic loop (gain_a, cubic_b) refused with its variables named.
+
+A PythonFMU FMU embeds the interpreter but is not linked against libpython, so a host that
+is not Python must load libpython first: the tests run `cosim` with LD_PRELOAD set to the
+running interpreter's shared library and PYTHONHOME to its prefix (README, "External
+models").
+"""
+
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import pytest
+from fmpy import simulate_fmu
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "foreign"))
+import analytical  # noqa: E402
+import build_ssps  # noqa: E402
+
+ROOT = HERE.parents[1]
+DIST = ROOT / "dist"
+SSP = DIST / "robot-contact.ssp"
+COSIM = ROOT / "target" / "release" / "cosim"
+BIN = Path(sys.executable).parent
+
+
+def python_host_env():
+    """The environment a non-Python host needs to run a PythonFMU FMU."""
+    lib = Path(sysconfig.get_config_var("LIBDIR") or "") / (sysconfig.get_config_var("INSTSONAME") or "")
+    if not lib.is_file():
+        pytest.fail(f"this Python ({sys.executable}) has no shared libpython ({lib}): a PythonFMU "
+                    "FMU cannot be loaded by a non-Python host without one")
+    return dict(os.environ, LD_PRELOAD=str(lib), PYTHONHOME=sys.base_prefix)
+
+
+def cosim(*args, env=None):
+    if not COSIM.is_file():
+        pytest.fail(f"{COSIM} is missing: build it with `cargo build --release -p cosim`")
+    out = subprocess.run([str(COSIM), *map(str, args), "--quiet"], capture_output=True,
+                         text=True, env=env)
+    return out
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    return header, [[float(x) for x in r] for r in rows[1:]]
+
+
+@pytest.fixture(scope="module")
+def foreign(tmp_path_factory):
+    """The PythonFMU FMUs and the SSPs of the foreign systems."""
+    for name in ["robot.fmu", "controller.fmu", "environment.fmu", "robot-contact.ssp"]:
+        if not (DIST / name).is_file():
+            pytest.fail(f"dist/{name} is missing: package the FMUs first")
+    out = tmp_path_factory.mktemp("foreign")
+    subprocess.run([sys.executable, str(HERE / "foreign" / "build_fmus.py"), "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+    build_ssps.build(out, DIST, out)
+    return out
+
+
+def test_a_python_wall_swapped_in_equals_our_environment(foreign, tmp_path):
+    common = ["run", SSP, "--parameter-set", "fixed-rigid", "--held-inputs"]
+    ours = cosim(*common, "--output", tmp_path / "ours.csv")
+    assert ours.returncode == 0, ours.stderr
+    theirs = cosim(*common, "--fmu", f"environment={foreign / 'kelvin_voigt_wall.fmu'}",
+                   "--output", tmp_path / "wall.csv", env=python_host_env())
+    assert theirs.returncode == 0, theirs.stderr
+    h_ours, ours = read_csv(tmp_path / "ours.csv")
+    h_wall, wall = read_csv(tmp_path / "wall.csv")
+    shared = [h for h in h_wall if h in h_ours]
+    assert "environment.force.fx" in shared and "robot.tip.x" in shared
+    assert len(ours) == len(wall) == 2001
+    worst = 0.0
+    for a, b in zip(ours, wall):
+        for h in shared:
+            x, y = a[h_ours.index(h)], b[h_wall.index(h)]
+            worst = max(worst, abs(x - y) / max(abs(x), 1e-300) if x != y else 0.0)
+    assert worst <= 1e-9, worst
+    # The wall was touched: the comparison covers the contact.
+    fx = [r[h_wall.index("environment.force.fx")] for r in wall]
+    assert min(fx) < -1.0
+
+
+def test_the_toolbox_container_runs_as_one_component(tmp_path):
+    shutil.copy(SSP, tmp_path / SSP.name)
+    subprocess.run([str(BIN / "fmucontainer"), "-fmu-directory", str(tmp_path),
+                    "-container", f"{SSP.name}:1e-4"], check=True, capture_output=True,
+                   text=True, cwd=tmp_path)
+    container = tmp_path / "robot-contact.fmu"
+    assert container.is_file()
+    out = cosim("run", container, "--step", "1e-3", "--stop", "1.6", "--record", "all",
+                "--output", tmp_path / "container.csv")
+    assert out.returncode == 0, out.stderr
+    header, rows = read_csv(tmp_path / "container.csv")
+    # The container has no outputs: its connected signals are locals, which --record all
+    # writes, and which FMPy is told to record too.
+    locals_ = [h.removeprefix("robot-contact.") for h in header[1:]]
+    assert "environment.force.fx" in locals_ and "controller.tau1" in locals_, header
+    result = simulate_fmu(str(container), stop_time=1.6, step_size=1e-3, output_interval=1e-3,
+                          fmi_type="CoSimulation", output=locals_, logger=lambda *a: None)
+    names = [n for n in result.dtype.names if n != "time"]
+    assert sorted(names) == sorted(locals_)
+    # FMPy records after each step, from 0; cosim's rows are at the same times.
+    checked = 0
+    for name in names:
+        column = header.index(f"robot-contact.{name}")
+        for i in range(1, len(result)):
+            t = result["time"][i]
+            row = rows[round(t / 1e-3)]
+            assert abs(row[0] - t) < 1e-9
+            x, y = float(result[name][i]), row[column]
+            assert abs(x - y) <= 1e-12 * max(abs(x), 1.0), (name, t, x, y)
+            checked += 1
+    assert checked == len(names) * 1600
+    # The tool reached the wall (fixed-rigid's defaults): the run covers the contact.
+    assert max(r[header.index("robot-contact.robot.tip.x")] for r in rows) > 0.499
+
+
+@pytest.mark.parametrize("step", [1e-3, 1e-4])
+def test_two_masses_split_across_two_fmus_follow_the_closed_form(foreign, tmp_path, step):
+    out = cosim("run", foreign / "mass_spring.ssp", "--step", step, "--output",
+                tmp_path / "masses.csv", env=python_host_env())
+    assert out.returncode == 0, out.stderr
+    header, rows = read_csv(tmp_path / "masses.csv")
+    assert rows[-1][0] == pytest.approx(analytical.MASS_SPRING_STOP)
+    x1, x2 = header.index("mass1.x"), header.index("spring.x2")
+    worst = max(max(abs(r[x1] - analytical.two_masses(r[0])[0]),
+                    abs(r[x2] - analytical.two_masses(r[0])[2])) for r in rows)
+    assert worst <= analytical.MASS_SPRING_TOLERANCE["jacobi"][step], worst
+    # The error is the step's: it shrinks with it.
+    assert worst >= 0.1 * analytical.MASS_SPRING_TOLERANCE["jacobi"][step], worst
+
+
+def test_an_algebraic_loop_of_foreign_fmus_is_refused_naming_it(foreign, tmp_path):
+    out = cosim("run", foreign / "algebraic_loop.ssp", "--output", tmp_path / "loop.csv",
+                env=python_host_env())
+    assert out.returncode == 2, out.stderr
+    assert "algebraic loop" in out.stderr, out.stderr
+    assert "a.y -> b.u" in out.stderr and "b.y -> a.u" in out.stderr, out.stderr
