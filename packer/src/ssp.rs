@@ -20,15 +20,11 @@
 use crate::PackError;
 use crate::system::{self, COMPONENTS, CONNECTIONS, Component, SCENARIOS, Scenario, Value};
 use fmi_export::{Causality, Model, VarType, Variable};
-use quick_xml::events::Event;
-use quick_xml::name::ResolveResult;
-use quick_xml::reader::NsReader;
-use serde::de::IgnoredAny;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::fs;
-use std::io::{Read, Seek, Write};
-use std::path::{Path, PathBuf};
+use std::io::Write;
+use std::path::Path;
 
 pub const SSD_NAMESPACE: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 pub const SSC_NAMESPACE: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
@@ -53,81 +49,11 @@ const FMU_MIME_TYPE: &str = "application/x-fmu-sharedlibrary";
 const PARAMETER_SET_MIME_TYPE: &str = "application/x-ssp-parameter-set";
 
 // ---------------------------------------------------------------------------------------
-// Public model of a read SSP
-// ---------------------------------------------------------------------------------------
-
-/// A system read from an `.ssp`: what a master needs to run it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SspSystem {
-    /// The name of the SSD's system element.
-    pub name: String,
-    pub components: Vec<SspComponent>,
-    pub connections: Vec<SspConnection>,
-    /// Every parameter set of the archive: the one the system binds (inline or as a file)
-    /// first, then every other `.ssv` file of the archive in archive order.
-    pub parameter_sets: Vec<SspParameterSet>,
-    /// Name of the parameter set the system's ParameterBinding applies.
-    pub default_parameter_set: Option<String>,
-    /// `DefaultExperiment/@stopTime`.
-    pub stop_time: Option<f64>,
-    /// Communication step size from the OMSimulator annotation (`oms:FixedStepMaster`), if
-    /// any: SSP 1.0 itself has none.
-    pub step_size: Option<f64>,
-}
-
-/// One FMU of the system.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SspComponent {
-    pub name: String,
-    /// Path of the FMU inside the archive, e.g. `resources/robot.fmu`.
-    pub source: String,
-}
-
-/// `from` = (component, output), `to` = (component, input).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SspConnection {
-    pub from: (String, String),
-    pub to: (String, String),
-}
-
-/// One `.ssv` parameter set, its names resolved to components.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SspParameterSet {
-    pub name: String,
-    pub values: Vec<SspParameter>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct SspParameter {
-    pub component: String,
-    /// The FMU variable's name (without the component prefix).
-    pub name: String,
-    pub value: SspValue,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SspValue {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-}
-
-impl From<Value> for SspValue {
-    fn from(value: Value) -> Self {
-        match value {
-            Value::Real(x) => SspValue::Real(x),
-            Value::Integer(x) => SspValue::Integer(x),
-            Value::Boolean(x) => SspValue::Boolean(x),
-        }
-    }
-}
-
-// ---------------------------------------------------------------------------------------
 // XML structures (serde + quick-xml)
 //
 // The serializer writes names as given, so each element is renamed to its prefixed name
 // for writing; quick-xml's deserializer matches local names, so reading uses the bare name
-// (the root's namespace is checked separately, see `check_root`).
+// (the tests read what was written this way; the master's reader is `cosim::ssp`).
 // ---------------------------------------------------------------------------------------
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -225,12 +151,6 @@ struct Elements {
         default
     )]
     components: Vec<SsdComponent>,
-    /// Nested systems: read only to refuse them.
-    #[serde(rename = "System", skip_serializing, default)]
-    systems: Vec<IgnoredAny>,
-    /// Signal dictionary references: read only to refuse them.
-    #[serde(rename = "SignalDictionaryReference", skip_serializing, default)]
-    signal_dictionary_references: Vec<IgnoredAny>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -322,18 +242,6 @@ struct ParameterBinding {
     source_base: Option<String>,
     #[serde(rename = "@prefix", skip_serializing_if = "Option::is_none", default)]
     prefix: Option<String>,
-    /// Inline parameter values (read only).
-    #[serde(rename = "ParameterValues", skip_serializing, default)]
-    values: Option<ParameterValues>,
-    /// A parameter mapping: read only to refuse it.
-    #[serde(rename = "ParameterMapping", skip_serializing, default)]
-    mapping: Option<IgnoredAny>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-struct ParameterValues {
-    #[serde(rename = "ParameterSet", default)]
-    set: Option<ParameterSet>,
 }
 
 #[derive(Debug, Default, Serialize, Deserialize)]
@@ -363,15 +271,6 @@ struct SsdConnection {
     end_element: Option<String>,
     #[serde(rename = "@endConnector")]
     end_connector: String,
-    /// Transformations: read only to refuse them.
-    #[serde(rename = "LinearTransformation", skip_serializing, default)]
-    linear: Option<IgnoredAny>,
-    #[serde(rename = "BooleanMappingTransformation", skip_serializing, default)]
-    boolean_mapping: Option<IgnoredAny>,
-    #[serde(rename = "IntegerMappingTransformation", skip_serializing, default)]
-    integer_mapping: Option<IgnoredAny>,
-    #[serde(rename = "EnumerationMappingTransformation", skip_serializing, default)]
-    enumeration_mapping: Option<IgnoredAny>,
 }
 
 #[derive(Debug, Default, Serialize, Deserialize)]
@@ -558,13 +457,6 @@ struct Parameter {
         default
     )]
     boolean: Option<BooleanValue>,
-    /// The other SSP value types: read only to refuse them.
-    #[serde(rename = "String", skip_serializing, default)]
-    string: Option<IgnoredAny>,
-    #[serde(rename = "Enumeration", skip_serializing, default)]
-    enumeration: Option<IgnoredAny>,
-    #[serde(rename = "Binary", skip_serializing, default)]
-    binary: Option<IgnoredAny>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -869,10 +761,6 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
             start_connector: c.from.1.to_owned(),
             end_element: Some(c.to.0.to_owned()),
             end_connector: c.to.1.to_owned(),
-            linear: None,
-            boolean_mapping: None,
-            integer_mapping: None,
-            enumeration_mapping: None,
         })
         .collect();
     let ssd = Ssd {
@@ -893,10 +781,7 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
                     ..ParameterBinding::default()
                 }],
             }),
-            elements: Some(Elements {
-                components,
-                ..Elements::default()
-            }),
+            elements: Some(Elements { components }),
             connections: Some(Connections { connections }),
             annotations: Some(oms_annotations(OmsSimulationInformation {
                 fixed_step_master: Some(OmsFixedStepMaster {
@@ -1009,369 +894,11 @@ pub fn write_ssp(path: &Path, fmu_dir: &Path, default_scenario: &str) -> Result<
     Ok(())
 }
 
-// ---------------------------------------------------------------------------------------
-// Reading
-// ---------------------------------------------------------------------------------------
-
-fn open(path: &Path) -> Result<zip::ZipArchive<fs::File>, PackError> {
-    let file = fs::File::open(path).map_err(|e| PackError(format!("{}: {e}", path.display())))?;
-    zip::ZipArchive::new(file)
-        .map_err(|e| PackError(format!("{}: not a zip archive ({e})", path.display())))
-}
-
-fn read_entry<R: Read + Seek>(
-    archive: &mut zip::ZipArchive<R>,
-    name: &str,
-) -> Result<Option<Vec<u8>>, PackError> {
-    let mut entry = match archive.by_name(name) {
-        Ok(entry) => entry,
-        Err(zip::result::ZipError::FileNotFound) => return Ok(None),
-        Err(e) => return Err(PackError(format!("{name}: {e}"))),
-    };
-    let mut bytes = Vec::new();
-    entry
-        .read_to_end(&mut bytes)
-        .map_err(|e| PackError(format!("{name}: {e}")))?;
-    Ok(Some(bytes))
-}
-
-fn entry_text<R: Read + Seek>(
-    archive: &mut zip::ZipArchive<R>,
-    name: &str,
-) -> Result<Option<String>, PackError> {
-    read_entry(archive, name)?
-        .map(|bytes| String::from_utf8(bytes).map_err(|e| PackError(format!("{name}: {e}"))))
-        .transpose()
-}
-
-/// A URI relative to the SSD (at the archive's root) as a path inside the archive.
-fn archive_path(uri: &str) -> String {
-    uri.trim_start_matches("./").to_owned()
-}
-
-/// Checks that the document's root element is `local` in namespace `namespace`.
-fn check_root(file: &str, text: &str, namespace: &str, local: &str) -> Result<(), PackError> {
-    let mut reader = NsReader::from_str(text);
-    loop {
-        let (resolved, event) = reader
-            .read_resolved_event()
-            .map_err(|e| PackError(format!("{file}: {e}")))?;
-        match event {
-            Event::Start(ref start) | Event::Empty(ref start) => {
-                let local_name = start.local_name();
-                let name: &str = local_name.as_ref();
-                let bound = match resolved {
-                    ResolveResult::Bound(ns) => AsRef::<str>::as_ref(&ns).to_owned(),
-                    _ => String::new(),
-                };
-                if name != local || bound != namespace {
-                    return Err(PackError(format!(
-                        "{file}: the root element is {{{bound}}}{name}, expected {{{namespace}}}{local}"
-                    )));
-                }
-                return Ok(());
-            }
-            Event::Eof => return Err(PackError(format!("{file}: no root element"))),
-            _ => {}
-        }
-    }
-}
-
-fn check_version(file: &str, version: &str) -> Result<(), PackError> {
-    let minor = version.strip_prefix("1.").unwrap_or("");
-    let digits = minor.split('-').next().unwrap_or("");
-    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-        return Err(PackError(format!(
-            "{file}: version '{version}' is not supported (SSP 1.x expected)"
-        )));
-    }
-    Ok(())
-}
-
-/// Resolves the names of `set` (with `prefix` prepended, SSP ParameterBinding/@prefix) to
-/// components: the longest component name followed by a dot.
-fn resolve_set(
-    file: &str,
-    set: ParameterSet,
-    prefix: &str,
-    components: &[SspComponent],
-) -> Result<SspParameterSet, PackError> {
-    let mut values = Vec::new();
-    for parameter in set.parameters.parameters {
-        let full = format!("{prefix}{}", parameter.name);
-        let component = components
-            .iter()
-            .filter(|c| {
-                full.len() > c.name.len() + 1
-                    && full.starts_with(c.name.as_str())
-                    && full.as_bytes()[c.name.len()] == b'.'
-            })
-            .max_by_key(|c| c.name.len())
-            .ok_or_else(|| {
-                PackError(format!(
-                    "{file}: parameter '{full}' names no component of the system \
-                     (expected <component>.<variable>)"
-                ))
-            })?;
-        let value = match (parameter.real, parameter.integer, parameter.boolean) {
-            (Some(real), None, None) => SspValue::Real(real.value),
-            (None, Some(integer), None) => SspValue::Integer(integer.value),
-            (None, None, Some(boolean)) => SspValue::Boolean(boolean.value),
-            (None, None, None)
-                if parameter.string.is_some()
-                    || parameter.enumeration.is_some()
-                    || parameter.binary.is_some() =>
-            {
-                return Err(PackError(format!(
-                    "{file}: parameter '{full}': only Real, Integer and Boolean values are supported"
-                )));
-            }
-            _ => {
-                return Err(PackError(format!(
-                    "{file}: parameter '{full}' needs exactly one value"
-                )));
-            }
-        };
-        values.push(SspParameter {
-            component: component.name.clone(),
-            name: full[component.name.len() + 1..].to_owned(),
-            value,
-        });
-    }
-    Ok(SspParameterSet {
-        name: set.name,
-        values,
-    })
-}
-
-fn parse_parameter_set(file: &str, text: &str) -> Result<ParameterSet, PackError> {
-    check_root(file, text, SSV_NAMESPACE, "ParameterSet")?;
-    let set: ParameterSet =
-        quick_xml::de::from_str(text).map_err(|e| PackError(format!("{file}: {e}")))?;
-    check_version(file, &set.version)?;
-    Ok(set)
-}
-
-/// Reads the system of the `.ssp` at `path`. Supported: one system of FMU components (no
-/// nested systems, no signal dictionaries), connections between component connectors
-/// without transformations, at most one parameter binding, on the system, with a
-/// parameter set (file or inline) and no parameter mapping. Anything else is an error
-/// naming what is unsupported.
-pub fn read_ssp(path: &Path) -> Result<SspSystem, PackError> {
-    let at = |message: String| PackError(format!("{}: {message}", path.display()));
-    let mut archive = open(path)?;
-    let text = entry_text(&mut archive, SSD_FILE)?
-        .ok_or_else(|| at(format!("no {SSD_FILE} in the archive (not an SSP?)")))?;
-    check_root(SSD_FILE, &text, SSD_NAMESPACE, "SystemStructureDescription")
-        .map_err(|e| at(e.0))?;
-    let ssd: Ssd = quick_xml::de::from_str(&text).map_err(|e| at(format!("{SSD_FILE}: {e}")))?;
-    check_version(SSD_FILE, &ssd.version).map_err(|e| at(e.0))?;
-    let system = ssd.system;
-
-    let elements = system.elements.unwrap_or_default();
-    if !elements.systems.is_empty() {
-        return Err(at(format!(
-            "{SSD_FILE}: system '{}' holds nested systems, which are not supported",
-            system.name
-        )));
-    }
-    if !elements.signal_dictionary_references.is_empty() {
-        return Err(at(format!(
-            "{SSD_FILE}: signal dictionaries are not supported"
-        )));
-    }
-
-    let mut components = Vec::new();
-    let mut connectors: Vec<Vec<Connector>> = Vec::new();
-    for c in elements.components {
-        let what = format!("{SSD_FILE}: component '{}'", c.name);
-        if components.iter().any(|k: &SspComponent| k.name == c.name) {
-            return Err(at(format!("{what} is declared twice")));
-        }
-        if let Some(mime) = &c.mime_type
-            && mime != FMU_MIME_TYPE
-        {
-            return Err(at(format!(
-                "{what} has type '{mime}': only FMUs ({FMU_MIME_TYPE}) are supported"
-            )));
-        }
-        let source = c
-            .source
-            .as_deref()
-            .map(archive_path)
-            .ok_or_else(|| at(format!("{what} has no source")))?;
-        if archive.index_for_name(&source).is_none() {
-            return Err(at(format!(
-                "{what}: its source '{source}' is not in the archive"
-            )));
-        }
-        if c.parameter_bindings
-            .as_ref()
-            .is_some_and(|b| !b.bindings.is_empty())
-        {
-            return Err(at(format!(
-                "{what}: parameter bindings on components are not supported (bind on the system)"
-            )));
-        }
-        components.push(SspComponent {
-            name: c.name,
-            source,
-        });
-        connectors.push(c.connectors.unwrap_or_default().connectors);
-    }
-
-    let mut connections = Vec::new();
-    for c in system.connections.unwrap_or_default().connections {
-        let what = format!(
-            "{SSD_FILE}: connection {}.{} -> {}.{}",
-            c.start_element.as_deref().unwrap_or(""),
-            c.start_connector,
-            c.end_element.as_deref().unwrap_or(""),
-            c.end_connector
-        );
-        if c.linear.is_some()
-            || c.boolean_mapping.is_some()
-            || c.integer_mapping.is_some()
-            || c.enumeration_mapping.is_some()
-        {
-            return Err(at(format!("{what}: transformations are not supported")));
-        }
-        let end = |element: Option<String>, connector: String| {
-            let element = element.ok_or_else(|| {
-                at(format!(
-                    "{what}: connections to the system's own connectors are not supported"
-                ))
-            })?;
-            let index = components
-                .iter()
-                .position(|k| k.name == element)
-                .ok_or_else(|| at(format!("{what}: no component named '{element}'")))?;
-            if !connectors[index].iter().any(|k| k.name == connector) {
-                return Err(at(format!(
-                    "{what}: component '{element}' has no connector '{connector}'"
-                )));
-            }
-            Ok::<_, PackError>((element, connector))
-        };
-        let from = end(c.start_element, c.start_connector)?;
-        let to = end(c.end_element, c.end_connector)?;
-        connections.push(SspConnection { from, to });
-    }
-
-    let mut parameter_sets = Vec::new();
-    let mut default_parameter_set = None;
-    let mut bound_file = None;
-    let bindings = system.parameter_bindings.unwrap_or_default().bindings;
-    if bindings.len() > 1 {
-        return Err(at(format!(
-            "{SSD_FILE}: {} parameter bindings on the system; only one is supported",
-            bindings.len()
-        )));
-    }
-    if let Some(binding) = bindings.into_iter().next() {
-        let what = format!("{SSD_FILE}: parameter binding");
-        if let Some(mime) = &binding.mime_type
-            && mime != PARAMETER_SET_MIME_TYPE
-        {
-            return Err(at(format!(
-                "{what} has type '{mime}': only {PARAMETER_SET_MIME_TYPE} is supported"
-            )));
-        }
-        if binding.mapping.is_some() {
-            return Err(at(format!("{what}: parameter mappings are not supported")));
-        }
-        if binding.source_base.as_deref().is_some_and(|b| b != "SSD") {
-            return Err(at(format!(
-                "{what}: sourceBase '{}' is not supported",
-                binding.source_base.unwrap_or_default()
-            )));
-        }
-        let prefix = binding.prefix.unwrap_or_default();
-        let (file, set) = match (binding.source, binding.values.and_then(|v| v.set)) {
-            (Some(source), None) => {
-                let file = archive_path(&source);
-                let text = entry_text(&mut archive, &file)?.ok_or_else(|| {
-                    at(format!(
-                        "{what}: the parameter set '{source}' is not in the archive"
-                    ))
-                })?;
-                let set = parse_parameter_set(&file, &text).map_err(|e| at(e.0))?;
-                bound_file = Some(file.clone());
-                (file, set)
-            }
-            (None, Some(set)) => {
-                check_version(&what, &set.version).map_err(|e| at(e.0))?;
-                (what.clone(), set)
-            }
-            (Some(_), Some(_)) => {
-                return Err(at(format!("{what} has both a source and inline values")));
-            }
-            (None, None) => return Err(at(format!("{what} has neither a source nor values"))),
-        };
-        let set = resolve_set(&file, set, &prefix, &components).map_err(|e| at(e.0))?;
-        default_parameter_set = Some(set.name.clone());
-        parameter_sets.push(set);
-    }
-
-    let others: Vec<String> = archive
-        .file_names()
-        .filter_map(Result::ok)
-        .map(|n| n.into_owned())
-        .filter(|n| n.ends_with(".ssv") && Some(n) != bound_file.as_ref())
-        .collect();
-    for file in others {
-        let text = entry_text(&mut archive, &file)?.unwrap_or_default();
-        let set = parse_parameter_set(&file, &text).map_err(|e| at(e.0))?;
-        let set = resolve_set(&file, set, "", &components).map_err(|e| at(e.0))?;
-        parameter_sets.push(set);
-    }
-    for (i, set) in parameter_sets.iter().enumerate() {
-        if parameter_sets[..i].iter().any(|s| s.name == set.name) {
-            return Err(at(format!("two parameter sets are named '{}'", set.name)));
-        }
-    }
-
-    let step_size = system
-        .annotations
-        .unwrap_or_default()
-        .annotations
-        .into_iter()
-        .filter(|a| a.annotation_type == OMS_ANNOTATION_TYPE)
-        .find_map(|a| a.oms?.simulation_information?.fixed_step_master?.step_size);
-
-    Ok(SspSystem {
-        name: system.name,
-        components,
-        connections,
-        parameter_sets,
-        default_parameter_set,
-        stop_time: ssd.default_experiment.and_then(|d| d.stop_time),
-        step_size,
-    })
-}
-
-/// Writes the archive entry `source` (a component's FMU) into the directory `into` and
-/// returns the file's path (`into/<file name of source>`).
-pub fn extract_component(path: &Path, source: &str, into: &Path) -> Result<PathBuf, PackError> {
-    let file_name = Path::new(source)
-        .file_name()
-        .ok_or_else(|| PackError(format!("'{source}' names no file")))?;
-    let mut archive = open(path)?;
-    let bytes = read_entry(&mut archive, &archive_path(source))?.ok_or_else(|| {
-        PackError(format!(
-            "{}: '{source}' is not in the archive",
-            path.display()
-        ))
-    })?;
-    fs::create_dir_all(into).map_err(|e| PackError(format!("{}: {e}", into.display())))?;
-    let target = into.join(file_name);
-    fs::write(&target, bytes).map_err(|e| PackError(format!("{}: {e}", target.display())))?;
-    Ok(target)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::io::Read;
+    use std::path::PathBuf;
 
     /// A fresh directory for one test.
     fn scratch(test: &str) -> PathBuf {
@@ -1404,116 +931,15 @@ mod tests {
         (dir, ssp)
     }
 
-    /// A copy of `ssp` with the entry `name` replaced by `text` (or removed if `None`).
-    fn rewrite(ssp: &Path, name: &str, text: Option<&str>, out: &Path) {
-        let mut archive = zip::ZipArchive::new(fs::File::open(ssp).unwrap()).unwrap();
-        let mut zip = zip::ZipWriter::new(fs::File::create(out).unwrap());
-        for i in 0..archive.len() {
-            let entry = archive.by_index(i).unwrap();
-            if entry.name().unwrap() != name {
-                zip.raw_copy_file(entry).unwrap();
-            }
-        }
-        if let Some(text) = text {
-            zip.start_file(name, zip::write::SimpleFileOptions::default())
-                .unwrap();
-            zip.write_all(text.as_bytes()).unwrap();
-        }
-        zip.finish().unwrap();
-    }
-
     fn ssd_text(ssp: &Path) -> String {
-        let mut archive = open(ssp).unwrap();
-        entry_text(&mut archive, SSD_FILE).unwrap().unwrap()
-    }
-
-    #[test]
-    fn round_trip_gives_the_declared_system() {
-        let (dir, ssp) = written("round-trip");
-        let system = read_ssp(&ssp).unwrap();
-        assert_eq!(system.name, SYSTEM_NAME);
-        let components: Vec<_> = COMPONENTS
-            .iter()
-            .map(|c| SspComponent {
-                name: c.name.to_owned(),
-                source: component_source(c),
-            })
-            .collect();
-        assert_eq!(system.components, components);
-        let connections: Vec<_> = CONNECTIONS
-            .iter()
-            .map(|c| SspConnection {
-                from: (c.from.0.to_owned(), c.from.1.to_owned()),
-                to: (c.to.0.to_owned(), c.to.1.to_owned()),
-            })
-            .collect();
-        assert_eq!(system.connections, connections);
-        assert_eq!(
-            system.default_parameter_set.as_deref(),
-            Some(DEFAULT_SCENARIO)
-        );
-        assert_eq!(
-            system.stop_time,
-            Some(system::scenario(DEFAULT_SCENARIO).unwrap().stop_time)
-        );
-        assert_eq!(system.step_size, Some(crate::system::COMMUNICATION_STEP));
-
-        // The bound set first, then the others in the order of SCENARIOS.
-        assert_eq!(system.parameter_sets.len(), SCENARIOS.len());
-        assert_eq!(system.parameter_sets[0].name, DEFAULT_SCENARIO);
-        for scenario in SCENARIOS {
-            let set = system
-                .parameter_sets
-                .iter()
-                .find(|s| s.name == scenario.name)
-                .unwrap_or_else(|| panic!("no parameter set {}", scenario.name));
-            let expected: Vec<_> = scenario
-                .settings
-                .iter()
-                .map(|s| SspParameter {
-                    component: s.component.to_owned(),
-                    name: s.name.to_owned(),
-                    value: s.value.into(),
-                })
-                .collect();
-            assert_eq!(set.values, expected, "scenario {}", scenario.name);
-        }
-        let others: Vec<_> = system.parameter_sets[1..].iter().map(|s| &s.name).collect();
-        let expected: Vec<_> = SCENARIOS
-            .iter()
-            .map(|s| s.name)
-            .filter(|n| *n != DEFAULT_SCENARIO)
-            .collect();
-        assert_eq!(others, expected);
-
-        // The FMUs are stored as given.
-        for c in &system.components {
-            let out = extract_component(&ssp, &c.source, &dir.join("out")).unwrap();
-            assert_eq!(out, dir.join("out").join(format!("{}.fmu", c.name)));
-            assert_eq!(fs::read_to_string(out).unwrap(), format!("fake {}", c.name));
-        }
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn another_default_scenario_is_bound() {
-        let dir = scratch("other-default");
-        let fmus = fake_fmus(&dir);
-        let ssp = dir.join(SSP_FILE);
-        write_ssp(&ssp, &fmus, "variable-rigid").unwrap();
-        let system = read_ssp(&ssp).unwrap();
-        assert_eq!(
-            system.default_parameter_set.as_deref(),
-            Some("variable-rigid")
-        );
-        assert_eq!(system.stop_time, Some(22.5));
-        assert!(
-            write_ssp(&ssp, &fmus, "no-such-scenario")
-                .unwrap_err()
-                .0
-                .contains("unknown scenario 'no-such-scenario'")
-        );
-        fs::remove_dir_all(dir).unwrap();
+        let mut text = String::new();
+        zip::ZipArchive::new(fs::File::open(ssp).unwrap())
+            .unwrap()
+            .by_name(SSD_FILE)
+            .unwrap()
+            .read_to_string(&mut text)
+            .unwrap();
+        text
     }
 
     #[test]
@@ -1546,41 +972,44 @@ mod tests {
                 kinds.insert((c.name.clone(), k.name.clone()), v.causality);
             }
         }
-        let system = read_ssp(&ssp).unwrap();
-        for c in &system.connections {
-            assert_eq!(kinds[&c.from], Causality::Output, "{:?}", c);
-            assert_eq!(kinds[&c.to], Causality::Input, "{:?}", c);
+        let ssd: Ssd = quick_xml::de::from_str(&ssd_text(&ssp)).unwrap();
+        for c in ssd.system.connections.unwrap().connections {
+            let from = (c.start_element.clone().unwrap(), c.start_connector.clone());
+            let to = (c.end_element.clone().unwrap(), c.end_connector.clone());
+            assert_eq!(kinds[&from], Causality::Output, "{from:?}");
+            assert_eq!(kinds[&to], Causality::Input, "{to:?}");
         }
         // Every connected input is a connector, and no unconnected input is (FMPy needs a
         // connection for each input connector).
         let inputs = kinds.values().filter(|k| **k == Causality::Input).count();
         assert_eq!(inputs, CONNECTIONS.len());
-        for set in &system.parameter_sets {
-            for p in &set.values {
-                let id = component(&p.component).unwrap().model_identifier;
-                let declarations = declarations(id).unwrap();
-                let v = find(&declarations, &p.component, &p.name).unwrap();
-                assert_eq!(
-                    v.causality,
-                    Causality::Parameter,
-                    "{}.{}",
-                    p.component,
-                    p.name
-                );
-                let ty = match p.value {
-                    SspValue::Real(_) => VarType::Real,
-                    SspValue::Integer(_) => VarType::Integer,
-                    SspValue::Boolean(_) => VarType::Boolean,
-                };
-                assert_eq!(ty, v.var_type, "{}.{}", p.component, p.name);
-                assert_eq!(
-                    kinds.get(&(p.component.clone(), p.name.clone())),
-                    Some(&Causality::Parameter),
-                    "{}.{} is not a parameter connector",
-                    p.component,
-                    p.name
-                );
-            }
+        // Every parameter a scenario's set writes is a parameter of its FMU, of its type,
+        // and a parameter connector.
+        for p in SCENARIOS.iter().flat_map(|s| s.settings.iter()) {
+            let id = component(p.component).unwrap().model_identifier;
+            let declarations = declarations(id).unwrap();
+            let v = find(&declarations, p.component, p.name).unwrap();
+            assert_eq!(
+                v.causality,
+                Causality::Parameter,
+                "{}.{}",
+                p.component,
+                p.name
+            );
+            assert_eq!(
+                value_type(&p.value),
+                v.var_type,
+                "{}.{}",
+                p.component,
+                p.name
+            );
+            assert_eq!(
+                kinds.get(&(p.component.to_owned(), p.name.to_owned())),
+                Some(&Causality::Parameter),
+                "{}.{} is not a parameter connector",
+                p.component,
+                p.name
+            );
         }
         fs::remove_dir_all(dir).unwrap();
     }
@@ -1589,7 +1018,9 @@ mod tests {
     fn the_ssd_has_the_ssp_namespaces_and_units() {
         let (dir, ssp) = written("namespaces");
         let text = ssd_text(&ssp);
-        check_root(SSD_FILE, &text, SSD_NAMESPACE, "SystemStructureDescription").unwrap();
+        assert!(text.contains(&format!(
+            "<ssd:SystemStructureDescription xmlns:ssd=\"{SSD_NAMESPACE}\""
+        )));
         for (prefix, ns) in [
             ("ssd", SSD_NAMESPACE),
             ("ssc", SSC_NAMESPACE),
@@ -1684,117 +1115,6 @@ mod tests {
             text.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\">"),
             "{text}"
         );
-    }
-
-    #[test]
-    fn a_missing_ssd_is_an_error() {
-        let (dir, ssp) = written("missing-ssd");
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, None, &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(e.contains("no SystemStructure.ssd"), "{e}");
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_connection_to_an_unknown_component_is_an_error() {
-        let (dir, ssp) = written("unknown-component");
-        let text = ssd_text(&ssp).replacen("endElement=\"environment\"", "endElement=\"wall\"", 1);
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(
-            e.contains("connection robot.tip.x -> wall.tip.x: no component named 'wall'"),
-            "{e}"
-        );
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_connection_to_an_undeclared_connector_is_an_error() {
-        let (dir, ssp) = written("unknown-connector");
-        let text = ssd_text(&ssp).replacen("endConnector=\"tip.x\"", "endConnector=\"tip.z\"", 1);
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(
-            e.contains("component 'environment' has no connector 'tip.z'"),
-            "{e}"
-        );
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_bad_version_is_an_error() {
-        let (dir, ssp) = written("bad-version");
-        let text = ssd_text(&ssp).replacen("version=\"1.0\" name=", "version=\"2.0\" name=", 1);
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(e.contains("version '2.0' is not supported"), "{e}");
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_wrong_namespace_is_an_error() {
-        let (dir, ssp) = written("bad-namespace");
-        let text = ssd_text(&ssp).replacen(SSD_NAMESPACE, "http://example.org/not-ssp", 1);
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(e.contains("expected {http://ssp-standard.org/SSP1/"), "{e}");
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn an_unknown_parameter_set_file_is_an_error() {
-        let (dir, ssp) = written("unknown-ssv");
-        let text = ssd_text(&ssp).replacen(
-            "source=\"resources/fixed-spring-damper.ssv\"",
-            "source=\"resources/nope.ssv\"",
-            1,
-        );
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, SSD_FILE, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(
-            e.contains("the parameter set 'resources/nope.ssv' is not in the archive"),
-            "{e}"
-        );
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_parameter_of_an_unknown_component_is_an_error() {
-        let (dir, ssp) = written("unknown-parameter");
-        let file = parameter_set_path("fixed-rigid");
-        let mut archive = open(&ssp).unwrap();
-        let text = entry_text(&mut archive, &file).unwrap().unwrap().replacen(
-            "name=\"robot.tool.kind\"",
-            "name=\"arm.tool.kind\"",
-            1,
-        );
-        let broken = dir.join("broken.ssp");
-        rewrite(&ssp, &file, Some(&text), &broken);
-        let e = read_ssp(&broken).unwrap_err().0;
-        assert!(
-            e.contains("resources/fixed-rigid.ssv: parameter 'arm.tool.kind' names no component"),
-            "{e}"
-        );
-        fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn extracting_a_missing_component_is_an_error() {
-        let (dir, ssp) = written("extract-missing");
-        let e = extract_component(&ssp, "resources/nope.fmu", &dir)
-            .unwrap_err()
-            .0;
-        assert!(
-            e.contains("'resources/nope.fmu' is not in the archive"),
-            "{e}"
-        );
-        fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
