@@ -484,6 +484,27 @@ fn cosim_run(
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 
+/// `cosim_run` with the system loaded as every command loads it: from the SSP, with the
+/// scenario's parameter set (held inputs: the interface models' connections left out).
+fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, RunSummary)> {
+    use cosim::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
+    let LoadedSsp {
+        mut system,
+        assignments,
+        ..
+    } = load(
+        &cfg.dist.join(fmu_packer::ssp::SSP_FILE),
+        &SspOptions {
+            parameter_set: ParameterSetChoice::Named(sc.name.to_owned()),
+            fmus: Vec::new(),
+            leave_out: cosim::paper::interface_model_inputs(),
+        },
+    )
+    .map_err(|e| e.0)?;
+    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
+    Ok((wall, summary.map_err(|e| e.0)?))
+}
+
 /// One monolithic run over the same steps: seconds of the stepping loop, with the
 /// interface models (`Monolithic::step_with_models`) if `models`, else sample and hold.
 fn monolithic_run(sc: &Scenario, steps: u64, h: f64, models: bool) -> Res<f64> {
@@ -572,6 +593,37 @@ fn master_step(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             ratio,
             Budget::at_most(1.3),
             "median: median of the 7 paired ratios (alternating runs); min: ratio of the two minimums",
+        ));
+        // The same step with the system loaded from the SSP (how `run`, `paper` and
+        // `check` load it) against the system built from the registry tables.
+        cosim_run_ssp(cfg, sc, steps as f64 * h, h)?;
+        let (mut from_ssp, mut registry) = (Vec::new(), Vec::new());
+        for _ in 0..cfg.reps {
+            let (wall, summary) = cosim_run_ssp(cfg, sc, steps as f64 * h, h)?;
+            assert_eq!(summary.steps, steps);
+            from_ssp.push(wall / steps as f64);
+            registry.push(cosim_run(cfg, sc, steps as f64 * h, h, false)?.0 / steps as f64);
+        }
+        let paired = from_ssp.iter().zip(&registry).map(|(a, b)| a / b).collect();
+        let (from_ssp, registry) = (Stats::of(from_ssp, steps), Stats::of(registry, steps));
+        rows.push(row(
+            S,
+            format!("master step, system loaded from robot-contact.ssp, {name}, inputs held, h = {h:e} s"),
+            "ns/step",
+            from_ssp.scaled(1e9),
+            Budget::at_most(1000.0),
+            "cosim::ssp::load with the scenario's parameter set, the interface models' connections left out; then System::run as above",
+        ));
+        rows.push(row(
+            S,
+            format!("SSP-loaded / registry-built master step, {name}"),
+            "ratio",
+            Stats {
+                min: from_ssp.min / registry.min,
+                ..Stats::of(paired, steps)
+            },
+            Budget::at_most(1.1),
+            "median of the paired ratios (alternating runs); min: ratio of the two minimums",
         ));
     }
     Ok(())

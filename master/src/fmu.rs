@@ -5,7 +5,9 @@ use crate::MasterError;
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2};
-use fmi_rs::model_description::fmi2::{Causality, ModelDescription, ScalarVariable, VariableType};
+use fmi_rs::model_description::fmi2::{
+    Causality, ModelDescription, ScalarVariable, Variability, VariableType,
+};
 use fmu_archive::{Archive, Limits};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -60,6 +62,7 @@ pub struct VarInfo {
     pub value_reference: u32,
     pub kind: Option<Kind>,
     pub causality: Causality,
+    pub variability: Variability,
 }
 
 pub struct Fmu {
@@ -70,6 +73,16 @@ pub struct Fmu {
     pub instance: Arc<FMU2<CS>>,
     pub logger: Arc<CapturingLogger>,
     _unzipped: tempfile::TempDir,
+}
+
+fn info(v: &ScalarVariable) -> VarInfo {
+    VarInfo {
+        name: v.name.clone(),
+        value_reference: v.valueReference,
+        kind: kind_of(v),
+        causality: v.causality,
+        variability: v.variability,
+    }
 }
 
 fn kind_of(v: &ScalarVariable) -> Option<Kind> {
@@ -112,6 +125,15 @@ impl Fmu {
             return Err(fail(format!(
                 "modelDescription.xml has {md_bytes} bytes, more than the {MAX_MODEL_DESCRIPTION_BYTES} the master reads"
             )));
+        }
+        match fmi_rs::model_description::peek_fmi_version(&md_path) {
+            Ok(version) if version == "2.0" => {}
+            Ok(version) => {
+                return Err(fail(format!(
+                    "fmiVersion \"{version}\": the master runs FMI 2.0 Co-Simulation FMUs"
+                )));
+            }
+            Err(e) => return Err(fail(format!("invalid modelDescription.xml: {e}"))),
         }
         let model_description = ModelDescription::from_path(&md_path)
             .map_err(|e| fail(format!("invalid modelDescription.xml: {e}")))?;
@@ -176,12 +198,7 @@ impl Fmu {
             .modelVariables
             .iter()
             .find(|v| v.name == variable)
-            .map(|v| VarInfo {
-                name: v.name.clone(),
-                value_reference: v.valueReference,
-                kind: kind_of(v),
-                causality: v.causality,
-            })
+            .map(info)
             .ok_or_else(|| MasterError(format!("{} has no variable `{variable}`", self.name)))
     }
 
@@ -198,12 +215,7 @@ impl Fmu {
         self.model_description
             .modelVariables
             .iter()
-            .map(|v| VarInfo {
-                name: v.name.clone(),
-                value_reference: v.valueReference,
-                kind: kind_of(v),
-                causality: v.causality,
-            })
+            .map(info)
             .collect()
     }
 

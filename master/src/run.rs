@@ -272,7 +272,23 @@ impl System {
                     "component name '{name}' is used twice"
                 )));
             }
-            fmus.push(Fmu::load(name, path)?);
+            let fmu = Fmu::load(name, path)?;
+            // An FMU that may be instantiated once per process cannot be a component twice.
+            let once = fmu
+                .model_description
+                .coSimulation
+                .as_ref()
+                .is_some_and(|c| c.canBeInstantiatedOnlyOncePerProcess);
+            if let Some(other) = fmus
+                .iter()
+                .find(|f: &&Fmu| once && f.model_description.guid == fmu.model_description.guid)
+            {
+                return Err(MasterError(format!(
+                    "components '{}' and '{name}' are the same FMU ({}), which declares canBeInstantiatedOnlyOncePerProcess",
+                    other.name, fmu.model_description.modelName
+                )));
+            }
+            fmus.push(fmu);
         }
         let index = |name: &str| {
             fmus.iter().position(|f| f.name == name).ok_or_else(|| {

@@ -227,6 +227,11 @@ pub fn apply(fmus: &[Fmu], assignments: &[Assignment]) -> Result<(), MasterError
                 var.causality
             )));
         }
+        if var.variability == fmi_rs::model_description::fmi2::Variability::Constant {
+            return Err(MasterError(format!(
+                "{what} is a constant: its value cannot be set"
+            )));
+        }
         let kind = var.kind.ok_or_else(|| {
             MasterError(format!(
                 "{what} is a String variable, which the master does not set"

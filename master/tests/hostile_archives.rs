@@ -143,3 +143,62 @@ fn a_model_description_that_is_not_xml_is_refused() {
     let e = load_error(&fmu);
     assert!(e.contains("invalid modelDescription.xml"), "{e}");
 }
+
+/// The capability flags and the version the master relies on are read, not assumed.
+#[test]
+fn an_fmu_of_another_version_or_twice_against_its_flags_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = fmu_dir().join("controller.fmu");
+    let mut md = String::new();
+    zip::ZipArchive::new(fs::File::open(&fmu).unwrap())
+        .unwrap()
+        .by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut md)
+        .unwrap();
+    let v3 = fmu_with(
+        &fmu,
+        dir.path(),
+        &[(
+            "modelDescription.xml",
+            md.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"", 1)
+                .as_bytes(),
+            SimpleFileOptions::default(),
+        )],
+    );
+    let e = load_error(&v3);
+    assert!(
+        e.contains("fmiVersion \"3.0\": the master runs FMI 2.0 Co-Simulation FMUs"),
+        "{e}"
+    );
+    let sub = dir.path().join("once");
+    fs::create_dir(&sub).unwrap();
+    assert!(md.contains("canBeInstantiatedOnlyOncePerProcess=\"false\""));
+    let once = fmu_with(
+        &fmu,
+        &sub,
+        &[(
+            "modelDescription.xml",
+            md.replacen(
+                "canBeInstantiatedOnlyOncePerProcess=\"false\"",
+                "canBeInstantiatedOnlyOncePerProcess=\"true\"",
+                1,
+            )
+            .as_bytes(),
+            SimpleFileOptions::default(),
+        )],
+    );
+    let spec = SystemSpec {
+        components: vec![("first".into(), once.clone()), ("second".into(), once)],
+        connections: Vec::new(),
+    };
+    let e = match System::load(&spec) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.0,
+    };
+    assert!(
+        e.contains("components 'first' and 'second' are the same FMU")
+            && e.contains("canBeInstantiatedOnlyOncePerProcess"),
+        "{e}"
+    );
+}
