@@ -92,6 +92,7 @@ fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Ou
                     output_interval: INTERVAL,
                     csv: Some(csv.clone()),
                     progress: None,
+                    step_control: None,
                 },
             )
             .map_err(|e| e.0)

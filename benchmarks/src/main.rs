@@ -460,6 +460,7 @@ fn run_options(stop: f64, h: f64, csv: Option<PathBuf>) -> RunOptions {
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
         csv,
         progress: None,
+        step_control: None,
     }
 }
 

@@ -733,6 +733,7 @@ fn master_run(
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
         csv: csv.map(|p| p.to_path_buf()),
         progress: None,
+        step_control: None,
     };
     let (counts, summary) = counted(capture_after, || system.run(&assignments, &options));
     let summary = summary.expect("run");

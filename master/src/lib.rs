@@ -12,6 +12,7 @@ pub mod progress;
 pub mod reference;
 pub mod report;
 pub mod run;
+pub mod step_control;
 pub mod system;
 
 /// A failure the master reports to its user, with everything needed to act on it.

@@ -6,6 +6,7 @@ use cosim::check::{Tolerance, compare};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use cosim::report::{ReportInputs, ScenarioResult, write_report};
 use cosim::run::{RunOptions, System};
+use cosim::step_control::{Event, StepControl};
 use cosim::system::{Assignment, SystemSpec};
 use fmu_packer::system::{Family, SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
@@ -41,6 +42,8 @@ enum Command {
         sets: Sets,
         #[command(flatten)]
         output: Output,
+        #[command(flatten)]
+        step_control: StepControlArgs,
         #[command(flatten)]
         quiet: Quiet,
     },
@@ -174,6 +177,49 @@ struct Timing {
 }
 
 #[derive(Args)]
+struct StepControlArgs {
+    /// Control the communication step by its local error: each step is taken once and as
+    /// two half steps from the same state (every FMU set back with fmi2SetFMUstate), and
+    /// it is accepted when every connected signal agrees within TOL + TOL·|value|, else
+    /// retried shorter; --step is then the first step. Every FMU must declare
+    /// canGetAndSetFMUstate and canHandleVariableCommunicationStepSize
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true)]
+    step_control: Option<f64>,
+    /// The shortest controlled step in s (default: 1e-10)
+    #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true, requires = "step_control")]
+    min_step: Option<f64>,
+    /// The longest controlled step in s (default: none but the output interval)
+    #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true, requires = "step_control")]
+    max_step: Option<f64>,
+    /// Shorten the step that crosses a zero of this output so that it ends just after the
+    /// zero (e.g. environment.penetration: the contact onsets and lift-offs)
+    #[arg(long, value_name = "COMPONENT.OUTPUT", value_parser = event, requires = "step_control")]
+    event: Option<Event>,
+    /// How long after the zero the step ends at most, in s (default: 1e-7)
+    #[arg(long, value_name = "S", value_parser = positive, allow_hyphen_values = true, requires = "event")]
+    event_tolerance: Option<f64>,
+}
+
+impl StepControlArgs {
+    fn control(self) -> Option<StepControl> {
+        let mut control = StepControl::new(self.step_control?);
+        if let Some(h) = self.min_step {
+            control.min_step = h;
+        }
+        if let Some(h) = self.max_step {
+            control.max_step = h;
+        }
+        control.event = self.event.map(|mut e| {
+            if let Some(s) = self.event_tolerance {
+                e.tolerance = s;
+            }
+            e
+        });
+        Some(control)
+    }
+}
+
+#[derive(Args)]
 struct Sets {
     /// A parameter of one FMU, after the scenario's (repeatable)
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = assignment)]
@@ -221,6 +267,10 @@ fn assignment(text: &str) -> Result<Assignment, String> {
     Assignment::parse(text).map_err(|e| e.0)
 }
 
+fn event(text: &str) -> Result<Event, String> {
+    Event::parse(text).map_err(|e| e.0)
+}
+
 /// What the commands read, with every default filled in.
 struct Options {
     scenario: Option<&'static Scenario>,
@@ -240,6 +290,8 @@ struct Options {
     halving: bool,
     quiet: bool,
     interface_models: bool,
+    /// `run --step-control`: the step under error control.
+    step_control: Option<StepControl>,
 }
 
 impl Options {
@@ -261,6 +313,7 @@ impl Options {
             halving: true,
             quiet: false,
             interface_models: true,
+            step_control: None,
         }
     }
 
@@ -345,10 +398,30 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
             output_interval: o.output_interval,
             csv: Some(out.clone()),
             progress: (!o.quiet).then(|| cosim::progress::bar(&label, None)),
+            step_control: o.step_control.clone(),
         },
     )?;
+    let control = o.step_control.as_ref().map_or(String::new(), |c| {
+        format!(
+            " ({} rejected, {} discarded; {} rollbacks, {} fmi2DoStep calls{})",
+            summary.rejected,
+            summary.discarded,
+            summary.rollbacks,
+            summary.do_steps,
+            c.event.as_ref().map_or(String::new(), |e| format!(
+                "; {} zero crossings of {}.{}{}",
+                summary.events.len(),
+                e.component,
+                e.output,
+                summary
+                    .events
+                    .first()
+                    .map_or(String::new(), |t| format!(", the first at t = {t} s"))
+            ))
+        )
+    });
     eprintln!(
-        "{} steps, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
+        "{} steps{control}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
         summary.steps,
         summary.rows,
         summary.wall.as_secs_f64(),
@@ -654,12 +727,14 @@ fn main() -> ExitCode {
             stop,
             sets,
             output,
+            step_control,
             quiet,
         } => run(&Options {
             scenario: scenario.scenario,
             stop,
             sets: sets.sets,
             quiet: quiet.quiet,
+            step_control: step_control.control(),
             ..o.system(system).timing(timing).output(output)
         }),
         Command::Paper {

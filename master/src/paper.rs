@@ -121,6 +121,7 @@ fn run_job_in(
                 progress: job
                     .progress
                     .then(|| crate::progress::bar(&label(job), group)),
+                step_control: None,
             },
         )
         .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))

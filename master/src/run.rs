@@ -149,20 +149,40 @@ pub struct RunOptions {
     pub csv: Option<PathBuf>,
     /// The bar the run advances (`crate::progress::bar`); None runs silently.
     pub progress: Option<indicatif::ProgressBar>,
+    /// Error-controlled communication steps (`crate::step_control`), `step` being the
+    /// first one; None steps by `step` throughout.
+    pub step_control: Option<crate::step_control::StepControl>,
 }
 
 /// What a run did.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
+    /// Communication steps of the result (under step control: two half steps per
+    /// accepted step, see `crate::step_control`).
     pub steps: u64,
     pub rows: u64,
     pub wall: Duration,
     pub stop_time: f64,
+    /// Steps step control rejected for their error estimate (0 at a fixed step).
+    pub rejected: u64,
+    /// Steps retried smaller because an FMU answered `fmi2Discard` (0 at a fixed step).
+    pub discarded: u64,
+    /// Times every FMU was set back to its state at the start of a step.
+    pub rollbacks: u64,
+    /// `fmi2DoStep` calls, summed over the FMUs.
+    pub do_steps: u64,
+    /// Step ends placed on a zero crossing of the watched output (`--event`), in order.
+    pub events: Vec<f64>,
 }
 
 /// The hot path of every FMI call of a run: nothing but the status test.
 #[inline(always)]
-fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
+pub(crate) fn check(
+    fmu: &Fmu,
+    function: &str,
+    time: f64,
+    status: fmi2Status,
+) -> Result<(), MasterError> {
     if ok(status) {
         Ok(())
     } else {
@@ -173,7 +193,7 @@ fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(),
 /// What the run reports when an FMU call fails: time, FMU, status and its messages.
 #[cold]
 #[inline(never)]
-fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
+pub(crate) fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
     let messages = fmu.messages();
     MasterError(format!(
         "{} failed at t = {time}: {function} returned {status:?}{}\n{}",
@@ -348,7 +368,7 @@ impl System {
     }
 
     /// Transfers every connected value, round after round.
-    fn settle(&mut self, time: f64) -> Result<(), MasterError> {
+    pub(crate) fn settle(&mut self, time: f64) -> Result<(), MasterError> {
         let System {
             fmus,
             plan,
@@ -443,7 +463,7 @@ impl System {
         Ok(())
     }
 
-    fn record(
+    pub(crate) fn record(
         &self,
         time: f64,
         row: &mut [f64],
@@ -487,14 +507,18 @@ impl System {
         Ok(())
     }
 
-    /// Runs from start to stop with a fixed communication step. On failure the CSV keeps
-    /// the rows written so far and the error carries the time, the FMU's status and its
-    /// log messages.
+    /// Runs from start to stop with a fixed communication step, or under
+    /// `options.step_control` with error-controlled steps (`crate::step_control`). On
+    /// failure the CSV keeps the rows written so far and the error carries the time, the
+    /// FMU's status and its log messages.
     pub fn run(
         &mut self,
         assignments: &[Assignment],
         options: &RunOptions,
     ) -> Result<RunSummary, MasterError> {
+        if let Some(control) = &options.step_control {
+            return crate::step_control::run(self, assignments, options, control);
+        }
         let started = Instant::now();
         let RunOptions {
             start_time,
@@ -526,40 +550,8 @@ impl System {
             )));
         }
         let (steps, every) = (steps as u64, every as u64);
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2SetupExperiment",
-                start_time,
-                fmu.instance
-                    .setupExperiment(None, start_time, Some(stop_time)),
-            )?;
-        }
-        apply(&self.fmus, assignments)?;
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2EnterInitializationMode",
-                start_time,
-                fmu.instance.enterInitializationMode(),
-            )?;
-        }
-        self.settle(start_time)?;
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2ExitInitializationMode",
-                start_time,
-                fmu.instance.exitInitializationMode(),
-            )?;
-        }
-        let mut writer = match &options.csv {
-            Some(path) => Some(
-                CsvWriter::create(path, &self.headers)
-                    .map_err(|e| MasterError(format!("{}: {e}", path.display())))?,
-            ),
-            None => None,
-        };
+        self.initialize(assignments, start_time, stop_time)?;
+        let mut writer = self.writer(options)?;
         let mut row = vec![0.0; self.headers.len()];
         let (mut reals, mut ints) = (Vec::new(), Vec::new());
         let mut rows = 0;
@@ -613,8 +605,103 @@ impl System {
             rows,
             wall: started.elapsed(),
             stop_time,
+            rejected: 0,
+            discarded: 0,
+            rollbacks: 0,
+            do_steps: steps * self.fmus.len() as u64,
+            events: Vec::new(),
         })
     }
+
+    /// Sets up the experiment, applies the parameters and initializes every FMU with the
+    /// signals settled at the start: the same start for every way of stepping.
+    pub(crate) fn initialize(
+        &mut self,
+        assignments: &[Assignment],
+        start_time: f64,
+        stop_time: f64,
+    ) -> Result<(), MasterError> {
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2SetupExperiment",
+                start_time,
+                fmu.instance
+                    .setupExperiment(None, start_time, Some(stop_time)),
+            )?;
+        }
+        apply(&self.fmus, assignments)?;
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2EnterInitializationMode",
+                start_time,
+                fmu.instance.enterInitializationMode(),
+            )?;
+        }
+        self.settle(start_time)?;
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2ExitInitializationMode",
+                start_time,
+                fmu.instance.exitInitializationMode(),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The CSV writer of `options` (its header written), if it names a file.
+    pub(crate) fn writer(&self, options: &RunOptions) -> Result<Option<CsvWriter>, MasterError> {
+        options
+            .csv
+            .as_ref()
+            .map(|path| {
+                CsvWriter::create(path, &self.headers)
+                    .map_err(|e| MasterError(format!("{}: {e}", path.display())))
+            })
+            .transpose()
+    }
+
+    /// The connected Real values the settling reads, in the order of [`Self::connected`]:
+    /// the signals step control estimates its error on.
+    pub(crate) fn connected(&self) -> &[f64] {
+        &self.reals
+    }
+
+    /// "<component>.<output>" of each value of [`Self::connected`], for messages.
+    pub(crate) fn connected_names(&self) -> Vec<String> {
+        let mut names = vec![String::new(); self.reals.len()];
+        for op in &self.plan {
+            if let Op::Get {
+                fmu,
+                kind: Kind::Real,
+                refs,
+                at,
+            } = op
+            {
+                let f = &self.fmus[*fmu];
+                for (i, vr) in refs.iter().enumerate() {
+                    let name = f
+                        .model_description
+                        .modelVariables
+                        .iter()
+                        .find(|v| v.valueReference == *vr && kind_of_real(v))
+                        .map_or_else(|| format!("#{vr}"), |v| v.name.clone());
+                    names[at + i] = format!("{}.{name}", f.name);
+                }
+            }
+        }
+        names
+    }
+}
+
+/// Whether `v` is a Real (value references are unique per base type only).
+fn kind_of_real(v: &fmi_rs::model_description::fmi2::ScalarVariable) -> bool {
+    matches!(
+        v.variableType,
+        fmi_rs::model_description::fmi2::VariableType::Real { .. }
+    )
 }
 
 #[cfg(test)]

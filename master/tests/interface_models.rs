@@ -182,6 +182,7 @@ fn with_the_models_unconnected_the_robot_holds_its_inputs_bit_for_bit() {
                     output_interval: 1e-2,
                     csv: Some(csv.clone()),
                     progress: None,
+                    step_control: None,
                 },
             )
             .unwrap();

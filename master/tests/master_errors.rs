@@ -21,6 +21,7 @@ fn options(stop: f64) -> RunOptions {
         output_interval: 1e-3,
         csv: None,
         progress: None,
+        step_control: None,
     }
 }
 

@@ -1593,6 +1593,7 @@ fn singular_arm_configuration() {
             output_interval: 1e-3,
             csv: Some(csv.clone()),
             progress: None,
+            step_control: None,
         },
     );
     // The closed loop cannot hold the stretched arm (its commands through the damped
@@ -1685,6 +1686,7 @@ fn tip_far_inside_the_wall() {
             output_interval: 1e-3,
             csv: Some(csv.clone()),
             progress: None,
+            step_control: None,
         },
     );
     let table = cosim::csv::read(&csv).expect("the CSV");
@@ -1716,6 +1718,7 @@ fn master_refuses_non_finite_options_and_values() {
         output_interval: 1e-3,
         csv: None,
         progress: None,
+        step_control: None,
     };
     for step in [f64::NAN, f64::INFINITY, 0.0, -1e-5] {
         let e = system

@@ -50,6 +50,7 @@ fn options(csv: &Path) -> RunOptions {
         output_interval: INTERVAL,
         csv: Some(csv.to_path_buf()),
         progress: None,
+        step_control: None,
     }
 }
 

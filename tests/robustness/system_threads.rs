@@ -25,6 +25,7 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
                 output_interval: 1e-3,
                 csv: Some(csv.to_path_buf()),
                 progress: None,
+                step_control: None,
             },
         )
         .unwrap_or_else(|e| panic!("{}: {e}", csv.display()));

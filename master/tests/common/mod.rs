@@ -44,6 +44,7 @@ pub fn run(
                 output_interval: interval,
                 csv: Some(csv.clone()),
                 progress: None,
+                step_control: None,
             },
         )
         .unwrap();
