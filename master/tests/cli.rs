@@ -26,6 +26,11 @@ fn every_command_has_help_listing_its_options() {
                 "--set",
                 "--out",
                 "--held-inputs",
+                "--step-control",
+                "--min-step",
+                "--max-step",
+                "--event",
+                "--event-tolerance",
             ][..],
         ),
         ("paper", &["--results", "--jobs", "--no-halving", "--quiet"]),
@@ -78,6 +83,22 @@ fn bad_options_are_refused_in_one_form_with_status_2() {
         (
             &["run", "--set", "robot.L1"],
             "invalid value 'robot.L1' for '--set <COMPONENT.VARIABLE=VALUE>'",
+        ),
+        (
+            &["run", "--step-control", "-1e-5"],
+            "invalid value '-1e-5' for '--step-control <TOL>': expected a positive number",
+        ),
+        (
+            &["run", "--min-step", "1e-9"],
+            "the following required arguments were not provided:\n  --step-control <TOL>",
+        ),
+        (
+            &["run", "--step-control", "1e-5", "--event", "penetration"],
+            "invalid value 'penetration' for '--event <COMPONENT.OUTPUT>'",
+        ),
+        (
+            &["run", "--step-control", "1e-5", "--event-tolerance", "1e-6"],
+            "the following required arguments were not provided:\n  --event <COMPONENT.OUTPUT>",
         ),
         (
             &["converged", "--result", "x.csv"],
@@ -177,4 +198,39 @@ fn a_given_fmu_dir_is_never_rebuilt_into() {
         before,
         "nothing written into the user's directory"
     );
+}
+
+#[test]
+fn run_under_step_control_reports_its_steps_rejections_and_events() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("run.csv");
+    let out = cosim(&[
+        "run",
+        "--scenario",
+        "fixed-spring-damper",
+        "--held-inputs",
+        "--stop",
+        "1.36",
+        "--quiet",
+        "--fmu-dir",
+        fmu_packer::workspace_root().join("dist").to_str().unwrap(),
+        "--step-control",
+        "1e-4",
+        "--event",
+        "environment.penetration",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = text(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    for needle in [
+        " steps (",
+        " rejected, 0 discarded; ",
+        " rollbacks, ",
+        " fmi2DoStep calls; ",
+        " zero crossings of environment.penetration, the first at t = 1.3519",
+        ", 1361 rows in ",
+    ] {
+        assert!(stderr.contains(needle), "missing {needle:?} in {stderr}");
+    }
 }

@@ -9,6 +9,7 @@
 //! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
 use cosim::run::{RunOptions, System};
+use cosim::step_control::StepControl;
 use cosim::system::{Assignment, SystemSpec};
 use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
 use std::path::{Path, PathBuf};
@@ -159,6 +160,48 @@ fn the_fault_fmu_runs_clean_without_a_fault() {
     let summary = system.run(&fault(0), &o).expect("no fault, no failure");
     assert_eq!(summary.rows, 21);
     assert_rows_kept(&csv, 21);
+}
+
+/// Under step control (`cosim::step_control`) a discarded step is rolled back (the fault
+/// FMU out of its step-failed state through fmi2SetFMUstate) and retried at half its
+/// length: the run closes in on fault.time from below and stops only when the step would
+/// be shorter than the minimum, naming the FMU and keeping the rows before.
+#[test]
+fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("controlled.csv");
+    let mut system = System::load(&faulty_system()).expect("the system loads");
+    let min_step = 1e-9;
+    let o = RunOptions {
+        step: 1e-3,
+        step_control: Some(StepControl {
+            min_step,
+            ..StepControl::new(1e-4)
+        }),
+        ..options(&csv)
+    };
+    let e = match system.run(&fault(1), &o) {
+        Ok(summary) => panic!("the run went through: {summary:?}"),
+        Err(e) => e.0,
+    };
+    for needle in [
+        "step control: environment answered fmi2Discard to the step from t = ",
+        "injected fault: the step passes fault.time",
+        "cannot be halved below the minimum step 0.000000001 s (--min-step)",
+    ] {
+        assert!(e.contains(needle), "missing {needle:?} in:\n{e}");
+    }
+    let after = e.rsplit("and the step from t = ").next().expect("a time");
+    let t: f64 = after
+        .split_whitespace()
+        .next()
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no time in {e}"));
+    assert!(
+        t <= FAULT_TIME && t > FAULT_TIME - 1e3 * min_step,
+        "the last step started at {t}, the fault is at {FAULT_TIME}"
+    );
+    assert_rows_kept(&csv, ROWS_BEFORE);
 }
 
 /// A directory with the three FMUs as `cosim run --fmu-dir` wants them, the environment
