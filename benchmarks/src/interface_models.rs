@@ -4,11 +4,15 @@
 //! every contact event located) and the error of its standard deviation, for every input
 //! held at 1e-6 s and at 1e-3 s, and for the models at 1e-3 s in our master, FMPy's
 //! simulate_ssp (as shipped and with its start-up settled) and libcosim's fixed step;
-//! and libcosim's adaptive ECCO algorithm with every input held, at three tolerances.
+//! libcosim's adaptive ECCO algorithm with every input held, at three tolerances; and
+//! our master's error-controlled step (`cosim run --step-control`, `cosim::step_control`)
+//! with every input held and the contact events located, at three tolerances, with its
+//! rejected steps, rollbacks and fmi2DoStep calls and the error of its contact onset.
 
 use crate::harness::{Row, Stats, timed};
 use crate::{Config, Res, row};
 use cosim::run::{RunOptions, System};
+use cosim::step_control::{Event, StepControl};
 use cosim::system::{Assignment, SystemSpec};
 use fmu_packer::system::{Scenario, scenario};
 use std::path::Path;
@@ -70,8 +74,15 @@ fn std(x: &[f64]) -> f64 {
     (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
 }
 
-/// One configuration's result: (steps, wall seconds, the force).
-type Outcome = (u64, f64, Force);
+/// One configuration's result.
+struct Outcome {
+    /// Its steps, as a note ("2000 steps", or a controlled run's counts).
+    steps: String,
+    wall: f64,
+    force: Force,
+    /// The first contact onset it located (step control with `--event`).
+    onset: Option<f64>,
+}
 
 fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Outcome> {
     let spec = if models {
@@ -97,7 +108,52 @@ fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Ou
             )
             .map_err(|e| e.0)
     });
-    Ok((summary?.steps, wall, Force::read(&csv)?))
+    Ok(Outcome {
+        steps: format!("{} steps", summary?.steps),
+        wall,
+        force: Force::read(&csv)?,
+        onset: None,
+    })
+}
+
+/// Our master under step control at `tolerance`, every input held, the contact onsets
+/// and lift-offs located (`--event environment.penetration`).
+fn controlled(cfg: &Config, sc: &Scenario, tolerance: f64, dir: &Path) -> Res<Outcome> {
+    let csv = dir.join(format!("cosim-controlled-{tolerance:e}.csv"));
+    let (wall, summary) = timed(|| -> Res<_> {
+        let mut system = System::load(&SystemSpec::paper_held(&cfg.dist)).map_err(|e| e.0)?;
+        system
+            .run(
+                &Assignment::of_scenario(sc),
+                &RunOptions {
+                    start_time: 0.0,
+                    stop_time: sc.stop_time,
+                    step: 1e-3,
+                    output_interval: INTERVAL,
+                    csv: Some(csv.clone()),
+                    progress: None,
+                    step_control: Some(StepControl {
+                        event: Some(Event::parse("environment.penetration").map_err(|e| e.0)?),
+                        ..StepControl::new(tolerance)
+                    }),
+                },
+            )
+            .map_err(|e| e.0)
+    });
+    let s = summary?;
+    Ok(Outcome {
+        steps: format!(
+            "{} steps ({} rejected), {} rollbacks, {} fmi2DoStep calls over the 3 FMUs, {} events located",
+            s.steps,
+            s.rejected,
+            s.rollbacks,
+            s.do_steps,
+            s.events.len()
+        ),
+        wall,
+        force: Force::read(&csv)?,
+        onset: s.events.first().copied(),
+    })
 }
 
 fn peer(cfg: &Config, sc: &Scenario, master: &str, h: f64, dir: &Path) -> Res<Outcome> {
@@ -128,7 +184,12 @@ fn peer(cfg: &Config, sc: &Scenario, master: &str, h: f64, dir: &Path) -> Res<Ou
     let [steps, wall] = f[..] else {
         return Err(format!("accuracy_peers.py {master} printed '{text}'"));
     };
-    Ok((steps as u64, wall, Force::read(&csv)?))
+    Ok(Outcome {
+        steps: format!("{} steps", steps as u64),
+        wall,
+        force: Force::read(&csv)?,
+        onset: None,
+    })
 }
 
 pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
@@ -216,19 +277,41 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         // The FMPy budget: fixed-rigid, 2 s at 1 ms, the whole call.
         let rigid = scenario("fixed-rigid").ok_or("no scenario")?;
         for master in ["fmpy", "fmpy-settled"] {
-            let (steps, wall, _) = peer(cfg, rigid, master, 1e-3, dir.path())?;
+            let Outcome { steps, wall, .. } = peer(cfg, rigid, master, 1e-3, dir.path())?;
             rows.push(row(
                 S,
                 format!("fixed-rigid, {master}, models, h = 1e-3 s, 2 s: wall of simulate_ssp"),
                 "s",
                 Stats::of(vec![wall], 1),
                 crate::harness::Budget::at_most(0.5),
-                format!("{steps} steps; the whole call (read_ssd, unzip, instantiate, steps, result array), 1 run"),
+                format!("{steps}; the whole call (read_ssd, unzip, instantiate, steps, result array), 1 run"),
             ));
         }
     }
+    // Step control's tolerance is its accuracy knob (ECCO's rows above, with the same
+    // inputs held, for comparison).
+    let tolerances: &[f64] = if cfg.quick {
+        &[1e-5]
+    } else {
+        &[1e-4, 1e-5, 1e-6]
+    };
+    for &tolerance in tolerances {
+        runs.push((
+            format!("cosim --step-control, inputs held, tolerance {tolerance:e}"),
+            controlled(cfg, sc, tolerance, dir.path()),
+        ));
+    }
+    let first_onset = column("robot.event.firstOnset")?
+        .last()
+        .copied()
+        .ok_or("an empty reference")?;
     for (label, outcome) in runs {
-        let (steps, wall, force) = outcome?;
+        let Outcome {
+            steps,
+            wall,
+            force,
+            onset,
+        } = outcome?;
         let (max, off_edge, std_error) = force.errors(&fx, &edge)?;
         let one = |x: f64| Stats::of(vec![x], 1);
         rows.push(row(
@@ -237,7 +320,7 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             "s",
             one(wall),
             None,
-            format!("{steps} steps, 1 run; loading included"),
+            format!("{steps}, 1 run; loading included"),
         ));
         rows.push(row(
             S,
@@ -266,6 +349,16 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             None,
             format!("reference fx std {:.6} N", std(&fx)),
         ));
+        if let Some(onset) = onset {
+            rows.push(row(
+                S,
+                format!("{SCENARIO}, {label}: |first onset − reference's|"),
+                "µs",
+                one(1e6 * (onset - first_onset).abs()),
+                None,
+                format!("reference onset {first_onset:.9} s, this run's {onset:.9} s"),
+            ));
+        }
     }
     Ok(())
 }

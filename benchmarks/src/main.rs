@@ -64,7 +64,7 @@ const SECTIONS: &[(&str, &str)] = &[
     ),
     (
         "interface-models",
-        "fixed-spring-damper against the converged answer: inputs held at 1e-6 s and 1e-3 s, the interface models at 1e-3 s in cosim, FMPy and libcosim",
+        "fixed-spring-damper against the converged answer: inputs held at 1e-6 s and 1e-3 s, the interface models at 1e-3 s in cosim, FMPy and libcosim, held inputs under libcosim's ECCO and under cosim --step-control",
     ),
     (
         "paper-command",
