@@ -5,6 +5,7 @@
 pub mod check;
 pub mod csv;
 pub mod fmu;
+pub mod loops;
 pub mod monolithic;
 pub mod order;
 pub mod paper;

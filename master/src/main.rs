@@ -3,6 +3,7 @@
 use clap::{Args, Parser, Subcommand};
 use cosim::MasterError;
 use cosim::check::{Tolerance, compare};
+use cosim::loops::{LoopSettings, Loops};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use cosim::report::{ReportInputs, ScenarioResult, write_report};
 use cosim::run::{RunOptions, System};
@@ -44,6 +45,8 @@ enum Command {
         output: Output,
         #[command(flatten)]
         step_control: StepControlArgs,
+        #[command(flatten)]
+        loops: LoopArgs,
         #[command(flatten)]
         quiet: Quiet,
     },
@@ -219,6 +222,56 @@ impl StepControlArgs {
     }
 }
 
+/// What `--loops` does with an algebraic loop.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LoopPolicy {
+    /// Refuse the system, naming the loop's variables
+    Refuse,
+    /// Iterate the loop's connections to a consistent solution at every communication
+    /// point (Newton with the feedthrough Jacobian, fixed-point iteration as fallback)
+    Solve,
+}
+
+#[derive(Args)]
+struct LoopArgs {
+    /// What to do with an algebraic loop (outputs that depend directly on each other's
+    /// inputs around a cycle of connections) (default: refuse)
+    #[arg(long, value_name = "POLICY", value_enum)]
+    loops: Option<LoopPolicy>,
+    /// A loop is settled when every connection's |output − input| ≤ TOL · (1 + |input|)
+    /// (default: 1e-10)
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true, requires = "loops")]
+    loop_tolerance: Option<f64>,
+    /// Iterations per loop and communication point before the run stops (default: 50)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "loops")]
+    loop_iterations: Option<u32>,
+}
+
+impl LoopArgs {
+    fn loops(self) -> Result<Loops, MasterError> {
+        match self.loops.unwrap_or(LoopPolicy::Refuse) {
+            LoopPolicy::Refuse
+                if self.loop_tolerance.is_some() || self.loop_iterations.is_some() =>
+            {
+                Err(MasterError(
+                    "--loop-tolerance and --loop-iterations need --loops solve".to_owned(),
+                ))
+            }
+            LoopPolicy::Refuse => Ok(Loops::Refuse),
+            LoopPolicy::Solve => {
+                let mut settings = LoopSettings::default();
+                if let Some(t) = self.loop_tolerance {
+                    settings.tolerance = t;
+                }
+                if let Some(n) = self.loop_iterations {
+                    settings.max_iterations = n as usize;
+                }
+                Ok(Loops::Solve(settings))
+            }
+        }
+    }
+}
+
 #[derive(Args)]
 struct Sets {
     /// A parameter of one FMU, after the scenario's (repeatable)
@@ -292,6 +345,8 @@ struct Options {
     interface_models: bool,
     /// `run --step-control`: the step under error control.
     step_control: Option<StepControl>,
+    /// `run --loops`: algebraic loops refused or solved.
+    loops: Loops,
 }
 
 impl Options {
@@ -314,6 +369,7 @@ impl Options {
             quiet: false,
             interface_models: true,
             step_control: None,
+            loops: Loops::Refuse,
         }
     }
 
@@ -380,7 +436,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
     } else {
         SystemSpec::paper_held(&o.fmu_dir)
     };
-    let mut system = System::load(&spec)?;
+    let mut system = System::load_with(&spec, o.loops)?;
     let mut assignments = o.scenario.map(Assignment::of_scenario).unwrap_or_default();
     assignments.extend(o.sets.iter().cloned());
     let stop = o.stop.or(o.scenario.map(|s| s.stop_time)).unwrap_or(2.0);
@@ -728,14 +784,18 @@ fn main() -> ExitCode {
             sets,
             output,
             step_control,
+            loops,
             quiet,
-        } => run(&Options {
-            scenario: scenario.scenario,
-            stop,
-            sets: sets.sets,
-            quiet: quiet.quiet,
-            step_control: step_control.control(),
-            ..o.system(system).timing(timing).output(output)
+        } => loops.loops().and_then(|loops| {
+            run(&Options {
+                scenario: scenario.scenario,
+                stop,
+                sets: sets.sets,
+                quiet: quiet.quiet,
+                step_control: step_control.control(),
+                loops,
+                ..o.system(system).timing(timing).output(output)
+            })
         }),
         Command::Paper {
             fmus,

@@ -22,19 +22,7 @@ pub fn rounds(
     depends: &dyn Fn(usize, &str) -> Vec<String>,
     names: &[String],
 ) -> Result<Vec<Vec<usize>>, MasterError> {
-    // prerequisites[i]: links whose destination input feeds link i's source output.
-    let prerequisites: Vec<Vec<usize>> = links
-        .iter()
-        .map(|link| {
-            let inputs = depends(link.from.0, &link.from.1);
-            links
-                .iter()
-                .enumerate()
-                .filter(|(_, other)| other.to.0 == link.from.0 && inputs.contains(&other.to.1))
-                .map(|(j, _)| j)
-                .collect()
-        })
-        .collect();
+    let prerequisites = prerequisites(links, depends);
     let mut done = vec![false; links.len()];
     let mut rounds = Vec::new();
     while done.iter().any(|d| !d) {
@@ -59,6 +47,130 @@ pub fn rounds(
         rounds.push(ready);
     }
     Ok(rounds)
+}
+
+/// One step of the settling sequence when algebraic loops are solved: links to transfer
+/// as they are, or the links of one loop to iterate together (`crate::loops`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Round(Vec<usize>),
+    Loop(Vec<usize>),
+}
+
+/// Like [`rounds`], but a cycle is not refused: the links of each strongly connected
+/// set of the dependency graph (a loop, or several loops sharing links) become one
+/// [`Stage::Loop`], placed once every link that feeds it from outside is transferred;
+/// the links that depend on a loop follow it.
+pub fn stages(links: &[Link], depends: &dyn Fn(usize, &str) -> Vec<String>) -> Vec<Stage> {
+    let prerequisites = prerequisites(links, depends);
+    let component = strongly_connected(&prerequisites);
+    let count = component.iter().copied().max().map_or(0, |c| c + 1);
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); count];
+    for (i, &c) in component.iter().enumerate() {
+        members[c].push(i);
+    }
+    let looped: Vec<bool> = (0..count)
+        .map(|c| members[c].len() > 1 || members[c].iter().any(|&i| prerequisites[i].contains(&i)))
+        .collect();
+    let mut done = vec![false; links.len()];
+    let mut stages = Vec::new();
+    while done.iter().any(|d| !d) {
+        // Whether every prerequisite of link i outside its own component is done.
+        let ready = |i: usize, done: &[bool]| {
+            prerequisites[i]
+                .iter()
+                .all(|&j| done[j] || component[j] == component[i])
+        };
+        let singles: Vec<usize> = (0..links.len())
+            .filter(|&i| !done[i] && !looped[component[i]] && ready(i, &done))
+            .collect();
+        let loops: Vec<usize> = (0..count)
+            .filter(|&c| looped[c] && members[c].iter().all(|&i| !done[i] && ready(i, &done)))
+            .collect();
+        assert!(
+            !singles.is_empty() || !loops.is_empty(),
+            "the components of a graph form no cycle"
+        );
+        if !singles.is_empty() {
+            for &i in &singles {
+                done[i] = true;
+            }
+            stages.push(Stage::Round(singles));
+        }
+        for c in loops {
+            for &i in &members[c] {
+                done[i] = true;
+            }
+            stages.push(Stage::Loop(members[c].clone()));
+        }
+    }
+    stages
+}
+
+/// prerequisites[i]: the links whose destination input feeds link i's source output.
+fn prerequisites(links: &[Link], depends: &dyn Fn(usize, &str) -> Vec<String>) -> Vec<Vec<usize>> {
+    links
+        .iter()
+        .map(|link| {
+            let inputs = depends(link.from.0, &link.from.1);
+            links
+                .iter()
+                .enumerate()
+                .filter(|(_, other)| other.to.0 == link.from.0 && inputs.contains(&other.to.1))
+                .map(|(j, _)| j)
+                .collect()
+        })
+        .collect()
+}
+
+/// The strongly connected component of each node of the graph `edges` (Tarjan's
+/// algorithm, iterative so that no graph is too deep for the stack), numbered from 0.
+fn strongly_connected(edges: &[Vec<usize>]) -> Vec<usize> {
+    const NONE: usize = usize::MAX;
+    let n = edges.len();
+    let (mut index, mut low, mut component) = (vec![NONE; n], vec![0; n], vec![NONE; n]);
+    let (mut on_stack, mut stack) = (vec![false; n], Vec::new());
+    let (mut next_index, mut next_component) = (0, 0);
+    for root in 0..n {
+        if index[root] != NONE {
+            continue;
+        }
+        // (node, position in its edge list)
+        let mut calls = vec![(root, 0)];
+        while let Some(&mut (v, ref mut k)) = calls.last_mut() {
+            if *k == 0 {
+                index[v] = next_index;
+                low[v] = next_index;
+                next_index += 1;
+                stack.push(v);
+                on_stack[v] = true;
+            }
+            if let Some(&w) = edges[v].get(*k) {
+                *k += 1;
+                if index[w] == NONE {
+                    calls.push((w, 0));
+                } else if on_stack[w] {
+                    low[v] = low[v].min(index[w]);
+                }
+                continue;
+            }
+            calls.pop();
+            if let Some(&(parent, _)) = calls.last() {
+                low[parent] = low[parent].min(low[v]);
+            }
+            if low[v] == index[v] {
+                while let Some(w) = stack.pop() {
+                    on_stack[w] = false;
+                    component[w] = next_component;
+                    if w == v {
+                        break;
+                    }
+                }
+                next_component += 1;
+            }
+        }
+    }
+    component
 }
 
 /// One cycle among the links not yet done, as link indices in order.
@@ -163,6 +275,90 @@ mod tests {
         );
         assert!(err.contains("controller.tau1 -> robot.tau1"), "{err}");
         assert!(!err.contains("tip.x"), "only the loop is named: {err}");
+    }
+
+    /// The wrist sensor of MODEL.md §2.3 if it saw the acceleration: sensor.fx depends on
+    /// tau1, closing sensor -> controller -> torque -> robot.
+    fn looped_depends(component: usize, output: &str) -> Vec<String> {
+        if component == 0 && output == "sensor.fx" {
+            vec!["tau1".to_owned()]
+        } else {
+            paper_depends(component, output)
+        }
+    }
+
+    #[test]
+    fn a_loop_becomes_one_stage_between_what_feeds_it_and_what_it_feeds() {
+        let links = vec![
+            link(0, "sensor.fx", 2, "force.fx"),
+            link(2, "tau1", 0, "tau1"),
+            link(0, "tip.x", 1, "tip.x"),
+            link(1, "force.fx", 0, "contact.fx"),
+            link(0, "q1", 2, "q1"),
+        ];
+        let s = stages(&links, &looped_depends);
+        // tip and q first (states), then the force (from the tip), then the loop; nothing
+        // depends on the loop here.
+        assert_eq!(
+            s,
+            vec![
+                Stage::Round(vec![2, 4]),
+                Stage::Round(vec![3]),
+                Stage::Loop(vec![0, 1]),
+            ]
+        );
+        // Without loops the stages are the rounds.
+        let plain = stages(&paper_links(), &paper_depends);
+        let r = rounds(&paper_links(), &paper_depends, &names()).unwrap();
+        assert_eq!(plain, r.into_iter().map(Stage::Round).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn links_fed_by_a_loop_follow_it_and_two_loops_stay_apart() {
+        // Loop A: 0.y <-> 1.u (links 0, 1); loop B: 2.y <-> 3.u (links 3, 4), fed by loop
+        // A through link 2 (1.z -> 2.w, z depending on 1.u, 2.y on 2.w).
+        let depends = |c: usize, output: &str| -> Vec<String> {
+            let v = |s: &[&str]| s.iter().map(|x| x.to_string()).collect();
+            match (c, output) {
+                (0, "y") | (1, "y") | (1, "z") | (3, "y") => v(&["u"]),
+                (2, "y") => v(&["u", "w"]),
+                _ => vec![],
+            }
+        };
+        let links = vec![
+            link(0, "y", 1, "u"),
+            link(1, "y", 0, "u"),
+            link(1, "z", 2, "w"),
+            link(2, "y", 3, "u"),
+            link(3, "y", 2, "u"),
+        ];
+        assert_eq!(
+            stages(&links, &depends),
+            vec![
+                Stage::Loop(vec![0, 1]),
+                Stage::Round(vec![2]),
+                Stage::Loop(vec![3, 4]),
+            ]
+        );
+    }
+
+    #[test]
+    fn an_output_fed_by_its_own_input_is_a_loop_of_one() {
+        let depends = |_: usize, _: &str| vec!["u".to_owned()];
+        let links = vec![link(0, "y", 0, "u")];
+        assert_eq!(stages(&links, &depends), vec![Stage::Loop(vec![0])]);
+        assert!(rounds(&links, &depends, &names()).is_err());
+    }
+
+    #[test]
+    fn strongly_connected_components_of_a_small_graph() {
+        // 0 -> 1 -> 2 -> 0, 3 -> 2, 4 alone.
+        let c = strongly_connected(&[vec![1], vec![2], vec![0], vec![2], vec![]]);
+        assert_eq!(c[0], c[1]);
+        assert_eq!(c[1], c[2]);
+        assert_ne!(c[3], c[0]);
+        assert_ne!(c[4], c[0]);
+        assert_ne!(c[3], c[4]);
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use crate::MasterError;
 use crate::csv::CsvWriter;
 use crate::fmu::{Fmu, Kind, ok};
+use crate::loops::{LoopPlan, Loops, Torn};
 use crate::order::{self, Link};
 use crate::system::{Assignment, SystemSpec, apply};
 use fmi_rs::fmi2::types::fmi2Status;
@@ -41,13 +42,27 @@ enum Op {
         gathered: Vec<f64>,
         gathered_ints: Vec<i32>,
     },
+    /// Settle algebraic loop `index` (`crate::loops`), its outputs into the Real buffer
+    /// at `at..at + len`.
+    Loop { index: usize, at: usize, len: usize },
+}
+
+/// A step of the settling sequence before it is compiled: the moves of a round, or an
+/// algebraic loop (which FMUs it involves, how many connections it tears).
+enum Stage {
+    Round(Vec<Move>),
+    Loop {
+        index: usize,
+        fmus: Vec<usize>,
+        len: usize,
+    },
 }
 
 /// The rounds as a call sequence: one get per source and type and round; the writes to
 /// a destination are deferred until just before it is read again or the step, so each
 /// FMU takes all its inputs of a communication point in as few calls as the dependencies
 /// allow (the controller's joint values and force in one `fmi2SetReal`).
-fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
+fn compile(stages: &[Stage], fmu_count: usize) -> (Vec<Op>, usize, usize) {
     let mut ops = Vec::new();
     let (mut real_len, mut int_len) = (0, 0);
     // Pending writes per (destination, type): (value references, buffer positions).
@@ -83,7 +98,23 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
             });
         }
     };
-    for round in rounds {
+    for stage in stages {
+        let round = match stage {
+            Stage::Round(round) => round,
+            Stage::Loop { index, fmus, len } => {
+                // The loop's FMUs take every pending input before it is iterated.
+                for &fmu in fmus {
+                    flush(&mut ops, &mut pending, fmu);
+                }
+                ops.push(Op::Loop {
+                    index: *index,
+                    at: real_len,
+                    len: *len,
+                });
+                real_len += len;
+                continue;
+            }
+        };
         for m in round {
             flush(&mut ops, &mut pending, m.from);
             let len = if m.kind == Kind::Real {
@@ -129,6 +160,9 @@ struct Recorded {
 /// A loaded, connected system ready to run.
 pub struct System {
     pub fmus: Vec<Fmu>,
+    /// The algebraic loops solved at each communication point (none unless loaded with
+    /// [`Loops::Solve`]).
+    loops: Vec<LoopPlan>,
     /// The settling calls of a communication point (see [`order::rounds`] and [`compile`]).
     plan: Vec<Op>,
     /// The values read by `plan`, per type.
@@ -217,8 +251,14 @@ pub(crate) fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) 
 }
 
 impl System {
-    /// Loads every FMU of `spec` and plans the settling order from the connections.
+    /// Loads every FMU of `spec` and plans the settling order from the connections; an
+    /// algebraic loop is refused.
     pub fn load(spec: &SystemSpec) -> Result<System, MasterError> {
+        Self::load_with(spec, Loops::Refuse)
+    }
+
+    /// [`System::load`], with algebraic loops refused or solved as `loops` says.
+    pub fn load_with(spec: &SystemSpec, loops: Loops) -> Result<System, MasterError> {
         let mut fmus = Vec::new();
         for (name, path) in &spec.components {
             if fmus.iter().any(|f: &Fmu| &f.name == name) {
@@ -281,52 +321,96 @@ impl System {
         }
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
         let depends = |c: usize, output: &str| fmus[c].dependencies(output);
-        let plan = order::rounds(&links, &depends, &names)?;
-        let rounds = plan
-            .iter()
-            .map(|round| {
-                // One read per source and type, then one write per destination.
-                let mut moves: Vec<Move> = Vec::new();
-                let mut pairs: Vec<Pair> = Vec::new();
-                for &i in round {
-                    let (kind, from_ref, to_ref) = kinds[i];
-                    let (from, to) = (links[i].from.0, links[i].to.0);
-                    match pairs
-                        .iter_mut()
-                        .find(|p| p.0 == from && p.1 == to && p.2 == kind)
-                    {
-                        Some(p) => p.3.push((from_ref, to_ref)),
-                        None => pairs.push((from, to, kind, vec![(from_ref, to_ref)])),
+        let plan = match loops {
+            Loops::Refuse => order::rounds(&links, &depends, &names)?
+                .into_iter()
+                .map(order::Stage::Round)
+                .collect(),
+            Loops::Solve(_) => order::stages(&links, &depends),
+        };
+        let moves_of = |round: &Vec<usize>| {
+            // One read per source and type, then one write per destination.
+            let mut moves: Vec<Move> = Vec::new();
+            let mut pairs: Vec<Pair> = Vec::new();
+            for &i in round {
+                let (kind, from_ref, to_ref) = kinds[i];
+                let (from, to) = (links[i].from.0, links[i].to.0);
+                match pairs
+                    .iter_mut()
+                    .find(|p| p.0 == from && p.1 == to && p.2 == kind)
+                {
+                    Some(p) => p.3.push((from_ref, to_ref)),
+                    None => pairs.push((from, to, kind, vec![(from_ref, to_ref)])),
+                }
+            }
+            for (from, to, kind, refs) in pairs {
+                let m = match moves
+                    .iter_mut()
+                    .position(|m| m.from == from && m.kind == kind)
+                {
+                    Some(j) => &mut moves[j],
+                    None => {
+                        moves.push(Move {
+                            kind,
+                            from,
+                            from_refs: Vec::new(),
+                            targets: Vec::new(),
+                        });
+                        moves.last_mut().expect("just pushed")
                     }
-                }
-                for (from, to, kind, refs) in pairs {
-                    let m = match moves
-                        .iter_mut()
-                        .position(|m| m.from == from && m.kind == kind)
-                    {
-                        Some(j) => &mut moves[j],
-                        None => {
-                            moves.push(Move {
-                                kind,
-                                from,
-                                from_refs: Vec::new(),
-                                targets: Vec::new(),
-                            });
-                            moves.last_mut().expect("just pushed")
-                        }
+                };
+                let start = m.from_refs.len();
+                m.from_refs.extend(refs.iter().map(|r| r.0));
+                m.targets.push((
+                    to,
+                    refs.iter().map(|r| r.1).collect(),
+                    start..m.from_refs.len(),
+                ));
+            }
+            moves
+        };
+        let mut loop_plans = Vec::new();
+        let mut stages = Vec::new();
+        for stage in &plan {
+            match stage {
+                order::Stage::Round(round) => stages.push(Stage::Round(moves_of(round))),
+                order::Stage::Loop(members) => {
+                    let Loops::Solve(settings) = loops else {
+                        unreachable!("loops are refused by order::rounds")
                     };
-                    let start = m.from_refs.len();
-                    m.from_refs.extend(refs.iter().map(|r| r.0));
-                    m.targets.push((
-                        to,
-                        refs.iter().map(|r| r.1).collect(),
-                        start..m.from_refs.len(),
-                    ));
+                    let port = |(c, v): &(usize, String)| format!("{}.{v}", names[*c]);
+                    let mut torn = Vec::new();
+                    for &i in members {
+                        let (kind, from_ref, to_ref) = kinds[i];
+                        let name = format!("{} -> {}", port(&links[i].from), port(&links[i].to));
+                        if kind != Kind::Real {
+                            return Err(MasterError(format!(
+                                "algebraic loop through {name}: a {} connection, and only Real loops are solved",
+                                kind.name()
+                            )));
+                        }
+                        torn.push(Torn {
+                            from: links[i].from.0,
+                            from_ref,
+                            to: links[i].to.0,
+                            to_ref,
+                            name,
+                        });
+                    }
+                    let mut involved: Vec<usize> =
+                        torn.iter().flat_map(|t| [t.from, t.to]).collect();
+                    involved.sort_unstable();
+                    involved.dedup();
+                    stages.push(Stage::Loop {
+                        index: loop_plans.len(),
+                        fmus: involved,
+                        len: torn.len(),
+                    });
+                    loop_plans.push(LoopPlan::new(torn, settings, &fmus));
                 }
-                moves
-            })
-            .collect::<Vec<Vec<Move>>>();
-        let (plan, real_len, int_len) = compile(&rounds, fmus.len());
+            }
+        }
+        let (plan, real_len, int_len) = compile(&stages, fmus.len());
         let mut headers = Vec::new();
         let mut recorded = Vec::new();
         for (i, fmu) in fmus.iter().enumerate() {
@@ -359,6 +443,7 @@ impl System {
         }
         Ok(System {
             fmus,
+            loops: loop_plans,
             plan,
             reals: vec![0.0; real_len],
             ints: vec![0; int_len],
@@ -371,6 +456,7 @@ impl System {
     pub(crate) fn settle(&mut self, time: f64) -> Result<(), MasterError> {
         let System {
             fmus,
+            loops,
             plan,
             reals,
             ints,
@@ -378,6 +464,9 @@ impl System {
         } = self;
         for op in plan.iter_mut() {
             match op {
+                Op::Loop { index, at, len } => {
+                    loops[*index].settle(fmus, time, &mut reals[*at..*at + *len])?;
+                }
                 Op::Get {
                     fmu,
                     kind,
@@ -691,6 +780,12 @@ impl System {
                     names[at + i] = format!("{}.{name}", f.name);
                 }
             }
+            if let Op::Loop { index, at, .. } = op {
+                for (i, name) in self.loops[*index].names().enumerate() {
+                    let source = name.split(" -> ").next().unwrap_or(name);
+                    names[at + i] = source.to_owned();
+                }
+            }
         }
         names
     }
@@ -727,6 +822,7 @@ mod tests {
                 Op::Get { fmu, refs, at, .. } => {
                     ("get", *fmu, refs.clone(), (*at..*at + refs.len()).collect())
                 }
+                Op::Loop { .. } => unreachable!("no loops in these plans"),
                 Op::Set {
                     fmu,
                     refs,
@@ -758,7 +854,8 @@ mod tests {
             vec![get(0, &[40, 41], &[(1, &[4, 5], 0..2)])],
             vec![get(1, &[7, 8], &[(0, &[32, 33], 0..2)])],
         ];
-        let (plan, reals, ints) = compile(&rounds, 3);
+        let stages: Vec<Stage> = rounds.into_iter().map(Stage::Round).collect();
+        let (plan, reals, ints) = compile(&stages, 3);
         assert_eq!((reals, ints), (14, 0));
         assert_eq!(
             describe(&plan),

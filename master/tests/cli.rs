@@ -31,6 +31,9 @@ fn every_command_has_help_listing_its_options() {
                 "--max-step",
                 "--event",
                 "--event-tolerance",
+                "--loops",
+                "--loop-tolerance",
+                "--loop-iterations",
             ][..],
         ),
         ("paper", &["--results", "--jobs", "--no-halving", "--quiet"]),
@@ -99,6 +102,14 @@ fn bad_options_are_refused_in_one_form_with_status_2() {
         (
             &["run", "--step-control", "1e-5", "--event-tolerance", "1e-6"],
             "the following required arguments were not provided:\n  --event <COMPONENT.OUTPUT>",
+        ),
+        (
+            &["run", "--loops", "maybe"],
+            "invalid value 'maybe' for '--loops <POLICY>'",
+        ),
+        (
+            &["run", "--loop-tolerance", "1e-8"],
+            "the following required arguments were not provided:\n  --loops <POLICY>",
         ),
         (
             &["converged", "--result", "x.csv"],
