@@ -64,7 +64,7 @@ const SECTIONS: &[(&str, &str)] = &[
     ),
     (
         "interface-models",
-        "fixed-spring-damper against the converged answer: inputs held at 1e-6 s and 1e-3 s, the interface models at 1e-3 s in cosim, FMPy and libcosim",
+        "fixed-spring-damper against the converged answer: inputs held at 1e-6 s and 1e-3 s, the interface models at 1e-3 s in cosim, FMPy and libcosim, held inputs under libcosim's ECCO and under cosim --step-control",
     ),
     (
         "paper-command",
@@ -460,6 +460,7 @@ fn run_options(stop: f64, h: f64, csv: Option<PathBuf>) -> RunOptions {
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
         csv,
         progress: None,
+        step_control: None,
     }
 }
 
@@ -498,6 +499,7 @@ fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, Ru
             parameter_set: ParameterSetChoice::Named(sc.name.to_owned()),
             fmus: Vec::new(),
             leave_out: cosim::paper::interface_model_inputs(),
+            loops: cosim::loops::Loops::Refuse,
         },
     )
     .map_err(|e| e.0)?;

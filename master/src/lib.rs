@@ -5,6 +5,7 @@
 pub mod check;
 pub mod csv;
 pub mod fmu;
+pub mod loops;
 pub mod monolithic;
 pub mod order;
 pub mod paper;
@@ -13,6 +14,7 @@ pub mod reference;
 pub mod report;
 pub mod run;
 pub mod ssp;
+pub mod step_control;
 pub mod system;
 
 /// A failure the master reports to its user, with everything needed to act on it.

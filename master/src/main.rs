@@ -3,9 +3,11 @@
 use clap::{Args, Parser, Subcommand};
 use cosim::MasterError;
 use cosim::check::{Tolerance, compare};
+use cosim::loops::{LoopSettings, Loops};
 use cosim::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use cosim::report::{ReportInputs, ScenarioResult, write_report};
 use cosim::run::{Recording, RunOptions};
+use cosim::step_control::{Event, StepControl};
 use cosim::system::Assignment;
 use fmu_packer::system::{Family, SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
@@ -57,6 +59,10 @@ enum Command {
         sets: Sets,
         #[command(flatten)]
         output: Output,
+        #[command(flatten)]
+        step_control: StepControlArgs,
+        #[command(flatten)]
+        loops: LoopArgs,
         #[command(flatten)]
         quiet: Quiet,
     },
@@ -198,6 +204,99 @@ struct Timing {
 }
 
 #[derive(Args)]
+struct StepControlArgs {
+    /// Control the communication step by its local error: each step is taken once and as
+    /// two half steps from the same state (every FMU set back with fmi2SetFMUstate), and
+    /// it is accepted when every connected signal agrees within TOL + TOL·|value|, else
+    /// retried shorter; --step is then the first step. Every FMU must declare
+    /// canGetAndSetFMUstate and canHandleVariableCommunicationStepSize
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true)]
+    step_control: Option<f64>,
+    /// The shortest controlled step in s (default: 1e-10)
+    #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true, requires = "step_control")]
+    min_step: Option<f64>,
+    /// The longest controlled step in s (default: none but the output interval)
+    #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true, requires = "step_control")]
+    max_step: Option<f64>,
+    /// Shorten the step that crosses a zero of this output so that it ends just after the
+    /// zero (e.g. environment.penetration: the contact onsets and lift-offs)
+    #[arg(long, value_name = "COMPONENT.OUTPUT", value_parser = event, requires = "step_control")]
+    event: Option<Event>,
+    /// How long after the zero the step ends at most, in s (default: 1e-7)
+    #[arg(long, value_name = "S", value_parser = positive, allow_hyphen_values = true, requires = "event")]
+    event_tolerance: Option<f64>,
+}
+
+impl StepControlArgs {
+    fn control(self) -> Option<StepControl> {
+        let mut control = StepControl::new(self.step_control?);
+        if let Some(h) = self.min_step {
+            control.min_step = h;
+        }
+        if let Some(h) = self.max_step {
+            control.max_step = h;
+        }
+        control.event = self.event.map(|mut e| {
+            if let Some(s) = self.event_tolerance {
+                e.tolerance = s;
+            }
+            e
+        });
+        Some(control)
+    }
+}
+
+/// What `--loops` does with an algebraic loop.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LoopPolicy {
+    /// Refuse the system, naming the loop's variables
+    Refuse,
+    /// Iterate the loop's connections to a consistent solution at every communication
+    /// point (Newton with the feedthrough Jacobian, fixed-point iteration as fallback)
+    Solve,
+}
+
+#[derive(Args)]
+struct LoopArgs {
+    /// What to do with an algebraic loop (outputs that depend directly on each other's
+    /// inputs around a cycle of connections) (default: refuse)
+    #[arg(long, value_name = "POLICY", value_enum)]
+    loops: Option<LoopPolicy>,
+    /// A loop is settled when every connection's |output − input| ≤ TOL · (1 + |input|)
+    /// (default: 1e-10)
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true, requires = "loops")]
+    loop_tolerance: Option<f64>,
+    /// Iterations per loop and communication point before the run stops (default: 50)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "loops")]
+    loop_iterations: Option<u32>,
+}
+
+impl LoopArgs {
+    fn loops(self) -> Result<Loops, MasterError> {
+        match self.loops.unwrap_or(LoopPolicy::Refuse) {
+            LoopPolicy::Refuse
+                if self.loop_tolerance.is_some() || self.loop_iterations.is_some() =>
+            {
+                Err(MasterError(
+                    "--loop-tolerance and --loop-iterations need --loops solve".to_owned(),
+                ))
+            }
+            LoopPolicy::Refuse => Ok(Loops::Refuse),
+            LoopPolicy::Solve => {
+                let mut settings = LoopSettings::default();
+                if let Some(t) = self.loop_tolerance {
+                    settings.tolerance = t;
+                }
+                if let Some(n) = self.loop_iterations {
+                    settings.max_iterations = n as usize;
+                }
+                Ok(Loops::Solve(settings))
+            }
+        }
+    }
+}
+
+#[derive(Args)]
 struct Sets {
     /// A parameter of one FMU, after the scenario's (repeatable)
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = assignment)]
@@ -249,6 +348,10 @@ fn fmu_override(text: &str) -> Result<(String, PathBuf), String> {
     cosim::ssp::load::parse_fmu_override(text).map_err(|e| e.0)
 }
 
+fn event(text: &str) -> Result<Event, String> {
+    Event::parse(text).map_err(|e| e.0)
+}
+
 /// What the commands read, with every default filled in.
 struct Options {
     scenario: Option<&'static Scenario>,
@@ -273,6 +376,10 @@ struct Options {
     halving: bool,
     quiet: bool,
     interface_models: bool,
+    /// `run --step-control`: the step under error control.
+    step_control: Option<StepControl>,
+    /// `run --loops`: algebraic loops refused or solved.
+    loops: Loops,
 }
 
 impl Options {
@@ -298,6 +405,8 @@ impl Options {
             halving: true,
             quiet: false,
             interface_models: true,
+            step_control: None,
+            loops: Loops::Refuse,
         }
     }
 
@@ -382,7 +491,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
                 ssp.display()
             )));
         }
-        let f = cosim::ssp::load::load_fmu(&ssp)?;
+        let f = cosim::ssp::load::load_fmu(&ssp, o.loops)?;
         (
             f.system,
             Vec::new(),
@@ -403,6 +512,7 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
                 } else {
                     paper::interface_model_inputs()
                 },
+                loops: o.loops,
             },
         )?;
         (
@@ -442,10 +552,30 @@ fn run(o: &Options) -> Result<ExitCode, MasterError> {
             output_interval: o.output_interval,
             csv: Some(out.clone()),
             progress: (!o.quiet).then(|| cosim::progress::bar(&label, None)),
+            step_control: o.step_control.clone(),
         },
     )?;
+    let control = o.step_control.as_ref().map_or(String::new(), |c| {
+        format!(
+            " ({} rejected, {} discarded; {} rollbacks, {} fmi2DoStep calls{})",
+            summary.rejected,
+            summary.discarded,
+            summary.rollbacks,
+            summary.do_steps,
+            c.event.as_ref().map_or(String::new(), |e| format!(
+                "; {} zero crossings of {}.{}{}",
+                summary.events.len(),
+                e.component,
+                e.output,
+                summary
+                    .events
+                    .first()
+                    .map_or(String::new(), |t| format!(", the first at t = {t} s"))
+            ))
+        )
+    });
     eprintln!(
-        "{} steps, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
+        "{} steps{control}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
         summary.steps,
         summary.rows,
         summary.wall.as_secs_f64(),
@@ -755,20 +885,26 @@ fn main() -> ExitCode {
             stop,
             sets,
             output,
+            step_control,
+            loops,
             quiet,
-        } => run(&Options {
-            scenario: scenario.scenario,
-            ssp,
-            parameter_set,
-            fmu_overrides: fmus,
-            recording: match record {
-                Record::Outputs => Recording::Outputs,
-                Record::All => Recording::OutputsAndLocals,
-            },
-            stop,
-            sets: sets.sets,
-            quiet: quiet.quiet,
-            ..o.system(system).timing(timing).output(output)
+        } => loops.loops().and_then(|loops| {
+            run(&Options {
+                scenario: scenario.scenario,
+                ssp,
+                parameter_set,
+                fmu_overrides: fmus,
+                recording: match record {
+                    Record::Outputs => Recording::Outputs,
+                    Record::All => Recording::OutputsAndLocals,
+                },
+                stop,
+                sets: sets.sets,
+                quiet: quiet.quiet,
+                step_control: step_control.control(),
+                loops,
+                ..o.system(system).timing(timing).output(output)
+            })
         }),
         Command::Paper {
             fmus,

@@ -131,6 +131,7 @@ fn run_job_in(
             } else {
                 interface_model_inputs()
             },
+            loops: crate::loops::Loops::Refuse,
         },
     )?;
     assignments.extend(job.overrides.iter().cloned());
@@ -146,6 +147,7 @@ fn run_job_in(
                 progress: job
                     .progress
                     .then(|| crate::progress::bar(&label(job), group)),
+                step_control: None,
             },
         )
         .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))

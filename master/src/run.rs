@@ -4,6 +4,7 @@
 use crate::MasterError;
 use crate::csv::CsvWriter;
 use crate::fmu::{Fmu, Kind, ok};
+use crate::loops::{LoopPlan, Loops, Torn};
 use crate::order::{self, Link};
 use crate::system::{Affine, Assignment, SystemSpec, apply};
 use fmi_rs::fmi2::types::fmi2Status;
@@ -49,13 +50,27 @@ enum Op {
         /// usual case, which then moves the values as they are).
         conversions: Vec<Affine>,
     },
+    /// Settle algebraic loop `index` (`crate::loops`), its outputs into the Real buffer
+    /// at `at..at + len`.
+    Loop { index: usize, at: usize, len: usize },
+}
+
+/// A step of the settling sequence before it is compiled: the moves of a round, or an
+/// algebraic loop (which FMUs it involves, how many connections it tears).
+enum Stage {
+    Round(Vec<Move>),
+    Loop {
+        index: usize,
+        fmus: Vec<usize>,
+        len: usize,
+    },
 }
 
 /// The rounds as a call sequence: one get per source and type and round; the writes to
 /// a destination are deferred until just before it is read again or the step, so each
 /// FMU takes all its inputs of a communication point in as few calls as the dependencies
 /// allow (the controller's joint values and force in one `fmi2SetReal`).
-fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
+fn compile(stages: &[Stage], fmu_count: usize) -> (Vec<Op>, usize, usize) {
     let mut ops = Vec::new();
     let (mut real_len, mut int_len) = (0, 0);
     // Pending writes per (destination, type): (value references, buffer positions).
@@ -93,7 +108,23 @@ fn compile(rounds: &[Vec<Move>], fmu_count: usize) -> (Vec<Op>, usize, usize) {
             });
         }
     };
-    for round in rounds {
+    for stage in stages {
+        let round = match stage {
+            Stage::Round(round) => round,
+            Stage::Loop { index, fmus, len } => {
+                // The loop's FMUs take every pending input before it is iterated.
+                for &fmu in fmus {
+                    flush(&mut ops, &mut pending, fmu);
+                }
+                ops.push(Op::Loop {
+                    index: *index,
+                    at: real_len,
+                    len: *len,
+                });
+                real_len += len;
+                continue;
+            }
+        };
         for m in round {
             flush(&mut ops, &mut pending, m.from);
             let len = if m.kind == Kind::Real {
@@ -195,6 +226,9 @@ fn recording(fmus: &[Fmu], which: Recording) -> (Vec<Recorded>, Vec<String>) {
 /// A loaded, connected system ready to run.
 pub struct System {
     pub fmus: Vec<Fmu>,
+    /// The algebraic loops solved at each communication point (none unless loaded with
+    /// [`Loops::Solve`]).
+    loops: Vec<LoopPlan>,
     /// The settling calls of a communication point (see [`order::rounds`] and [`compile`]).
     plan: Vec<Op>,
     /// The values read by `plan`, per type.
@@ -215,20 +249,40 @@ pub struct RunOptions {
     pub csv: Option<PathBuf>,
     /// The bar the run advances (`crate::progress::bar`); None runs silently.
     pub progress: Option<indicatif::ProgressBar>,
+    /// Error-controlled communication steps (`crate::step_control`), `step` being the
+    /// first one; None steps by `step` throughout.
+    pub step_control: Option<crate::step_control::StepControl>,
 }
 
 /// What a run did.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
+    /// Communication steps of the result (under step control: two half steps per
+    /// accepted step, see `crate::step_control`).
     pub steps: u64,
     pub rows: u64,
     pub wall: Duration,
     pub stop_time: f64,
+    /// Steps step control rejected for their error estimate (0 at a fixed step).
+    pub rejected: u64,
+    /// Steps retried smaller because an FMU answered `fmi2Discard` (0 at a fixed step).
+    pub discarded: u64,
+    /// Times every FMU was set back to its state at the start of a step.
+    pub rollbacks: u64,
+    /// `fmi2DoStep` calls, summed over the FMUs.
+    pub do_steps: u64,
+    /// Step ends placed on a zero crossing of the watched output (`--event`), in order.
+    pub events: Vec<f64>,
 }
 
 /// The hot path of every FMI call of a run: nothing but the status test.
 #[inline(always)]
-fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(), MasterError> {
+pub(crate) fn check(
+    fmu: &Fmu,
+    function: &str,
+    time: f64,
+    status: fmi2Status,
+) -> Result<(), MasterError> {
     if ok(status) {
         Ok(())
     } else {
@@ -239,7 +293,7 @@ fn check(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> Result<(),
 /// What the run reports when an FMU call fails: time, FMU, status and its messages.
 #[cold]
 #[inline(never)]
-fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
+pub(crate) fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
     let messages = fmu.messages();
     MasterError(format!(
         "{} failed at t = {time}: {function} returned {status:?}{}\n{}",
@@ -263,8 +317,14 @@ fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterEr
 }
 
 impl System {
-    /// Loads every FMU of `spec` and plans the settling order from the connections.
+    /// Loads every FMU of `spec` and plans the settling order from the connections; an
+    /// algebraic loop is refused.
     pub fn load(spec: &SystemSpec) -> Result<System, MasterError> {
+        Self::load_with(spec, Loops::Refuse)
+    }
+
+    /// [`System::load`], with algebraic loops refused or solved as `loops` says.
+    pub fn load_with(spec: &SystemSpec, loops: Loops) -> Result<System, MasterError> {
         let mut fmus = Vec::new();
         for (name, path) in &spec.components {
             if fmus.iter().any(|f: &Fmu| &f.name == name) {
@@ -354,56 +414,106 @@ impl System {
         }
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
         let depends = |c: usize, output: &str| fmus[c].dependencies(output);
-        let plan = order::rounds(&links, &depends, &names)?;
-        let rounds = plan
-            .iter()
-            .map(|round| {
-                // One read per source and type, then one write per destination.
-                let mut moves: Vec<Move> = Vec::new();
-                let mut pairs: Vec<Pair> = Vec::new();
-                for &i in round {
-                    let (kind, from_ref, to_ref, conversion) = kinds[i];
-                    let (from, to) = (links[i].from.0, links[i].to.0);
-                    match pairs
-                        .iter_mut()
-                        .find(|p| p.0 == from && p.1 == to && p.2 == kind)
-                    {
-                        Some(p) => p.3.push((from_ref, to_ref, conversion)),
-                        None => pairs.push((from, to, kind, vec![(from_ref, to_ref, conversion)])),
+        let plan = match loops {
+            Loops::Refuse => order::rounds(&links, &depends, &names)?
+                .into_iter()
+                .map(order::Stage::Round)
+                .collect(),
+            Loops::Solve(_) => order::stages(&links, &depends),
+        };
+        let moves_of = |round: &Vec<usize>| {
+            // One read per source and type, then one write per destination.
+            let mut moves: Vec<Move> = Vec::new();
+            let mut pairs: Vec<Pair> = Vec::new();
+            for &i in round {
+                let (kind, from_ref, to_ref, conversion) = kinds[i];
+                let (from, to) = (links[i].from.0, links[i].to.0);
+                match pairs
+                    .iter_mut()
+                    .find(|p| p.0 == from && p.1 == to && p.2 == kind)
+                {
+                    Some(p) => p.3.push((from_ref, to_ref, conversion)),
+                    None => pairs.push((from, to, kind, vec![(from_ref, to_ref, conversion)])),
+                }
+            }
+            for (from, to, kind, refs) in pairs {
+                let m = match moves
+                    .iter_mut()
+                    .position(|m| m.from == from && m.kind == kind)
+                {
+                    Some(j) => &mut moves[j],
+                    None => {
+                        moves.push(Move {
+                            kind,
+                            from,
+                            from_refs: Vec::new(),
+                            targets: Vec::new(),
+                        });
+                        moves.last_mut().expect("just pushed")
                     }
-                }
-                for (from, to, kind, refs) in pairs {
-                    let m = match moves
-                        .iter_mut()
-                        .position(|m| m.from == from && m.kind == kind)
-                    {
-                        Some(j) => &mut moves[j],
-                        None => {
-                            moves.push(Move {
-                                kind,
-                                from,
-                                from_refs: Vec::new(),
-                                targets: Vec::new(),
-                            });
-                            moves.last_mut().expect("just pushed")
-                        }
+                };
+                let start = m.from_refs.len();
+                m.from_refs.extend(refs.iter().map(|r| r.0));
+                m.targets.push((
+                    to,
+                    refs.iter().map(|r| r.1).collect(),
+                    start..m.from_refs.len(),
+                    refs.iter().map(|r| r.2).collect(),
+                ));
+            }
+            moves
+        };
+        let mut loop_plans = Vec::new();
+        let mut stages = Vec::new();
+        for stage in &plan {
+            match stage {
+                order::Stage::Round(round) => stages.push(Stage::Round(moves_of(round))),
+                order::Stage::Loop(members) => {
+                    let Loops::Solve(settings) = loops else {
+                        unreachable!("loops are refused by order::rounds")
                     };
-                    let start = m.from_refs.len();
-                    m.from_refs.extend(refs.iter().map(|r| r.0));
-                    m.targets.push((
-                        to,
-                        refs.iter().map(|r| r.1).collect(),
-                        start..m.from_refs.len(),
-                        refs.iter().map(|r| r.2).collect(),
-                    ));
+                    let port = |(c, v): &(usize, String)| format!("{}.{v}", names[*c]);
+                    let mut torn = Vec::new();
+                    for &i in members {
+                        let (kind, from_ref, to_ref, conversion) = kinds[i];
+                        let name = format!("{} -> {}", port(&links[i].from), port(&links[i].to));
+                        if !conversion.is_identity() {
+                            return Err(MasterError(format!(
+                                "algebraic loop through {name}: a connection with a unit conversion or linear transformation, which the loop solver does not take"
+                            )));
+                        }
+                        if kind != Kind::Real {
+                            return Err(MasterError(format!(
+                                "algebraic loop through {name}: a {} connection, and only Real loops are solved",
+                                kind.name()
+                            )));
+                        }
+                        torn.push(Torn {
+                            from: links[i].from.0,
+                            from_ref,
+                            to: links[i].to.0,
+                            to_ref,
+                            name,
+                        });
+                    }
+                    let mut involved: Vec<usize> =
+                        torn.iter().flat_map(|t| [t.from, t.to]).collect();
+                    involved.sort_unstable();
+                    involved.dedup();
+                    stages.push(Stage::Loop {
+                        index: loop_plans.len(),
+                        fmus: involved,
+                        len: torn.len(),
+                    });
+                    loop_plans.push(LoopPlan::new(torn, settings, &fmus));
                 }
-                moves
-            })
-            .collect::<Vec<Vec<Move>>>();
-        let (plan, real_len, int_len) = compile(&rounds, fmus.len());
+            }
+        }
+        let (plan, real_len, int_len) = compile(&stages, fmus.len());
         let (recorded, headers) = recording(&fmus, Recording::Outputs);
         Ok(System {
             fmus,
+            loops: loop_plans,
             plan,
             reals: vec![0.0; real_len],
             ints: vec![0; int_len],
@@ -418,9 +528,10 @@ impl System {
     }
 
     /// Transfers every connected value, round after round.
-    fn settle(&mut self, time: f64) -> Result<(), MasterError> {
+    pub(crate) fn settle(&mut self, time: f64) -> Result<(), MasterError> {
         let System {
             fmus,
+            loops,
             plan,
             reals,
             ints,
@@ -428,6 +539,9 @@ impl System {
         } = self;
         for op in plan.iter_mut() {
             match op {
+                Op::Loop { index, at, len } => {
+                    loops[*index].settle(fmus, time, &mut reals[*at..*at + *len])?;
+                }
                 Op::Get {
                     fmu,
                     kind,
@@ -522,7 +636,7 @@ impl System {
         Ok(())
     }
 
-    fn record(
+    pub(crate) fn record(
         &self,
         time: f64,
         row: &mut [f64],
@@ -566,14 +680,18 @@ impl System {
         Ok(())
     }
 
-    /// Runs from start to stop with a fixed communication step. On failure the CSV keeps
-    /// the rows written so far and the error carries the time, the FMU's status and its
-    /// log messages.
+    /// Runs from start to stop with a fixed communication step, or under
+    /// `options.step_control` with error-controlled steps (`crate::step_control`). On
+    /// failure the CSV keeps the rows written so far and the error carries the time, the
+    /// FMU's status and its log messages.
     pub fn run(
         &mut self,
         assignments: &[Assignment],
         options: &RunOptions,
     ) -> Result<RunSummary, MasterError> {
+        if let Some(control) = &options.step_control {
+            return crate::step_control::run(self, assignments, options, control);
+        }
         let started = Instant::now();
         let RunOptions {
             start_time,
@@ -605,40 +723,8 @@ impl System {
             )));
         }
         let (steps, every) = (steps as u64, every as u64);
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2SetupExperiment",
-                start_time,
-                fmu.instance
-                    .setupExperiment(None, start_time, Some(stop_time)),
-            )?;
-        }
-        apply(&self.fmus, assignments)?;
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2EnterInitializationMode",
-                start_time,
-                fmu.instance.enterInitializationMode(),
-            )?;
-        }
-        self.settle(start_time)?;
-        for fmu in &self.fmus {
-            check(
-                fmu,
-                "fmi2ExitInitializationMode",
-                start_time,
-                fmu.instance.exitInitializationMode(),
-            )?;
-        }
-        let mut writer = match &options.csv {
-            Some(path) => Some(
-                CsvWriter::create(path, &self.headers)
-                    .map_err(|e| MasterError(format!("{}: {e}", path.display())))?,
-            ),
-            None => None,
-        };
+        self.initialize(assignments, start_time, stop_time)?;
+        let mut writer = self.writer(options)?;
         let mut row = vec![0.0; self.headers.len()];
         let (mut reals, mut ints) = (Vec::new(), Vec::new());
         let mut rows = 0;
@@ -692,8 +778,109 @@ impl System {
             rows,
             wall: started.elapsed(),
             stop_time,
+            rejected: 0,
+            discarded: 0,
+            rollbacks: 0,
+            do_steps: steps * self.fmus.len() as u64,
+            events: Vec::new(),
         })
     }
+
+    /// Sets up the experiment, applies the parameters and initializes every FMU with the
+    /// signals settled at the start: the same start for every way of stepping.
+    pub(crate) fn initialize(
+        &mut self,
+        assignments: &[Assignment],
+        start_time: f64,
+        stop_time: f64,
+    ) -> Result<(), MasterError> {
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2SetupExperiment",
+                start_time,
+                fmu.instance
+                    .setupExperiment(None, start_time, Some(stop_time)),
+            )?;
+        }
+        apply(&self.fmus, assignments)?;
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2EnterInitializationMode",
+                start_time,
+                fmu.instance.enterInitializationMode(),
+            )?;
+        }
+        self.settle(start_time)?;
+        for fmu in &self.fmus {
+            check(
+                fmu,
+                "fmi2ExitInitializationMode",
+                start_time,
+                fmu.instance.exitInitializationMode(),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The CSV writer of `options` (its header written), if it names a file.
+    pub(crate) fn writer(&self, options: &RunOptions) -> Result<Option<CsvWriter>, MasterError> {
+        options
+            .csv
+            .as_ref()
+            .map(|path| {
+                CsvWriter::create(path, &self.headers)
+                    .map_err(|e| MasterError(format!("{}: {e}", path.display())))
+            })
+            .transpose()
+    }
+
+    /// The connected Real values the settling reads, in the order of [`Self::connected`]:
+    /// the signals step control estimates its error on.
+    pub(crate) fn connected(&self) -> &[f64] {
+        &self.reals
+    }
+
+    /// "<component>.<output>" of each value of [`Self::connected`], for messages.
+    pub(crate) fn connected_names(&self) -> Vec<String> {
+        let mut names = vec![String::new(); self.reals.len()];
+        for op in &self.plan {
+            if let Op::Get {
+                fmu,
+                kind: Kind::Real,
+                refs,
+                at,
+            } = op
+            {
+                let f = &self.fmus[*fmu];
+                for (i, vr) in refs.iter().enumerate() {
+                    let name = f
+                        .model_description
+                        .modelVariables
+                        .iter()
+                        .find(|v| v.valueReference == *vr && kind_of_real(v))
+                        .map_or_else(|| format!("#{vr}"), |v| v.name.clone());
+                    names[at + i] = format!("{}.{name}", f.name);
+                }
+            }
+            if let Op::Loop { index, at, .. } = op {
+                for (i, name) in self.loops[*index].names().enumerate() {
+                    let source = name.split(" -> ").next().unwrap_or(name);
+                    names[at + i] = source.to_owned();
+                }
+            }
+        }
+        names
+    }
+}
+
+/// Whether `v` is a Real (value references are unique per base type only).
+fn kind_of_real(v: &fmi_rs::model_description::fmi2::ScalarVariable) -> bool {
+    matches!(
+        v.variableType,
+        fmi_rs::model_description::fmi2::VariableType::Real { .. }
+    )
 }
 
 #[cfg(test)]
@@ -726,6 +913,7 @@ mod tests {
                 Op::Get { fmu, refs, at, .. } => {
                     ("get", *fmu, refs.clone(), (*at..*at + refs.len()).collect())
                 }
+                Op::Loop { .. } => unreachable!("no loops in these plans"),
                 Op::Set {
                     fmu,
                     refs,
@@ -757,7 +945,8 @@ mod tests {
             vec![get(0, &[40, 41], &[(1, &[4, 5], 0..2)])],
             vec![get(1, &[7, 8], &[(0, &[32, 33], 0..2)])],
         ];
-        let (plan, reals, ints) = compile(&rounds, 3);
+        let stages: Vec<Stage> = rounds.into_iter().map(Stage::Round).collect();
+        let (plan, reals, ints) = compile(&stages, 3);
         assert_eq!((reals, ints), (14, 0));
         assert_eq!(
             describe(&plan),

@@ -32,6 +32,7 @@ fn csv_of(mut system: System, assignments: &[Assignment], stop: f64, step: f64) 
                 output_interval: 1e-3,
                 csv: Some(csv.clone()),
                 progress: None,
+                step_control: None,
             },
         )
         .unwrap();

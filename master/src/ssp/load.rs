@@ -5,6 +5,7 @@ use super::parameters::RawSet;
 use super::{ConnectorType, Ssp, read_set_from_disk};
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
+use crate::loops::Loops;
 use crate::run::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
@@ -42,6 +43,8 @@ pub struct SspOptions {
     pub fmus: Vec<(String, PathBuf)>,
     /// Connections to leave out, as (component, input) of their destination.
     pub leave_out: Vec<(String, String)>,
+    /// What to do with an algebraic loop.
+    pub loops: Loops,
 }
 
 impl Default for SspOptions {
@@ -50,6 +53,7 @@ impl Default for SspOptions {
             parameter_set: ParameterSetChoice::Bound,
             fmus: Vec::new(),
             leave_out: Vec::new(),
+            loops: Loops::Refuse,
         }
     }
 }
@@ -125,10 +129,13 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
                     || (c.to.0 == component && c.to.1 == connector)
             })
     };
-    let system = System::load(&SystemSpec {
-        components,
-        connections: connections.clone(),
-    })
+    let system = System::load_with(
+        &SystemSpec {
+            components,
+            connections: connections.clone(),
+        },
+        options.loops,
+    )
     .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     check_connectors(&ssp, &system.fmus, &unused)
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
@@ -264,14 +271,17 @@ pub struct LoadedFmu {
     pub step_size: Option<f64>,
 }
 
-pub fn load_fmu(path: &Path) -> Result<LoadedFmu, MasterError> {
+pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
     let name = path
         .file_stem()
         .map_or("fmu".to_owned(), |s| s.to_string_lossy().into_owned());
-    let system = System::load(&SystemSpec {
-        components: vec![(name, path.to_path_buf())],
-        connections: Vec::new(),
-    })?;
+    let system = System::load_with(
+        &SystemSpec {
+            components: vec![(name, path.to_path_buf())],
+            connections: Vec::new(),
+        },
+        loops,
+    )?;
     let experiment = system.fmus[0].model_description.defaultExperiment.as_ref();
     let read = |what: &str, text: Option<&String>| {
         text.map(|t| {
