@@ -337,7 +337,11 @@ pub(crate) fn drive(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Counts, MasterError> {
     let tolerance = control.tolerance;
-    let max_step = control.max_step.min(grid.stop - grid.start);
+    // The run's length bounds the step too, but never below the minimum step.
+    let max_step = control
+        .max_step
+        .min(grid.stop - grid.start)
+        .max(control.min_step);
     let event_tolerance = control.event.as_ref().map(|e| e.tolerance);
     let mut counts = Counts::default();
     let mut controller = Controller::new();
@@ -940,6 +944,19 @@ mod tests {
             .0;
         assert!(e.contains("minimum step 0.01"), "{e}");
         assert!(e.contains("a.x") || e.contains("b.v"), "{e}");
+    }
+
+    #[test]
+    fn a_minimum_step_longer_than_the_run_takes_the_run_in_one_step() {
+        let mut fake = Oscillator::new();
+        let control = StepControl {
+            min_step: 5.0,
+            ..StepControl::new(1.0)
+        };
+        let counts = drive_fake(&mut fake, &control, grid(0.25, 1.0)).expect("runs");
+        assert_eq!(counts.accepted, 1);
+        assert_eq!(fake.rows, vec![0.0]);
+        assert_eq!(fake.t, 0.25);
     }
 
     fn with_event(tolerance: f64, event_tolerance: f64) -> StepControl {
