@@ -208,12 +208,17 @@ impl<M: Model> Raw<M> {
         // SAFETY: `callbacks` is a valid, writable fmi2CallbackFunctions.
         unsafe { add_logger_proxy(&mut *callbacks) };
         let name = CString::new(name).expect("no NUL");
-        let guid = CString::new(ffi::guid_of::<M>()).expect("no NUL");
+        // The models are linked without their `export` feature, so no library-wide GUID
+        // cell exists here: one cell per instance (a few bytes, kept for the test's life).
+        let guid_cell: &'static std::sync::OnceLock<String> =
+            Box::leak(Box::new(std::sync::OnceLock::new()));
+        let guid = CString::new(ffi::cached_guid::<M>(guid_cell)).expect("no NUL");
         // SAFETY: fmi2CallbackFunctions and ffi::CallbackFunctions are the same #[repr(C)]
         // struct of fmi2Functions.h; every pointer is valid for the call; the logger is the
         // proxy's C-variadic function.
         let c = unsafe {
             ffi::instantiate::<M>(
+                guid_cell,
                 name.as_ptr(),
                 1,
                 guid.as_ptr(),

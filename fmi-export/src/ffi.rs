@@ -9,6 +9,7 @@ use crate::logging::{Logger, LoggerFn, Status};
 use crate::state::{self, Snapshot};
 use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::OnceLock;
 
 pub type Fmi2Status = c_int;
 pub type Fmi2Component = *mut c_void;
@@ -160,15 +161,33 @@ pub fn get_version() -> *const c_char {
 }
 
 /// The expected GUID of model `M`, from the same generator that wrote its XML.
+///
+/// This renders the whole modelDescription and hashes it: call it once per model and keep
+/// the result (see [`cached_guid`]), not once per instance.
 pub fn guid_of<M: Model>() -> String {
     crate::model_description::generate(&M::INFO, &M::variables())
         .map(|(_, guid)| guid)
         .unwrap_or_default()
 }
 
+/// The GUID of model `M`, computed by [`guid_of`] on first use and then read from `cell`.
+///
+/// `cell` must be the one cell of model `M` (one `static` per [`crate::export_fmu!`]
+/// expansion, i.e. per model type and loaded library). It caches the value of a pure
+/// function of `M`'s declaration, which cannot change while the library is loaded: it is
+/// written once and immutable afterwards, not mutable state.
+pub fn cached_guid<M: Model>(cell: &'static OnceLock<String>) -> &'static str {
+    cell.get_or_init(guid_of::<M>)
+}
+
+/// `guid` is the cell of [`cached_guid`] for `M`, so the GUID is computed once per library
+/// rather than at every instantiation.
+///
 /// # Safety
 /// Pointers as FMI 2.0 `fmi2Instantiate` specifies (each may be null; we check).
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
+    guid: &'static OnceLock<String>,
     instance_name: *const c_char,
     fmu_type: c_int,
     fmu_guid: *const c_char,
@@ -212,7 +231,7 @@ pub unsafe fn instantiate<M: Model>(
                 ),
             );
         }
-        let expected = guid_of::<M>();
+        let expected = cached_guid::<M>(guid);
         // SAFETY: FMI strings are NUL-terminated or null.
         match unsafe { c_str(fmu_guid) } {
             None => {
@@ -861,6 +880,8 @@ macro_rules! __export_functions {
         const _: () = {
             use ::std::ffi::{c_char, c_int, c_void};
             use $crate::ffi::{self, CallbackFunctions, Fmi2Component as C, Fmi2FmuState, Fmi2Status as S, Fmi2ValueReference as Vr};
+            /// This library's GUID, computed at the first fmi2Instantiate (see `ffi::cached_guid`).
+            static GUID: ::std::sync::OnceLock<::std::string::String> = ::std::sync::OnceLock::new();
             const ME: &str = "this FMU implements FMI 2.0 Co-Simulation only; Model Exchange functions are not supported";
 
             #[unsafe(no_mangle)]
@@ -875,7 +896,7 @@ macro_rules! __export_functions {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(name: *const c_char, ty: c_int, guid: *const c_char, res: *const c_char, f: *const CallbackFunctions, visible: c_int, on: c_int) -> C {
                 // SAFETY: arguments are forwarded unchanged; `ffi` checks them.
-                unsafe { ffi::instantiate::<$m>(name, ty, guid, res, f, visible, on) }
+                unsafe { ffi::instantiate::<$m>(&GUID, name, ty, guid, res, f, visible, on) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: C) {
@@ -1025,4 +1046,24 @@ macro_rules! __export_functions {
             }
         };
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cached_guid, guid_of};
+    use crate::Model;
+    use crate::test_model::Tiny;
+    use std::sync::OnceLock;
+
+    #[test]
+    fn the_cached_guid_is_the_freshly_generated_one() {
+        static CELL: OnceLock<String> = OnceLock::new();
+        let (_, fresh) =
+            crate::model_description::generate(&Tiny::INFO, &Tiny::variables()).expect("valid");
+        let first = cached_guid::<Tiny>(&CELL);
+        assert_eq!(first, fresh);
+        assert_eq!(guid_of::<Tiny>(), fresh);
+        let again = cached_guid::<Tiny>(&CELL);
+        assert!(std::ptr::eq(first, again), "the second call reads the cell");
+    }
 }

@@ -225,7 +225,8 @@ fn flags_of(v: &Variable) -> u8 {
 
 pub(crate) struct Instance<M: Model> {
     pub(crate) logger: Logger,
-    pub(crate) guid: String,
+    /// The model's GUID, shared by every instance (see `ffi::cached_guid`).
+    pub(crate) guid: &'static str,
     variables: Vec<Variable>,
     /// Position in `variables` of each value reference, per type.
     by_reference: [Vec<usize>; 3],
@@ -256,7 +257,7 @@ fn type_slot(ty: VarType) -> usize {
 }
 
 impl<M: Model> Instance<M> {
-    pub(crate) fn new(logger: Logger, guid: String, variables: Vec<Variable>) -> Self {
+    pub(crate) fn new(logger: Logger, guid: &'static str, variables: Vec<Variable>) -> Self {
         let mut by_reference: [Vec<usize>; 3] = Default::default();
         for (index, v) in variables.iter().enumerate() {
             let table = &mut by_reference[type_slot(v.var_type)];

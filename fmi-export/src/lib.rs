@@ -13,6 +13,8 @@ mod instance;
 mod logging;
 pub mod model_description;
 mod state;
+#[cfg(test)]
+mod test_model;
 pub mod units;
 mod variables;
 

@@ -1,0 +1,91 @@
+//! A tiny model for the crate's unit tests: one state `x` integrating the input `u`, and
+//! a tunable `fail` parameter that makes the next step fail on purpose (discard or panic),
+//! so the tests reach every life-cycle state without a real FMU or the C ABI.
+
+use crate::{Log, Model, ModelError, ModelInfo, Values};
+
+crate::declare_variables! {
+    real {
+        U = crate::Variable::real("u", crate::Causality::Input, crate::Variability::Continuous, 1.0)
+            .min(-10.0).max(10.0),
+        X = crate::Variable::real("x", crate::Causality::Output, crate::Variability::Continuous, 0.0)
+            .depends_on_nothing(),
+        Y = crate::Variable::real("y", crate::Causality::Output, crate::Variability::Continuous, 0.0)
+            .depends_on(&["u"]),
+        GAIN = crate::Variable::real("gain", crate::Causality::Parameter, crate::Variability::Tunable, 2.0),
+    }
+    integer {
+        FAIL = crate::Variable::integer("fail", crate::Causality::Parameter, crate::Variability::Tunable, 0)
+            .describe("0 never, 1 the next step is discarded, 2 the next step panics"),
+    }
+    boolean {
+        ENABLED = crate::Variable::boolean("enabled", crate::Causality::Parameter, crate::Variability::Tunable, true),
+        POSITIVE = crate::Variable::boolean("positive", crate::Causality::Output, crate::Variability::Discrete, false)
+            .depends_on_nothing(),
+    }
+}
+
+/// The configured parameters.
+#[derive(Clone, Debug)]
+pub(crate) struct Tiny {
+    gain: f64,
+    fail: i32,
+}
+
+impl Model for Tiny {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "tiny",
+        model_name: "Tiny (unit tests)",
+        description: "x' = u, y = gain (x + u)",
+        default_stop_time: 1.0,
+        default_step_size: 0.1,
+        can_interpolate_inputs: true,
+    };
+
+    fn variables() -> Vec<crate::Variable> {
+        variables()
+    }
+
+    fn configure(v: &Values) -> Result<Self, ModelError> {
+        let fail = v[FAIL];
+        if !(0..=2).contains(&fail) {
+            return Err(ModelError(format!(
+                "parameter `fail` = {fail}: must be 0, 1 or 2"
+            )));
+        }
+        Ok(Tiny {
+            gain: v[GAIN],
+            fail,
+        })
+    }
+
+    fn start(&mut self, v: &mut Values, _time: f64) {
+        v[X] = 0.0;
+    }
+
+    fn update_outputs(&mut self, v: &mut Values, _time: f64, _log: &mut Log) {
+        v[Y] = self.gain * (v[X] + v[U]);
+        v[POSITIVE] = v[X] > 0.0;
+    }
+
+    fn do_step(
+        &mut self,
+        v: &mut Values,
+        time: f64,
+        step: f64,
+        _log: &mut Log,
+    ) -> Result<(), ModelError> {
+        match self.fail {
+            1 => Err(ModelError(format!("injected discard at t = {time}"))),
+            2 => panic!("injected panic at t = {time}"),
+            _ => {
+                v[X] += v[U] * step;
+                Ok(())
+            }
+        }
+    }
+
+    fn equations_html() -> &'static str {
+        "<p>x' = u, y = gain (x + u)</p>"
+    }
+}
