@@ -4,6 +4,7 @@
 //! [`crate::export_fmu!`] expands to `#[no_mangle]` wrappers that call these for one model.
 
 use crate::Model;
+use crate::guard::guarded;
 use crate::instance::{Instance, NOT_FATAL, Phase};
 use crate::logging::{Logger, LoggerFn, Status};
 use crate::state::{self, Snapshot};
@@ -75,7 +76,8 @@ unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Component<
 }
 
 /// Runs `body` on the instance behind `c`, turning a panic into `fmi2Error` with the
-/// instance moved to the error state, so that no unwind crosses the C boundary.
+/// instance moved to the error state (see [`guarded`]), so that no unwind crosses the C
+/// boundary.
 fn with_instance<M: Model>(
     c: Fmi2Component,
     body: impl FnOnce(&mut Component<M>) -> Status,
@@ -83,36 +85,11 @@ fn with_instance<M: Model>(
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `c` comes from the importer, which FMI obliges to pass a live instance.
         match unsafe { component::<M>(c) } {
-            Some(component) => body(component),
+            Some(component) => guarded(component, |comp| &mut comp.instance, body),
             None => Status::Error,
         }
     }));
-    match outcome {
-        Ok(s) => status(s),
-        Err(payload) => {
-            let text = panic_text(&payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above; the panic happened inside our own code, the component
-                // memory itself is still allocated.
-                if let Some(component) = unsafe { component::<M>(c) } {
-                    component.instance.core.phase = Phase::Error;
-                    component.instance.error(
-                        "internal error",
-                        format_args!("{text} (the instance is now in the error state; fmi2Reset or fmi2SetFMUstate recovers it)"),
-                    );
-                }
-            }));
-            status(Status::Error)
-        }
-    }
-}
-
-fn panic_text(payload: &Box<dyn std::any::Any + Send>) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| (*s).to_owned())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "panic".to_owned())
+    status(outcome.unwrap_or(Status::Error))
 }
 
 /// The importer's array as a slice: empty for n = 0 whatever the pointer (so a null
@@ -559,10 +536,7 @@ pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Sta
             return s;
         }
         match own_snapshot(comp, state) {
-            Some(snapshot) => {
-                comp.instance.core.clone_from(&snapshot.core);
-                Status::Ok
-            }
+            Some(snapshot) => comp.instance.restore_state(F, &snapshot.core),
             None => comp.instance.error(
                 F,
                 format_args!("FMUstate {state:p} is not an FMU state of this instance"),

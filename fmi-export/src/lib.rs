@@ -9,6 +9,7 @@
 
 pub mod documentation;
 pub mod ffi;
+mod guard;
 mod instance;
 mod logging;
 pub mod model_description;

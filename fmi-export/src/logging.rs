@@ -38,10 +38,22 @@ impl Status {
 
 const LOG_ALL: usize = 4;
 
+/// Where the messages go.
+enum Sink {
+    /// The importer's callback and the environment pointer it gets back.
+    Importer {
+        callback: LoggerFn,
+        environment: *mut c_void,
+    },
+    /// Kept in memory, for the crate's unit tests: stable Rust cannot define the
+    /// C-variadic callback an importer passes, so they read the messages here instead.
+    #[cfg(test)]
+    Capture(std::cell::RefCell<Vec<(Status, String)>>),
+}
+
 /// The importer's logger as copied at instantiation, and which categories are on.
 pub(crate) struct Logger {
-    callback: LoggerFn,
-    environment: *mut c_void,
+    sink: Sink,
     instance_name: CString,
     enabled: [bool; crate::LOG_CATEGORIES.len()],
 }
@@ -60,13 +72,36 @@ impl Logger {
         logging_on: bool,
     ) -> Self {
         let mut logger = Logger {
-            callback,
-            environment,
+            sink: Sink::Importer {
+                callback,
+                environment,
+            },
             instance_name,
             enabled: [false; crate::LOG_CATEGORIES.len()],
         };
         logger.set_all(logging_on);
         logger
+    }
+
+    /// A logger that keeps its messages for [`Logger::take_messages`] (unit tests).
+    #[cfg(test)]
+    pub(crate) fn capture(logging_on: bool) -> Self {
+        let mut logger = Logger {
+            sink: Sink::Capture(Default::default()),
+            instance_name: c"test".to_owned(),
+            enabled: [false; crate::LOG_CATEGORIES.len()],
+        };
+        logger.set_all(logging_on);
+        logger
+    }
+
+    /// The messages sent since the last call, oldest first (a capturing logger only).
+    #[cfg(test)]
+    pub(crate) fn take_messages(&self) -> Vec<(Status, String)> {
+        match &self.sink {
+            Sink::Capture(messages) => messages.take(),
+            Sink::Importer { .. } => panic!("not a capturing logger"),
+        }
     }
 
     /// `loggingOn = false` keeps discards, errors and fatal errors reported: they are not
@@ -113,6 +148,17 @@ impl Logger {
             return;
         }
         let text = fmt::format(message).replace('\0', "\\0");
+        let (callback, environment) = match &self.sink {
+            Sink::Importer {
+                callback,
+                environment,
+            } => (*callback, *environment),
+            #[cfg(test)]
+            Sink::Capture(messages) => {
+                messages.borrow_mut().push((status, text));
+                return;
+            }
+        };
         let text = CString::new(text).unwrap_or_default();
         let category = CString::new(crate::LOG_CATEGORIES[status.category()].0)
             .expect("category names have no NUL");
@@ -120,8 +166,8 @@ impl Logger {
         // logger; every pointer passed is a valid NUL-terminated string that outlives the
         // call, and the format "%s" consumes exactly the one string argument given.
         unsafe {
-            (self.callback)(
-                self.environment,
+            callback(
+                environment,
                 self.instance_name.as_ptr(),
                 status as c_int,
                 category.as_ptr(),
