@@ -4,11 +4,13 @@
 //! [`crate::export_fmu!`] expands to `#[no_mangle]` wrappers that call these for one model.
 
 use crate::Model;
+use crate::guard::guarded;
 use crate::instance::{Instance, NOT_FATAL, Phase};
 use crate::logging::{Logger, LoggerFn, Status};
 use crate::state::{self, Snapshot};
 use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::OnceLock;
 
 pub type Fmi2Status = c_int;
 pub type Fmi2Component = *mut c_void;
@@ -74,7 +76,8 @@ unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Component<
 }
 
 /// Runs `body` on the instance behind `c`, turning a panic into `fmi2Error` with the
-/// instance moved to the error state, so that no unwind crosses the C boundary.
+/// instance moved to the error state (see [`guarded`]), so that no unwind crosses the C
+/// boundary.
 fn with_instance<M: Model>(
     c: Fmi2Component,
     body: impl FnOnce(&mut Component<M>) -> Status,
@@ -82,36 +85,11 @@ fn with_instance<M: Model>(
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `c` comes from the importer, which FMI obliges to pass a live instance.
         match unsafe { component::<M>(c) } {
-            Some(component) => body(component),
+            Some(component) => guarded(component, |comp| &mut comp.instance, body),
             None => Status::Error,
         }
     }));
-    match outcome {
-        Ok(s) => status(s),
-        Err(payload) => {
-            let text = panic_text(&payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above; the panic happened inside our own code, the component
-                // memory itself is still allocated.
-                if let Some(component) = unsafe { component::<M>(c) } {
-                    component.instance.core.phase = Phase::Error;
-                    component.instance.error(
-                        "internal error",
-                        format_args!("{text} (the instance is now in the error state; fmi2Reset or fmi2SetFMUstate recovers it)"),
-                    );
-                }
-            }));
-            status(Status::Error)
-        }
-    }
-}
-
-fn panic_text(payload: &Box<dyn std::any::Any + Send>) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| (*s).to_owned())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "panic".to_owned())
+    status(outcome.unwrap_or(Status::Error))
 }
 
 /// The importer's array as a slice: empty for n = 0 whatever the pointer (so a null
@@ -160,15 +138,33 @@ pub fn get_version() -> *const c_char {
 }
 
 /// The expected GUID of model `M`, from the same generator that wrote its XML.
+///
+/// This renders the whole modelDescription and hashes it: call it once per model and keep
+/// the result (see [`cached_guid`]), not once per instance.
 pub fn guid_of<M: Model>() -> String {
     crate::model_description::generate(&M::INFO, &M::variables())
         .map(|(_, guid)| guid)
         .unwrap_or_default()
 }
 
+/// The GUID of model `M`, computed by [`guid_of`] on first use and then read from `cell`.
+///
+/// `cell` must be the one cell of model `M` (one `static` per [`crate::export_fmu!`]
+/// expansion, i.e. per model type and loaded library). It caches the value of a pure
+/// function of `M`'s declaration, which cannot change while the library is loaded: it is
+/// written once and immutable afterwards, not mutable state.
+pub fn cached_guid<M: Model>(cell: &'static OnceLock<String>) -> &'static str {
+    cell.get_or_init(guid_of::<M>)
+}
+
+/// `guid` is the cell of [`cached_guid`] for `M`, so the GUID is computed once per library
+/// rather than at every instantiation.
+///
 /// # Safety
 /// Pointers as FMI 2.0 `fmi2Instantiate` specifies (each may be null; we check).
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
+    guid: &'static OnceLock<String>,
     instance_name: *const c_char,
     fmu_type: c_int,
     fmu_guid: *const c_char,
@@ -212,7 +208,7 @@ pub unsafe fn instantiate<M: Model>(
                 ),
             );
         }
-        let expected = guid_of::<M>();
+        let expected = cached_guid::<M>(guid);
         // SAFETY: FMI strings are NUL-terminated or null.
         match unsafe { c_str(fmu_guid) } {
             None => {
@@ -540,10 +536,7 @@ pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Sta
             return s;
         }
         match own_snapshot(comp, state) {
-            Some(snapshot) => {
-                comp.instance.core.clone_from(&snapshot.core);
-                Status::Ok
-            }
+            Some(snapshot) => comp.instance.restore_state(F, &snapshot.core),
             None => comp.instance.error(
                 F,
                 format_args!("FMUstate {state:p} is not an FMU state of this instance"),
@@ -861,6 +854,8 @@ macro_rules! __export_functions {
         const _: () = {
             use ::std::ffi::{c_char, c_int, c_void};
             use $crate::ffi::{self, CallbackFunctions, Fmi2Component as C, Fmi2FmuState, Fmi2Status as S, Fmi2ValueReference as Vr};
+            /// This library's GUID, computed at the first fmi2Instantiate (see `ffi::cached_guid`).
+            static GUID: ::std::sync::OnceLock<::std::string::String> = ::std::sync::OnceLock::new();
             const ME: &str = "this FMU implements FMI 2.0 Co-Simulation only; Model Exchange functions are not supported";
 
             #[unsafe(no_mangle)]
@@ -875,7 +870,7 @@ macro_rules! __export_functions {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(name: *const c_char, ty: c_int, guid: *const c_char, res: *const c_char, f: *const CallbackFunctions, visible: c_int, on: c_int) -> C {
                 // SAFETY: arguments are forwarded unchanged; `ffi` checks them.
-                unsafe { ffi::instantiate::<$m>(name, ty, guid, res, f, visible, on) }
+                unsafe { ffi::instantiate::<$m>(&GUID, name, ty, guid, res, f, visible, on) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: C) {
@@ -1025,4 +1020,24 @@ macro_rules! __export_functions {
             }
         };
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cached_guid, guid_of};
+    use crate::Model;
+    use crate::test_model::Tiny;
+    use std::sync::OnceLock;
+
+    #[test]
+    fn the_cached_guid_is_the_freshly_generated_one() {
+        static CELL: OnceLock<String> = OnceLock::new();
+        let (_, fresh) =
+            crate::model_description::generate(&Tiny::INFO, &Tiny::variables()).expect("valid");
+        let first = cached_guid::<Tiny>(&CELL);
+        assert_eq!(first, fresh);
+        assert_eq!(guid_of::<Tiny>(), fresh);
+        let again = cached_guid::<Tiny>(&CELL);
+        assert!(std::ptr::eq(first, again), "the second call reads the cell");
+    }
 }

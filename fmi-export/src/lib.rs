@@ -9,10 +9,13 @@
 
 pub mod documentation;
 pub mod ffi;
+mod guard;
 mod instance;
 mod logging;
 pub mod model_description;
 mod state;
+#[cfg(test)]
+mod test_model;
 pub mod units;
 mod variables;
 
