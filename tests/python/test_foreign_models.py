@@ -10,7 +10,8 @@
   every signal is the number FMPy's run of that container gives.
 - (c) Two masses and a spring split across two FMUs, against the closed form
   (analytical.two_masses) within the bound a Jacobi master reaches at each step.
-- An algebraic loop (gain_a, cubic_b) refused with its variables named.
+- An algebraic loop (gain_a, cubic_b) refused with its variables named, and solved with
+  `--loops solve` to the closed form (analytical.loop_solution) within 1e-12.
 
 A PythonFMU FMU embeds the interpreter but is not linked against libpython, so a host that
 is not Python must load libpython first: the tests run `cosim` with LD_PRELOAD set to the
@@ -157,3 +158,19 @@ def test_an_algebraic_loop_of_foreign_fmus_is_refused_naming_it(foreign, tmp_pat
     assert out.returncode == 2, out.stderr
     assert "algebraic loop" in out.stderr, out.stderr
     assert "a.y -> b.u" in out.stderr and "b.y -> a.u" in out.stderr, out.stderr
+
+
+def test_the_algebraic_loop_solved_follows_the_closed_form(foreign, tmp_path):
+    out = cosim("run", foreign / "algebraic_loop.ssp", "--loops", "solve", "--loop-tolerance",
+                "1e-14", "--output", tmp_path / "loop.csv", env=python_host_env())
+    assert out.returncode == 0, out.stderr
+    header, rows = read_csv(tmp_path / "loop.csv")
+    ya, yb = header.index("a.y"), header.index("b.y")
+    assert len(rows) == 2001
+    worst = 0.0
+    for r in rows:
+        exact_a, exact_b = analytical.loop_solution(r[0])
+        worst = max(worst, abs(r[ya] - exact_a), abs(r[yb] - exact_b))
+    assert worst <= analytical.LOOP_TOLERANCE, worst
+    # The answer moves with b(t): the loop is solved anew at every point.
+    assert rows[-1][ya] - rows[0][ya] > 0.9
