@@ -3,6 +3,7 @@
 //! dependencies imply, results written as CSV, the paper's scenarios and report.
 
 pub mod check;
+pub mod commands;
 pub mod csv;
 pub mod fmu;
 pub mod loops;
