@@ -484,3 +484,88 @@ fn fmu_overrides_name_an_existing_component() {
     } = load(&ssp(), &named("fixed-rigid")).unwrap();
     assert!(swapped == csv_of(system, &assignments, 2.0, 1e-3));
 }
+
+/// Connectors of different units: the connection converts through the units' SI
+/// factors; with a linear transformation as well, SSP 1.0 leaves the order open, so the
+/// master asks for `suppressUnitConversion`.
+#[test]
+fn a_connection_between_units_converts_and_an_ambiguous_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ssd = entry(&ssp(), SSD_FILE);
+    let robot = ssd.find("<ssd:Component name=\"robot\"").unwrap();
+    let tip_x = robot + ssd[robot..].find("<ssd:Connector name=\"tip.x\"").unwrap();
+    let unit = tip_x + ssd[tip_x..].find("<ssc:Real unit=\"m\"/>").unwrap();
+    let mut mm = ssd.clone();
+    mm.replace_range(
+        unit..unit + "<ssc:Real unit=\"m\"/>".len(),
+        "<ssc:Real unit=\"mm\"/>",
+    );
+    mm = mm.replacen(
+        "<ssd:Units>",
+        "<ssd:Units>\n    <ssc:Unit name=\"mm\">\n      <ssc:BaseUnit m=\"1\" factor=\"0.001\"/>\n    </ssc:Unit>",
+        1,
+    );
+    let sub = dir.path().join("mm");
+    fs::create_dir(&sub).unwrap();
+    let archive = rewrite(&ssp(), &sub, &[(SSD_FILE, &mm)], &[]);
+    let read = cosim::ssp::Ssp::read(&archive).unwrap();
+    let converted: Vec<_> = read
+        .connections
+        .iter()
+        .filter(|c| !c.conversion.is_identity())
+        .map(|c| (c.from.clone(), c.to.clone(), c.conversion))
+        .collect();
+    assert_eq!(converted.len(), 1, "{converted:?}");
+    assert_eq!(converted[0].0, ("robot".to_owned(), "tip.x".to_owned()));
+    assert_eq!(
+        converted[0].1,
+        ("environment".to_owned(), "tip.x".to_owned())
+    );
+    assert_eq!(converted[0].2.factor, 0.001);
+    assert_eq!(converted[0].2.offset, 0.0);
+    // An undeclared unit is named.
+    let sub = dir.path().join("undeclared");
+    fs::create_dir(&sub).unwrap();
+    let mut undeclared = ssd.clone();
+    undeclared.replace_range(
+        unit..unit + "<ssc:Real unit=\"m\"/>".len(),
+        "<ssc:Real unit=\"inch\"/>",
+    );
+    let e = load_error(
+        &rewrite(&ssp(), &sub, &[(SSD_FILE, &undeclared)], &[]),
+        &named("fixed-rigid"),
+    );
+    assert!(
+        e.contains("unit 'inch'") && e.contains("is not declared in the SSD's Units"),
+        "{e}"
+    );
+    // Units and a transformation together: refused, unless the conversion is suppressed.
+    let connection = "<ssd:Connection startElement=\"robot\" startConnector=\"tip.x\" endElement=\"environment\" endConnector=\"tip.x\"/>";
+    let with = |suppress: &str| {
+        mm.replacen(
+            connection,
+            &format!(
+                "<ssd:Connection startElement=\"robot\" startConnector=\"tip.x\" endElement=\"environment\" endConnector=\"tip.x\"{suppress}>\
+                 <ssc:LinearTransformation factor=\"2\" offset=\"0\"/></ssd:Connection>"
+            ),
+            1,
+        )
+    };
+    let sub = dir.path().join("both");
+    fs::create_dir(&sub).unwrap();
+    let e = match cosim::ssp::Ssp::read(&rewrite(&ssp(), &sub, &[(SSD_FILE, &with(""))], &[])) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.0,
+    };
+    assert!(e.contains("suppressUnitConversion"), "{e}");
+    let sub = dir.path().join("suppressed");
+    fs::create_dir(&sub).unwrap();
+    let read = cosim::ssp::Ssp::read(&rewrite(
+        &ssp(),
+        &sub,
+        &[(SSD_FILE, &with(" suppressUnitConversion=\"true\""))],
+        &[],
+    ))
+    .unwrap();
+    assert!(read.connections.iter().any(|c| c.conversion.factor == 2.0));
+}
