@@ -12,8 +12,7 @@ FMUs and packs the SSP into one container FMU, which FMPy then runs.
   in such a tool here: none is on this machine).
 
 The container applies no parameter set of the SSP: the FMUs run with their defaults,
-which are the fixed-rigid scenario's values (`cosim run --scenario fixed-rigid` writes
-the same file as `cosim run` without one). Its runtime steps the three FMUs and then
+which are the fixed-rigid scenario's values. Its runtime steps the three FMUs and then
 copies outputs to inputs, so the bounds of peer_bounds.py apply, as for libcosim; its row
 at t = 0 holds what it computed before the connections carried any value (the
 controller's torque for q = 0) and is not compared. Against `cosim run --scenario

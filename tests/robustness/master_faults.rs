@@ -204,27 +204,30 @@ fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
     assert_rows_kept(&csv, ROWS_BEFORE);
 }
 
-/// A directory with the three FMUs as `cosim run --fmu-dir` wants them, the environment
-/// being the fault FMU.
-fn fmu_dir_with_fault(dir: &Path) -> PathBuf {
-    let fmus = dir.join("fmus");
-    std::fs::create_dir_all(&fmus).expect("fmu dir");
-    for id in ["robot", "controller"] {
-        std::fs::copy(fmu_tests::fmu_file(id), fmus.join(format!("{id}.fmu"))).expect("copy");
-    }
-    std::fs::copy(fault_fmu(), fmus.join("environment.fmu")).expect("copy");
-    fmus
+/// A parameter set that sets nothing, so that every FMU keeps its defaults: the SSP's
+/// bound set names the environment's wall parameters, which the fault FMU lacks.
+fn empty_parameter_set(dir: &Path) -> PathBuf {
+    let path = dir.join("defaults.ssv");
+    std::fs::write(
+        &path,
+        "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
+         version=\"1.0\" name=\"defaults\"><ssv:Parameters/></ssv:ParameterSet>",
+    )
+    .expect("write the set");
+    path
 }
 
 #[test]
 fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let fmus = fmu_dir_with_fault(dir.path());
     let csv = dir.path().join("cli.csv");
     let output = Command::new(robustness::cosim_binary())
         .arg("run")
-        .arg("--fmu-dir")
-        .arg(&fmus)
+        .arg(robustness::dist().join(fmu_packer::ssp::SSP_FILE))
+        .arg("--fmu")
+        .arg(format!("environment={}", fault_fmu().display()))
+        .arg("--parameter-set")
+        .arg(empty_parameter_set(dir.path()))
         .args([
             "--stop",
             "0.05",
@@ -282,23 +285,18 @@ fn an_fmu_without_a_binary_for_this_platform_is_named() {
         assert!(e.contains(&needle), "missing {needle:?} in:\n{e}");
     }
     // And through the command, which names the file as well.
-    let fmus = dir.path().join("fmus");
-    std::fs::create_dir_all(&fmus).expect("dir");
-    std::fs::copy(&robot, fmus.join("robot.fmu")).expect("copy");
-    for id in ["controller", "environment"] {
-        std::fs::copy(fmu_tests::fmu_file(id), fmus.join(format!("{id}.fmu"))).expect("copy");
-    }
     let output = Command::new(robustness::cosim_binary())
+        .arg("run")
+        .arg(robustness::dist().join(fmu_packer::ssp::SSP_FILE))
         .args([
-            "run",
-            "--scenario",
+            "--parameter-set",
             "fixed-rigid",
             "--stop",
             "0.001",
             "--quiet",
         ])
-        .arg("--fmu-dir")
-        .arg(&fmus)
+        .arg("--fmu")
+        .arg(format!("robot={}", robot.display()))
         .arg("--out")
         .arg(dir.path().join("never.csv"))
         .output()
