@@ -210,7 +210,7 @@ impl<M: Model> Raw<M> {
         let name = CString::new(name).expect("no NUL");
         // The models are linked without their `export` feature, so no library-wide GUID
         // cell exists here: one cell per instance (a few bytes, kept for the test's life).
-        let guid_cell: &'static std::sync::OnceLock<String> =
+        let guid_cell: &'static std::sync::OnceLock<fmi_export::ffi::Guid> =
             Box::leak(Box::new(std::sync::OnceLock::new()));
         let guid = CString::new(ffi::cached_guid::<M>(guid_cell)).expect("no NUL");
         // SAFETY: fmi2CallbackFunctions and ffi::CallbackFunctions are the same #[repr(C)]

@@ -153,8 +153,35 @@ pub fn guid_of<M: Model>() -> String {
 /// expansion, i.e. per model type and loaded library). It caches the value of a pure
 /// function of `M`'s declaration, which cannot change while the library is loaded: it is
 /// written once and immutable afterwards, not mutable state.
-pub fn cached_guid<M: Model>(cell: &'static OnceLock<String>) -> &'static str {
-    cell.get_or_init(guid_of::<M>)
+pub fn cached_guid<M: Model>(cell: &'static OnceLock<Guid>) -> &'static str {
+    cell.get_or_init(|| Guid::new(&guid_of::<M>())).as_str()
+}
+
+/// A GUID held in place, without the heap: a `String` in a library's `static` is never
+/// freed, and a leak checker reports it lost once the library is unloaded.
+pub struct Guid {
+    bytes: [u8; Guid::CAPACITY],
+    len: usize,
+}
+
+impl Guid {
+    /// Room for the `{8-4-4-4-12}` form (38 bytes) and any GUID up to 64 bytes.
+    const CAPACITY: usize = 64;
+
+    fn new(text: &str) -> Guid {
+        let mut bytes = [0; Guid::CAPACITY];
+        // Cut at a character boundary if a GUID were ever longer (ours are 38 ASCII bytes).
+        let mut len = text.len().min(Guid::CAPACITY);
+        while !text.is_char_boundary(len) {
+            len -= 1;
+        }
+        bytes[..len].copy_from_slice(&text.as_bytes()[..len]);
+        Guid { bytes, len }
+    }
+
+    fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or_default()
+    }
 }
 
 /// `guid` is the cell of [`cached_guid`] for `M`, so the GUID is computed once per library
@@ -164,7 +191,7 @@ pub fn cached_guid<M: Model>(cell: &'static OnceLock<String>) -> &'static str {
 /// Pointers as FMI 2.0 `fmi2Instantiate` specifies (each may be null; we check).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    guid: &'static OnceLock<String>,
+    guid: &'static OnceLock<Guid>,
     instance_name: *const c_char,
     fmu_type: c_int,
     fmu_guid: *const c_char,
@@ -855,7 +882,7 @@ macro_rules! __export_functions {
             use ::std::ffi::{c_char, c_int, c_void};
             use $crate::ffi::{self, CallbackFunctions, Fmi2Component as C, Fmi2FmuState, Fmi2Status as S, Fmi2ValueReference as Vr};
             /// This library's GUID, computed at the first fmi2Instantiate (see `ffi::cached_guid`).
-            static GUID: ::std::sync::OnceLock<::std::string::String> = ::std::sync::OnceLock::new();
+            static GUID: ::std::sync::OnceLock<$crate::ffi::Guid> = ::std::sync::OnceLock::new();
             const ME: &str = "this FMU implements FMI 2.0 Co-Simulation only; Model Exchange functions are not supported";
 
             #[unsafe(no_mangle)]
@@ -1031,7 +1058,7 @@ mod tests {
 
     #[test]
     fn the_cached_guid_is_the_freshly_generated_one() {
-        static CELL: OnceLock<String> = OnceLock::new();
+        static CELL: OnceLock<super::Guid> = OnceLock::new();
         let (_, fresh) =
             crate::model_description::generate(&Tiny::INFO, &Tiny::variables()).expect("valid");
         let first = cached_guid::<Tiny>(&CELL);
