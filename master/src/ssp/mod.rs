@@ -447,12 +447,7 @@ fn read_connection(
     let mut transformation = None;
     for child in element.children() {
         match child.name() {
-            "LinearTransformation" => {
-                transformation = Some(Affine {
-                    factor: child.real("factor")?.unwrap_or(1.0),
-                    offset: child.real("offset")?.unwrap_or(0.0),
-                })
-            }
+            "LinearTransformation" => transformation = Some(units::read_linear(&child)?),
             "ConnectionGeometry" | "Annotations" => {}
             "BooleanMappingTransformation"
             | "IntegerMappingTransformation"

@@ -110,12 +110,7 @@ pub fn read_mapping(mapping: &Element) -> Result<Vec<MappingEntry>, MasterError>
         let mut transformation = None;
         for t in entry.children() {
             match t.name() {
-                "LinearTransformation" => {
-                    transformation = Some(Affine {
-                        factor: t.real("factor")?.unwrap_or(1.0),
-                        offset: t.real("offset")?.unwrap_or(0.0),
-                    })
-                }
+                "LinearTransformation" => transformation = Some(super::units::read_linear(&t)?),
                 "Annotations" => {}
                 _ => {
                     return Err(t.error(

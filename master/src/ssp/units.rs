@@ -18,6 +18,15 @@ pub struct Unit {
 
 const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
 
+/// An `ssc:LinearTransformation` (a connection's or a mapping entry's): factor 1 and
+/// offset 0 where an attribute is absent.
+pub fn read_linear(element: &Element) -> Result<Affine, MasterError> {
+    Ok(Affine {
+        factor: element.real("factor")?.unwrap_or(1.0),
+        offset: element.real("offset")?.unwrap_or(0.0),
+    })
+}
+
 impl Unit {
     /// Reads an `ssc:Unit` element.
     pub fn read(element: &Element) -> Result<Unit, MasterError> {
