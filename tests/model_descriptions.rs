@@ -207,7 +207,7 @@ fn variables_and_model_structure_follow_the_declaration() {
 /// for an input, the output connected to it; for an output, the inputs that its entry in
 /// ModelStructure names (InitialUnknowns during initialization, else Outputs).
 fn feeders(fmus: &[Fmu], node: &(String, String), initialization: bool) -> Vec<(String, String)> {
-    use fmu_packer::system::{COMPONENTS, CONNECTIONS};
+    use contact_system::{COMPONENTS, CONNECTIONS};
     let (component, variable) = node;
     let connected = CONNECTIONS
         .iter()
@@ -241,7 +241,7 @@ fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
     // back to itself, through the connections of MODEL.md §6 and §11, is a loop.
     let fmus = Fmu::all();
     for initialization in [true, false] {
-        let mut nodes: Vec<(String, String)> = fmu_packer::system::CONNECTIONS
+        let mut nodes: Vec<(String, String)> = contact_system::CONNECTIONS
             .iter()
             .flat_map(|c| {
                 [

@@ -11,10 +11,10 @@
 
 use crate::harness::{Row, Stats, timed};
 use crate::{Config, Res, row};
+use contact_system::{Scenario, scenario};
 use cosim::run::{RunOptions, System};
 use cosim::step_control::{Event, StepControl};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::{Scenario, scenario};
 use std::path::Path;
 use std::process::Command;
 

@@ -19,11 +19,11 @@ mod harness;
 mod interface_models;
 
 use contact_physics::system::Monolithic;
+use contact_system::{SCENARIOS, Scenario, scenario};
 use cosim::fmu::Fmu;
 use cosim::run::{RunOptions, RunSummary, System};
 use cosim::system::{Assignment, SystemSpec, apply};
 use fmi_rs::fmi2::types::fmi2Status;
-use fmu_packer::system::{SCENARIOS, Scenario, scenario};
 use harness::{Budget, Row, Stats, per_op, timed};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -97,7 +97,7 @@ fn scenario_named(name: &str) -> Res<&'static Scenario> {
 /// 1e-5 s for the others. The per-step benchmarks measure the FMI path there, where one
 /// robot step is one RK4 substep, against the monolithic loop doing the same.
 fn held_step(sc: &Scenario) -> f64 {
-    if sc.family == fmu_packer::system::Family::Fixed {
+    if sc.family == contact_system::Family::Fixed {
         1e-6
     } else {
         1e-5
@@ -644,7 +644,7 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     let reps = 3;
     let out = tempfile::tempdir().map_err(|e| e.to_string())?;
     for (sc, stop) in list {
-        let h = fmu_packer::system::COMMUNICATION_STEP;
+        let h = contact_system::COMMUNICATION_STEP;
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
             let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;

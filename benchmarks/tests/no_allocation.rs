@@ -26,13 +26,13 @@
 //!
 //! Run: `cargo test --release -p benchmarks --test no_allocation -- --nocapture`
 
+use contact_system::{COMMUNICATION_STEP, CONNECTIONS, Scenario, Value, scenario};
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
 use fmi_export::ffi::{self, CallbackFunctions, Fmi2Component};
 use fmi_export::{Causality, Model, VarType, Variable};
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2CallbackFunctions, fmi2Status};
-use fmu_packer::system::{COMMUNICATION_STEP, CONNECTIONS, Scenario, Value, scenario};
 use std::alloc::{GlobalAlloc, Layout, System as SystemAlloc};
 use std::cell::{Cell, RefCell};
 use std::ffi::{CString, c_int, c_void};
@@ -576,7 +576,7 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
         environment.initialize("environment", sc, &[]);
         controller.initialize("controller", sc, &[]);
         let pairs = |from: &str, to: &str, ty: VarType| -> (Vec<u32>, Vec<u32>) {
-            let ty_of = |c: &&fmu_packer::system::Connection| match from {
+            let ty_of = |c: &&contact_system::Connection| match from {
                 "robot" => robot.vr(c.from.1).0,
                 "environment" => environment.vr(c.from.1).0,
                 _ => controller.vr(c.from.1).0,

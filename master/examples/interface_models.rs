@@ -11,8 +11,8 @@
 
 use contact_physics::dopri5::Settings;
 use contact_physics::system::{Monolithic, Signals};
+use contact_system::scenario;
 use cosim::system::Assignment;
-use fmu_packer::system::scenario;
 use std::time::Instant;
 
 /// One signal of the loop's state, by its accessor.

@@ -85,8 +85,7 @@ fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
     let usage = "usage: step_sensitivity SCENARIO H [STOP]";
     let name = args.get(1).ok_or(usage)?;
-    let scenario =
-        fmu_packer::system::scenario(name).ok_or_else(|| format!("no scenario '{name}'"))?;
+    let scenario = contact_system::scenario(name).ok_or_else(|| format!("no scenario '{name}'"))?;
     let h: f64 = args
         .get(2)
         .ok_or(usage)?

@@ -9,7 +9,7 @@ use crate::report::{ReportInputs, ScenarioResult, write_report};
 use crate::run::{Recording, RunOptions};
 use crate::step_control::StepControl;
 use crate::system::Assignment;
-use fmu_packer::system::{Family, SCENARIOS, Scenario};
+use contact_system::{Family, SCENARIOS, Scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -461,8 +461,8 @@ pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, 
 }
 
 /// One setting as `{"component", "name", "value"}` with the value in its own JSON type.
-fn setting_json(s: &fmu_packer::system::Setting) -> serde_json::Value {
-    use fmu_packer::system::Value;
+fn setting_json(s: &contact_system::Setting) -> serde_json::Value {
+    use contact_system::Value;
     let value = match s.value {
         Value::Real(x) => serde_json::json!(x),
         Value::Integer(i) => serde_json::json!(i),

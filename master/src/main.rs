@@ -1,6 +1,7 @@
 //! `cosim`: run the robot-contact co-simulation (`cosim --help`, `cosim COMMAND --help`).
 
 use clap::{Args, Parser, Subcommand};
+use contact_system::{SCENARIOS, Scenario, scenario};
 use cosim::MasterError;
 use cosim::check::Tolerance;
 use cosim::commands::{self, Options};
@@ -8,7 +9,6 @@ use cosim::loops::{LoopSettings, Loops};
 use cosim::run::Recording;
 use cosim::step_control::{Event, StepControl};
 use cosim::system::Assignment;
-use fmu_packer::system::{SCENARIOS, Scenario, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -6,8 +6,8 @@ use crate::fmu::Kind;
 use crate::system::{Assignment, convert};
 use contact_physics::plant::PlantState;
 use contact_physics::system::{Monolithic, SystemParams};
+use contact_system::Value;
 use fmi_export::{Model, Values, VarType, Variable};
-use fmu_packer::system::Value;
 
 fn values_for<M: Model>(
     component: &str,

@@ -8,14 +8,14 @@ use crate::ssp::{
     load::{LoadedSsp, ParameterSetChoice, SspOptions},
 };
 use crate::system::Assignment;
+use contact_system::{CONNECTIONS, Scenario};
 use fmu_packer::ssp::SSP_FILE;
-use fmu_packer::system::{CONNECTIONS, Scenario};
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
 
-pub use fmu_packer::system::COMMUNICATION_STEP as DEFAULT_STEP;
+pub use contact_system::COMMUNICATION_STEP as DEFAULT_STEP;
 /// Sampling of the result files and the statistics (MODEL.md §8).
 pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
 

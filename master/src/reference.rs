@@ -9,7 +9,7 @@ use crate::csv::{CsvWriter, Table};
 use crate::system::Assignment;
 use contact_physics::dopri5::Settings;
 use contact_physics::system::Signals;
-use fmu_packer::system::Scenario;
+use contact_system::Scenario;
 use std::path::Path;
 
 /// The reference's error control: tight enough that a hundred times looser, with a

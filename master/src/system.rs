@@ -2,9 +2,9 @@
 
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
+use contact_system::{COMPONENTS, CONNECTIONS, Scenario, Value};
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::model_description::fmi2::Causality;
-use fmu_packer::system::{COMPONENTS, CONNECTIONS, Scenario, Value};
 use std::path::{Path, PathBuf};
 
 /// The FMUs and connections of a system, by name.

@@ -1,6 +1,6 @@
 //! The command line: help on every command, the version, clap's refusals, `list --json`.
 
-use fmu_packer::system::{SCENARIOS, Value};
+use contact_system::{SCENARIOS, Value};
 use std::process::{Command, Output};
 
 fn cosim(args: &[&str]) -> Output {

@@ -5,8 +5,8 @@
 mod common;
 
 use common::{fmu_dir, robot_and_controller, run, set};
+use contact_system::{COMMUNICATION_STEP, scenario};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::{COMMUNICATION_STEP, scenario};
 
 /// Eq. (17): e'' + kTV e' + kTP e = 0 with e(0) = e0, e'(0) = 0.
 fn eq17(t: f64, e0: f64, k_tp: f64, k_tv: f64) -> f64 {

@@ -6,10 +6,10 @@
 mod common;
 
 use common::{fmu_dir, run, set};
+use contact_system::{COMMUNICATION_STEP, Family, SCENARIOS, Scenario, scenario};
 use cosim::csv::Table;
 use cosim::report::convergence::{self, Comparison};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::{COMMUNICATION_STEP, Family, SCENARIOS, Scenario, scenario};
 
 fn cosim_run(s: &Scenario, extra: &[Assignment], models: bool, step: f64, stop: f64) -> Table {
     let mut assignments = Assignment::of_scenario(s);

@@ -9,11 +9,11 @@
 mod common;
 
 use common::{fmu_dir, run};
+use contact_system::scenario;
 use cosim::loops::{LoopSettings, Loops};
 use cosim::run::{RunOptions, System};
 use cosim::step_control::StepControl;
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::scenario;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 

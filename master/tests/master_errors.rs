@@ -148,7 +148,7 @@ fn run_options_are_checked() {
 #[test]
 fn scenario_settings_are_valid_for_the_fmus() {
     let spec = SystemSpec::paper(&fmu_dir());
-    for s in fmu_packer::system::SCENARIOS {
+    for s in contact_system::SCENARIOS {
         let mut system = System::load(&spec).unwrap();
         system
             .run(&Assignment::of_scenario(s), &options(0.001))

@@ -2,7 +2,7 @@
 
 mod common;
 
-use fmu_packer::system::SCENARIOS;
+use contact_system::SCENARIOS;
 use std::process::Command;
 
 #[test]
@@ -21,7 +21,7 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     for s in SCENARIOS {
         // The published-gains runs never touch the wall and get no half-step run.
         let mut csvs = vec![results.join(format!("{}.csv", s.name))];
-        if s.family != fmu_packer::system::Family::VariablePublishedGains {
+        if s.family != contact_system::Family::VariablePublishedGains {
             csvs.push(results.join("halved-step").join(format!("{}.csv", s.name)));
         }
         for csv in csvs {
@@ -58,7 +58,7 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     // only when its event agrees).
     for s in SCENARIOS
         .iter()
-        .filter(|s| s.family != fmu_packer::system::Family::VariablePublishedGains)
+        .filter(|s| s.family != contact_system::Family::VariablePublishedGains)
     {
         let line = report
             .lines()
@@ -69,7 +69,7 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     // And every one of them agrees with the converged answer.
     for s in SCENARIOS
         .iter()
-        .filter(|s| s.family != fmu_packer::system::Family::VariablePublishedGains)
+        .filter(|s| s.family != contact_system::Family::VariablePublishedGains)
     {
         let row = report
             .lines()

@@ -5,11 +5,11 @@
 mod common;
 
 use common::{fmu_dir, set};
+use contact_system::SCENARIOS;
 use cosim::run::{RunOptions, System};
 use cosim::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
 use cosim::system::{Assignment, SystemSpec};
 use fmu_packer::ssp::{SSD_FILE, SSP_FILE};
-use fmu_packer::system::SCENARIOS;
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -161,12 +161,12 @@ fn the_bound_set_is_applied_and_a_named_set_replaces_it() {
         ssp: s,
         ..
     } = load(&ssp(), &SspOptions::default()).unwrap();
-    let default = fmu_packer::system::scenario(fmu_packer::ssp::DEFAULT_SCENARIO).unwrap();
+    let default = contact_system::scenario(fmu_packer::ssp::DEFAULT_SCENARIO).unwrap();
     assert_eq!(assignments, Assignment::of_scenario(default));
     assert_eq!(s.step_size, Some(1e-3));
     assert_eq!(s.stop_time, Some(2.0));
     let LoadedSsp { assignments, .. } = load(&ssp(), &named("variable-rigid")).unwrap();
-    let variable = fmu_packer::system::scenario("variable-rigid").unwrap();
+    let variable = contact_system::scenario("variable-rigid").unwrap();
     assert_eq!(assignments, Assignment::of_scenario(variable));
     let e = load_error(&ssp(), &named("no-such-set"));
     assert!(e.contains("no parameter set 'no-such-set'"), "{e}");
@@ -178,7 +178,7 @@ fn the_bound_set_is_applied_and_a_named_set_replaces_it() {
 #[test]
 fn component_bindings_and_mappings_set_what_the_system_binding_sets() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = fmu_packer::system::scenario("fixed-rigid").unwrap();
+    let scenario = contact_system::scenario("fixed-rigid").unwrap();
     let ssv = |component: &str, rename: &dyn Fn(&str) -> String| {
         let mut text = String::from(
             "<?xml version=\"1.0\"?>\n<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"mine\"><ssv:Parameters>",
@@ -189,9 +189,9 @@ fn component_bindings_and_mappings_set_what_the_system_binding_sets() {
             .filter(|s| s.component == component)
         {
             let value = match s.value {
-                fmu_packer::system::Value::Real(x) => format!("<ssv:Real value=\"{x:e}\"/>"),
-                fmu_packer::system::Value::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
-                fmu_packer::system::Value::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
+                contact_system::Value::Real(x) => format!("<ssv:Real value=\"{x:e}\"/>"),
+                contact_system::Value::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
+                contact_system::Value::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
             };
             text += &format!(
                 "<ssv:Parameter name=\"{}\">{value}</ssv:Parameter>",

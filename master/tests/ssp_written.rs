@@ -3,9 +3,9 @@
 //! and what a broken SSD is refused for. The FMUs are stand-ins: reading an SSP does not
 //! open its FMUs.
 
+use contact_system::{COMMUNICATION_STEP, COMPONENTS, CONNECTIONS, SCENARIOS, scenario};
 use cosim::ssp::Ssp;
 use fmu_packer::ssp::{DEFAULT_SCENARIO, SSD_FILE, SSD_NAMESPACE, SSP_FILE, write_ssp};
-use fmu_packer::system::{COMMUNICATION_STEP, COMPONENTS, CONNECTIONS, SCENARIOS, scenario};
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};

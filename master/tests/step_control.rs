@@ -6,11 +6,11 @@
 mod common;
 
 use common::fmu_dir;
+use contact_system::scenario;
 use cosim::csv::Table;
 use cosim::run::{RunOptions, RunSummary, System};
 use cosim::step_control::{Event, StepControl};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::scenario;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 

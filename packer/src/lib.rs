@@ -2,7 +2,6 @@
 //! model with its modelDescription.xml, binaries and documentation.
 
 pub mod ssp;
-pub mod system;
 
 use fmi_export::Model;
 use std::fmt;

@@ -3,7 +3,7 @@
 //! the connections of MODEL.md §6, the three FMUs under `resources/`, and one `.ssv`
 //! parameter set per scenario of MODEL.md §7.
 //!
-//! Everything written comes from [`crate::system`] (components, connections, scenarios) and
+//! Everything written comes from [`contact_system`] (components, connections, scenarios) and
 //! from the FMUs' own variable declarations (connector types, units, causalities); the
 //! writer refuses a name that the declarations do not have.
 //!
@@ -18,7 +18,9 @@
 //!   `oms:FixedStepMaster` of the system: SSP 1.0 itself has no step size.
 
 use crate::PackError;
-use crate::system::{self, COMPONENTS, CONNECTIONS, Component, SCENARIOS, Scenario, Value};
+use contact_system::{
+    self as system, COMPONENTS, CONNECTIONS, Component, SCENARIOS, Scenario, Value,
+};
 use fmi_export::{Causality, Model, VarType, Variable};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;

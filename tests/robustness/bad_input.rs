@@ -1582,7 +1582,7 @@ fn singular_arm_configuration() {
     let csv = dir.path().join("singular.csv");
     let mut system = System::load(&SystemSpec::paper(&robustness::dist())).expect("loads");
     let mut assignments =
-        Assignment::of_scenario(fmu_packer::system::scenario("fixed-rigid").expect("scenario"));
+        Assignment::of_scenario(contact_system::scenario("fixed-rigid").expect("scenario"));
     assignments.push(Assignment::parse("robot.init.q2=0").expect("valid"));
     let result = system.run(
         &assignments,
@@ -1675,7 +1675,7 @@ fn tip_far_inside_the_wall() {
     let csv = dir.path().join("inside.csv");
     let mut system = System::load(&SystemSpec::paper(&robustness::dist())).expect("loads");
     let mut assignments =
-        Assignment::of_scenario(fmu_packer::system::scenario("fixed-rigid").expect("scenario"));
+        Assignment::of_scenario(contact_system::scenario("fixed-rigid").expect("scenario"));
     assignments.push(Assignment::parse("environment.wall.x=0.3149").expect("valid"));
     let result = system.run(
         &assignments,

@@ -3,9 +3,9 @@
 //! models; every thread's CSV is byte for byte the CSV of the same run alone in one
 //! thread.
 
+use contact_system::{COMMUNICATION_STEP, scenario};
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
-use fmu_packer::system::{COMMUNICATION_STEP, scenario};
 use std::path::Path;
 
 const THREADS: usize = 8;

@@ -13,7 +13,7 @@ use super::step_study::{
 };
 use super::svg::{self, BUCKETS, Figure, Line, Panel, Style};
 use crate::system::{Assignment, ParamValue};
-use fmu_packer::system::{Family, Scenario, Value, scenario};
+use contact_system::{Family, Scenario, Value, scenario};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -125,7 +125,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
          (MODEL.md §8).\n",
         h = loaded
             .first()
-            .map_or(fmu_packer::system::COMMUNICATION_STEP, |l| l.step),
+            .map_or(contact_system::COMMUNICATION_STEP, |l| l.step),
         tol = crate::reference::SETTINGS.tolerance,
         rel = 100.0 * convergence::RELATIVE,
         range = 100.0 * convergence::OF_RANGE,

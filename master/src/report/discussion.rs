@@ -7,7 +7,7 @@ use super::markdown::{ms, opt_time, per_arm, stat, v4};
 use super::metrics::{Axis, ForceSource, Quantity, Signal};
 use super::paper;
 use super::{FamilyData, Loaded};
-use fmu_packer::system::Family;
+use contact_system::Family;
 use std::fmt::Write;
 
 /// Time and value of the sample where `signal` has its largest |value| from `from` on.

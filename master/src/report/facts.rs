@@ -3,7 +3,7 @@
 
 use super::data::{Col, Run};
 use super::stats::Stats;
-use fmu_packer::system::{Scenario, Value};
+use contact_system::{Scenario, Value};
 
 /// Tangential tracking counts as settled once |y_D − y| stays below this (m).
 pub const SETTLE_TOLERANCE: f64 = 1e-3;

@@ -10,7 +10,7 @@ use super::paper::{self, PaperTable};
 use super::stats::{STAT_NAMES, Stats, fmt_percent, fmt_value, percent_change, relative_change};
 use super::step_study;
 use super::{FamilyData, Loaded, ReportInputs, family_slug, family_title};
-use fmu_packer::system::Family;
+use contact_system::Family;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -116,7 +116,7 @@ fn runs_section(o: &mut String, inputs: &ReportInputs, loaded: &[Loaded], out_di
                 .unwrap_or_else(|| "—".to_owned())
         );
     }
-    let missing: Vec<&str> = fmu_packer::system::SCENARIOS
+    let missing: Vec<&str> = contact_system::SCENARIOS
         .iter()
         .filter(|s| !loaded.iter().any(|l| l.scenario.name == s.name))
         .map(|s| s.name)

@@ -24,7 +24,7 @@ mod testdata;
 #[cfg(test)]
 mod tests;
 
-use fmu_packer::system::{Family, Scenario};
+use contact_system::{Family, Scenario};
 use std::path::{Path, PathBuf};
 
 pub use converged::{HuntCrossleyRuns, hunt_crossley, hunt_crossley_scenario};

@@ -3,7 +3,7 @@
 //! `(abbreviation, [max, min, mean, std])` exactly as printed, four decimals.
 
 use super::metrics::Quantity;
-use fmu_packer::system::Family;
+use contact_system::Family;
 
 /// One of the paper's summary tables.
 pub(crate) struct PaperTable {

@@ -6,7 +6,7 @@ use super::data::{Col, Run};
 use super::markdown::capitalize;
 use super::stats::{STAT_NAMES, fmt_value};
 use super::{FAMILIES, Loaded, family_title};
-use fmu_packer::system::Family;
+use contact_system::Family;
 use std::fmt::Write;
 
 /// "h = 1e-3 s for the fixed environment runs; …" from the runs' steps.

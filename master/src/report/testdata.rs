@@ -6,8 +6,8 @@
 use crate::csv::CsvWriter;
 use crate::system::Assignment;
 use contact_physics::system::{Signals, SystemParams};
+use contact_system::Scenario;
 use fmi_export::{Causality, Variable};
-use fmu_packer::system::Scenario;
 use std::path::Path;
 
 fn outputs(vars: Vec<Variable>) -> Vec<&'static str> {

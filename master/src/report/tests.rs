@@ -4,7 +4,7 @@ use super::metrics::Quantity;
 use super::paper::{self, TABLE_XIII};
 use super::testdata::write_csv;
 use super::{ReportInputs, ScenarioResult, write_report};
-use fmu_packer::system::{Family, SCENARIOS};
+use contact_system::{Family, SCENARIOS};
 use std::path::{Path, PathBuf};
 
 /// Runs every scenario for `stop` s at step `h` (and `h/2` when `halved`) into `dir`;
@@ -201,7 +201,7 @@ fn report_from_short_synthetic_runs() {
 #[test]
 fn missing_runs_and_half_steps_are_reported_not_fatal() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = fmu_packer::system::scenario("fixed-spring").unwrap();
+    let scenario = contact_system::scenario("fixed-spring").unwrap();
     let csv = dir.path().join("a.csv");
     write_csv(scenario, 0.02, 1e-4, 1e-3, &csv);
     let inputs = ReportInputs {

@@ -4,7 +4,7 @@
 use super::units::Affine;
 use super::xml::{Element, check_root};
 use crate::MasterError;
-use fmu_packer::system::Value;
+use contact_system::Value;
 
 pub const SSV_NAMESPACE: &str = fmu_packer::ssp::SSV_NAMESPACE;
 pub const SSM_NAMESPACE: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";

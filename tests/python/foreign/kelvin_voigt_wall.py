@@ -7,7 +7,7 @@ MODEL.md section 6; no `law.*` interface model, which this FMU does not publish)
 same numbers as `robot + controller + environment`.
 
 The interface is the part of the environment's that the master connects and that the
-scenario `fixed-rigid` sets (packer/src/system.rs): inputs tip.x, tip.y, tip.vx, tip.vy;
+scenario `fixed-rigid` sets (system/src/lib.rs): inputs tip.x, tip.y, tip.vx, tip.vy;
 outputs force.fx, force.fy (F on the tool), penetration, plus force.normal, inContact and
 power; parameters wall.model (Integer), wall.k, wall.d (Real), disturbance.enabled
 (Boolean), and the other environment parameters with the same names, types and defaults.
