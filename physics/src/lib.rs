@@ -13,5 +13,6 @@ pub mod environment;
 pub mod plant;
 pub mod resting;
 pub mod scalar;
+pub mod signal;
 pub mod system;
 pub mod torque_model;
