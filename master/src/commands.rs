@@ -495,3 +495,53 @@ pub fn list(json: bool) {
         );
     }
 }
+
+/// `sweep`: the sweep file's runs (or `runs` of them) into its table; `count` only prints
+/// how many runs it has (what a cluster driver shares out).
+pub fn sweep(
+    o: &Options,
+    file: &std::path::Path,
+    runs: Option<std::ops::Range<usize>>,
+    count: bool,
+    restart: bool,
+) -> Result<ExitCode, MasterError> {
+    use crate::sweep::{Sweep, SweepOptions, design, run_sweep};
+    let sweep = Sweep::read(file)?;
+    if count {
+        println!("{}", design::runs(&sweep).len());
+        return Ok(ExitCode::SUCCESS);
+    }
+    if matches!(sweep.base, crate::sweep::spec::Base::Scenario(_)) {
+        fmus_ready(o)?;
+    }
+    let stem = file
+        .file_stem()
+        .map_or("sweep".to_owned(), |s| s.to_string_lossy().into_owned());
+    let out = o
+        .out
+        .clone()
+        .unwrap_or_else(|| o.results.join(format!("{stem}.csv")));
+    let summary = run_sweep(
+        &sweep,
+        &SweepOptions {
+            out: out.clone(),
+            jobs: o.jobs,
+            runs,
+            restart,
+            quiet: o.quiet,
+            fmu_dir: o.fmu_dir.clone(),
+        },
+    )?;
+    let wall = summary.wall.as_secs_f64();
+    eprintln!(
+        "{} runs ({} now: {} completed, {} diverged, {} failed) in {wall:.2} s ({:.1} runs/s) -> {}",
+        summary.runs,
+        summary.ran,
+        summary.completed,
+        summary.diverged,
+        summary.failed,
+        summary.ran as f64 / wall,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -16,6 +16,7 @@ pub mod report;
 pub mod run;
 pub mod ssp;
 pub mod step_control;
+pub mod sweep;
 pub mod system;
 
 /// A failure the master reports to its user, with everything needed to act on it.

@@ -134,6 +134,35 @@ enum Command {
         #[command(flatten)]
         sets: Sets,
     },
+    /// Run a sweep file (TOML: a system, factors and their levels, a grid or a Latin
+    /// hypercube, repeats over seeds) on the local cores into one table, a row per run;
+    /// started again on its table, it runs only what is missing
+    Sweep {
+        /// The sweep file
+        #[arg(value_name = "SWEEP.toml")]
+        file: PathBuf,
+        /// The table (default: RESULTS/<the sweep file's name>.csv)
+        #[arg(long, value_name = "FILE.csv")]
+        out: Option<PathBuf>,
+        /// Runs at once (default: the cores)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+        /// Only runs A to B-1 (a worker's share of the sweep)
+        #[arg(long, value_name = "A..B", value_parser = run_range)]
+        runs: Option<std::ops::Range<usize>>,
+        /// Print the number of runs of the sweep and exit
+        #[arg(long)]
+        count: bool,
+        /// Replace the table instead of resuming it
+        #[arg(long)]
+        restart: bool,
+        #[command(flatten)]
+        fmus: FmuDir,
+        #[command(flatten)]
+        results: Results,
+        #[command(flatten)]
+        quiet: Quiet,
+    },
     /// The report from the CSVs of a `paper` run
     Report {
         #[command(flatten)]
@@ -395,6 +424,23 @@ impl FromArgs for Options {
     }
 }
 
+/// `--runs A..B`: a half-open range of run indices.
+fn run_range(text: &str) -> Result<std::ops::Range<usize>, String> {
+    let (a, b) = text
+        .split_once("..")
+        .ok_or_else(|| format!("'{text}': expected A..B, e.g. 0..16"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<usize>()
+            .map_err(|e| format!("'{text}': {e}"))
+    };
+    let (a, b) = (parse(a)?, parse(b)?);
+    if a >= b {
+        return Err(format!("'{text}': the range is empty (A must be below B)"));
+    }
+    Ok(a..b)
+}
+
 fn main() -> ExitCode {
     let o = Options::defaults();
     let result = match Cli::parse().command {
@@ -506,6 +552,31 @@ fn main() -> ExitCode {
             scenario.scenario,
             &result,
         ),
+        Command::Sweep {
+            file,
+            out,
+            jobs,
+            runs,
+            count,
+            restart,
+            fmus,
+            results,
+            quiet,
+        } => {
+            let o = o.fmus(fmus).results(results);
+            commands::sweep(
+                &Options {
+                    jobs: jobs.map_or(o.jobs, usize::from),
+                    quiet: quiet.quiet,
+                    out,
+                    ..o
+                },
+                &file,
+                runs,
+                count,
+                restart,
+            )
+        }
         Command::Report {
             timing,
             results,

@@ -2,7 +2,7 @@
 //! point in dependency order, fixed-step `fmi2DoStep`, recording every output.
 
 use crate::MasterError;
-use crate::csv::CsvWriter;
+use crate::csv::{CsvWriter, Table};
 use crate::fmu::{Fmu, Kind, ok};
 use crate::loops::{LoopPlan, Loops, Torn};
 use crate::order::{self, Link};
@@ -689,6 +689,43 @@ impl System {
         assignments: &[Assignment],
         options: &RunOptions,
     ) -> Result<RunSummary, MasterError> {
+        self.run_into(assignments, options, None)
+    }
+
+    /// [`System::run`] at a fixed step, the recorded rows also kept in `kept` (emptied
+    /// first): what a sweep computes its metrics on, without a file per run.
+    pub fn run_kept(
+        &mut self,
+        assignments: &[Assignment],
+        options: &RunOptions,
+        kept: &mut Table,
+    ) -> Result<RunSummary, MasterError> {
+        if options.step_control.is_some() {
+            return Err(MasterError(
+                "a run kept in memory steps at a fixed step (no --step-control)".into(),
+            ));
+        }
+        kept.headers = self.headers.clone();
+        kept.time.clear();
+        kept.columns = vec![Vec::new(); self.headers.len()];
+        self.run_into(assignments, options, Some(kept))
+    }
+
+    /// Brings every FMU back to its state after instantiation (`fmi2Reset`), so the same
+    /// loaded system runs again with other parameters.
+    pub fn reset(&mut self) -> Result<(), MasterError> {
+        for fmu in &self.fmus {
+            check(fmu, "fmi2Reset", 0.0, fmu.instance.reset())?;
+        }
+        Ok(())
+    }
+
+    fn run_into(
+        &mut self,
+        assignments: &[Assignment],
+        options: &RunOptions,
+        mut kept: Option<&mut Table>,
+    ) -> Result<RunSummary, MasterError> {
         if let Some(control) = &options.step_control {
             return crate::step_control::run(self, assignments, options, control);
         }
@@ -737,9 +774,17 @@ impl System {
                 let time = start_time + k as f64 * step;
                 self.settle(time)?;
                 if k % every == 0 {
-                    if let Some(w) = writer.as_mut() {
+                    if writer.is_some() || kept.is_some() {
                         self.record(time, &mut row, &mut reals, &mut ints)?;
+                    }
+                    if let Some(w) = writer.as_mut() {
                         w.row(time, &row)?;
+                    }
+                    if let Some(table) = kept.as_deref_mut() {
+                        table.time.push(time);
+                        for (column, &value) in table.columns.iter_mut().zip(&row) {
+                            column.push(value);
+                        }
                     }
                     rows += 1;
                 }

@@ -41,9 +41,20 @@ fn unit_open(bits: u64) -> f64 {
     ((bits >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
 }
 
+/// The 64 random bits of sample `k` of stream (seed, channel).
+fn key(seed: u64, channel: u64, k: u64) -> u64 {
+    splitmix64(splitmix64(seed ^ splitmix64(channel)) ^ k)
+}
+
+/// The k-th uniform number in (0, 1) of a stream (the sweep's Latin-hypercube placement
+/// draws from the same generator).
+pub fn uniform(seed: u64, channel: u64, k: u64) -> f64 {
+    unit_open(splitmix64(key(seed, channel, k)))
+}
+
 /// The k-th standard normal number of a stream, by Box–Muller on two uniforms.
 pub fn standard_normal(seed: u64, channel: u64, k: u64) -> f64 {
-    let key = splitmix64(splitmix64(seed ^ splitmix64(channel)) ^ k);
+    let key = key(seed, channel, k);
     let u1 = unit_open(splitmix64(key));
     let u2 = unit_open(splitmix64(key ^ 0x5851_f42d_4c95_7f2d));
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()

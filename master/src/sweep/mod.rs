@@ -1,0 +1,11 @@
+//! `cosim sweep SWEEP.toml`: many runs of one system over a design of parameter values,
+//! in parallel on the local cores, into one table with a row per run.
+
+pub mod design;
+pub mod metrics;
+pub mod run;
+pub mod spec;
+pub mod table;
+
+pub use run::{SweepOptions, SweepSummary, run_sweep};
+pub use spec::Sweep;
