@@ -1,0 +1,1 @@
+"""Runs a `cosim sweep` file on a Dask cluster (see __main__.py)."""
