@@ -221,7 +221,7 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             let t = reference.time[k];
             let near = |count: &[f64], at: &[f64]| {
                 count[k] > 0.0
-                    && (0.0..cosim::report::convergence::KNIFE_EDGE).contains(&(t - at[k]))
+                    && (0.0..contact_report::convergence::KNIFE_EDGE).contains(&(t - at[k]))
             };
             near(&onsets, &last_onset) || near(&lift_offs, &last_lift_off)
         })

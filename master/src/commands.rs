@@ -5,10 +5,10 @@ use crate::MasterError;
 use crate::check::{Tolerance, compare};
 use crate::loops::Loops;
 use crate::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
-use crate::report::{ReportInputs, ScenarioResult, write_report};
 use crate::run::{Recording, RunOptions};
 use crate::step_control::StepControl;
 use crate::system::Assignment;
+use contact_report::{HuntCrossleyRuns, ReportInputs, ScenarioResult, write_report};
 use contact_system::{Family, SCENARIOS, Scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -61,7 +61,7 @@ impl Options {
             output_interval: DEFAULT_OUTPUT_INTERVAL,
             sets: Vec::new(),
             out: None,
-            event_tolerance: crate::report::convergence::EVENT_BETWEEN_MASTERS,
+            event_tolerance: contact_report::convergence::EVENT_BETWEEN_MASTERS,
             tolerance: Tolerance::default(),
             jobs: paper::default_threads(),
             halving: true,
@@ -249,9 +249,9 @@ pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
     // figure of what the models buy on a wall whose law is not linear).
     for (csv, interface_models) in hunt_crossley_csvs(o) {
         let mut overrides = o.sets.clone();
-        overrides.push(crate::report::hunt_crossley());
+        overrides.push(paper::hunt_crossley());
         jobs.push(Job {
-            scenario: crate::report::hunt_crossley_scenario(),
+            scenario: contact_report::hunt_crossley_scenario(),
             step: step_of(o),
             output_interval: o.output_interval,
             csv,
@@ -318,9 +318,9 @@ pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
             wall_seconds,
             hunt_crossley: {
                 let [(models, _), (held, _)] = hunt_crossley_csvs(o);
-                (models.exists() && held.exists())
-                    .then_some(crate::report::HuntCrossleyRuns { models, held })
+                (models.exists() && held.exists()).then_some(HuntCrossleyRuns { models, held })
             },
+            references: &paper::References,
         },
     )
     .map_err(MasterError)?;
@@ -359,7 +359,7 @@ pub fn converged(
     scenario: &Scenario,
     path: &std::path::Path,
 ) -> Result<ExitCode, MasterError> {
-    use crate::report::convergence;
+    use contact_report::convergence;
     let result = crate::csv::read(path).map_err(MasterError)?;
     let stop = *result
         .time

@@ -1,6 +1,7 @@
 //! The co-simulation master: FMUs loaded through the fmi-rs importer (so every run
 //! crosses the real C boundary), signals settled in the order their `ModelStructure`
-//! dependencies imply, results written as CSV, the paper's scenarios and report.
+//! dependencies imply, results written as CSV, the paper's scenarios and the converged
+//! references run (the report made from them is contact-report's).
 
 pub mod check;
 pub mod commands;
@@ -12,7 +13,6 @@ pub mod order;
 pub mod paper;
 pub mod progress;
 pub mod reference;
-pub mod report;
 pub mod run;
 pub mod ssp;
 pub mod step_control;

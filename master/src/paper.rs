@@ -1,5 +1,5 @@
 //! The paper's runs: FMUs built when missing or stale, the nine scenarios in parallel,
-//! the CSVs, and the report.
+//! the CSVs, and the converged references the report (contact-report) compares them with.
 
 use crate::MasterError;
 use crate::run::{RunOptions, RunSummary};
@@ -7,8 +7,9 @@ use crate::ssp::{
     self,
     load::{LoadedSsp, ParameterSetChoice, SspOptions},
 };
-use crate::system::Assignment;
-use contact_system::{CONNECTIONS, Scenario};
+use crate::system::{Assignment, ParamValue};
+use contact_report::{ReferenceRunner, ReferenceWall, Table};
+use contact_system::{CONNECTIONS, Scenario, Value};
 use fmu_packer::ssp::SSP_FILE;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
@@ -200,4 +201,43 @@ pub fn default_threads() -> usize {
     std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1)
+}
+
+/// The override that makes fixed-rigid's wall a Hunt–Crossley one (the runs of
+/// [`contact_report::HuntCrossleyRuns`]).
+pub fn hunt_crossley() -> Assignment {
+    Assignment {
+        component: "environment".to_owned(),
+        variable: "wall.model".to_owned(),
+        value: ParamValue::Typed(Value::Integer(3)),
+    }
+}
+
+/// The report's converged references, run in process by [`crate::reference`] (the report
+/// crate runs nothing itself: it cannot depend on the master).
+pub struct References;
+
+impl ReferenceRunner for References {
+    fn run(
+        &self,
+        scenario: &'static Scenario,
+        wall: ReferenceWall,
+        stop: f64,
+    ) -> Result<Table, String> {
+        let overrides = match wall {
+            ReferenceWall::Scenario => Vec::new(),
+            ReferenceWall::HuntCrossley => vec![hunt_crossley()],
+        };
+        crate::reference::run(
+            scenario,
+            &overrides,
+            Some(stop),
+            &crate::reference::SETTINGS,
+        )
+        .map_err(|e| e.0)
+    }
+
+    fn tolerance(&self) -> f64 {
+        crate::reference::SETTINGS.tolerance
+    }
 }

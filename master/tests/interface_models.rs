@@ -6,9 +6,9 @@
 mod common;
 
 use common::{fmu_dir, run, set};
+use contact_report::convergence::{self, Comparison};
 use contact_system::{COMMUNICATION_STEP, Family, SCENARIOS, Scenario, scenario};
 use cosim::csv::Table;
-use cosim::report::convergence::{self, Comparison};
 use cosim::system::{Assignment, SystemSpec};
 
 fn cosim_run(s: &Scenario, extra: &[Assignment], models: bool, step: f64, stop: f64) -> Table {

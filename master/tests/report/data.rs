@@ -3,10 +3,10 @@
 //! then every output of robot, environment and controller in declaration order,
 //! Booleans as 0/1.
 
-use crate::csv::CsvWriter;
-use crate::system::Assignment;
 use contact_physics::system::{Signals, SystemParams};
 use contact_system::Scenario;
+use cosim::csv::CsvWriter;
+use cosim::system::Assignment;
 use fmi_export::{Causality, Variable};
 use std::path::Path;
 
@@ -126,7 +126,7 @@ fn value(p: &SystemParams, s: &Signals, e: &Events, component: &str, name: &str)
 /// configured by the FMUs' own code), writing a row every `interval` into `path` with the
 /// master's CSV writer.
 pub fn write_csv(scenario: &Scenario, stop: f64, h: f64, interval: f64, path: &Path) {
-    let mut system = crate::monolithic::system(&Assignment::of_scenario(scenario)).unwrap();
+    let mut system = cosim::monolithic::system(&Assignment::of_scenario(scenario)).unwrap();
     let p = system.params;
     let columns = columns();
     let headers: Vec<String> = columns.iter().map(|(c, n)| format!("{c}.{n}")).collect();

@@ -1,10 +1,14 @@
-//! The report end to end: synthetic runs of all nine scenarios through `write_report`.
+//! The report (contact-report) end to end: synthetic runs of all nine scenarios through
+//! `write_report`, with the master's converged references. Here rather than in the report
+//! crate because both the runs and the references are simulations, which are the
+//! master's side.
 
-use super::metrics::Quantity;
-use super::paper::{self, TABLE_XIII};
-use super::testdata::write_csv;
-use super::{ReportInputs, ScenarioResult, write_report};
-use contact_system::{Family, SCENARIOS};
+mod data;
+
+use contact_report::{ReportInputs, ScenarioResult, write_report};
+use contact_system::SCENARIOS;
+use cosim::paper::References;
+use data::write_csv;
 use std::path::{Path, PathBuf};
 
 /// Runs every scenario for `stop` s at step `h` (and `h/2` when `halved`) into `dir`;
@@ -15,7 +19,7 @@ fn synthetic_inputs(
     h: f64,
     halved: bool,
     reuse: bool,
-) -> ReportInputs {
+) -> ReportInputs<'static> {
     let mut results = Vec::new();
     for scenario in SCENARIOS {
         let stop = stop.unwrap_or(scenario.stop_time);
@@ -43,6 +47,7 @@ fn synthetic_inputs(
         results,
         wall_seconds: 1.0,
         hunt_crossley: None,
+        references: &References,
     }
 }
 
@@ -121,7 +126,7 @@ fn report_from_short_synthetic_runs() {
     }
 
     // Our FANDPT max is the rigid run's largest tip x, beside the paper's 0.4913.
-    let rigid = crate::csv::read(&dir.path().join("fixed-rigid.csv")).unwrap();
+    let rigid = cosim::csv::read(&dir.path().join("fixed-rigid.csv")).unwrap();
     let x_max = rigid
         .column("robot.tip.x")
         .unwrap()
@@ -214,6 +219,7 @@ fn missing_runs_and_half_steps_are_reported_not_fatal() {
         }],
         wall_seconds: 0.1,
         hunt_crossley: None,
+        references: &References,
     };
     let written = write_report(&dir.path().join("out"), &inputs).unwrap();
     assert_eq!(written.len(), 1 + 8);
@@ -226,86 +232,9 @@ fn missing_runs_and_half_steps_are_reported_not_fatal() {
     }
 }
 
-#[test]
-fn a_bad_csv_is_an_error_naming_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("broken.csv");
-    std::fs::write(&csv, "\"time\",\"robot.tip.x\"\n0,0.3\n").unwrap();
-    let inputs = ReportInputs {
-        output_interval: 1e-3,
-        results: vec![ScenarioResult {
-            scenario: &SCENARIOS[0],
-            step: 1e-4,
-            csv,
-            halved_csv: None,
-        }],
-        wall_seconds: 0.0,
-        hunt_crossley: None,
-    };
-    let e = write_report(&dir.path().join("out"), &inputs).unwrap_err();
-    assert!(e.contains("broken.csv") && e.contains("robot.tip.y"), "{e}");
-}
-
-#[test]
-fn transcribed_paper_values() {
-    let t = |f, q| paper::table(f, q).unwrap();
-    assert_eq!(t(Family::Fixed, Quantity::Position).number, "V");
-    assert_eq!(
-        t(Family::Fixed, Quantity::Position).row("FANDPT"),
-        Some([0.4913, 0.3649, 0.4691, 0.0301])
-    );
-    assert_eq!(
-        t(Family::Fixed, Quantity::Force).row("TATDFE").unwrap()[3],
-        17.6107
-    );
-    assert_eq!(
-        t(Family::Fixed, Quantity::Torque).row("SAFJT").unwrap()[0],
-        574.1931
-    );
-    assert_eq!(
-        t(Family::Variable, Quantity::Force).row("FANDFT").unwrap(),
-        [55.1488, 0.8984, 9.7061, 17.8709]
-    );
-    assert_eq!(
-        t(Family::Variable, Quantity::Torque).row("TAFJT").unwrap()[3],
-        5.5272
-    );
-    assert_eq!(
-        t(Family::Variable, Quantity::Velocity)
-            .row("TATDVE")
-            .unwrap()[0],
-        2.8662
-    );
-    assert_eq!(TABLE_XIII.len(), 8);
-    assert_eq!(TABLE_XIII[3].printed, [27.7483, 17.6107, -36.5]);
-    assert_eq!(TABLE_XIII[6].printed, [17.8709, 13.3300, -25.4]);
-    assert_eq!(TABLE_XIII[7].printed, [4.9703, 5.5272, 11.2]);
-    assert_eq!(TABLE_XIII[7].corrected, Some([8.2559, 9.2690, 12.3]));
-    // Item 8: the printed last row is Table XII's joint-1 torque std, the corrected one
-    // Table XI's tangential force-error std.
-    let xii = t(Family::Variable, Quantity::Torque);
-    assert_eq!(
-        [xii.row("FAFJT").unwrap()[3], xii.row("TAFJT").unwrap()[3]],
-        [4.9703, 5.5272]
-    );
-    let xi = t(Family::Variable, Quantity::Force);
-    assert_eq!(
-        [xi.row("FATDFE").unwrap()[3], xi.row("TATDFE").unwrap()[3]],
-        [8.2559, 9.2690]
-    );
-}
-
-#[test]
-fn the_transcription_is_self_consistent() {
-    // The relations between rows (error = desired − actual) hold in the paper within
-    // its rounding; a typo in the transcription would break one.
-    let violations = super::markdown::consistency_violations();
-    assert!(violations.is_empty(), "{violations:#?}");
-}
-
 /// Full-length runs into `$COSIM_REPORT_DEMO` (step `$COSIM_REPORT_STEP`, default 1e-5;
 /// CSVs already there are reused) and the report from them:
-/// `COSIM_REPORT_DEMO=/tmp/demo cargo test --release -p cosim demo -- --ignored`.
+/// `COSIM_REPORT_DEMO=/tmp/demo cargo test --release -p cosim --test report demo -- --ignored`.
 #[test]
 #[ignore = "minutes of simulation; writes a full report for inspection"]
 fn demo_full_report() {

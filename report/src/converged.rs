@@ -1,7 +1,8 @@
 //! The report's section on the converged answer: each fixed run at the communication
 //! step against the loop as one ODE with every contact event located
-//! (`crate::reference`), MODEL.md §8's rule statistic by statistic; and a Hunt–Crossley
-//! wall at 1 ms with the interface models against held inputs.
+//! (run by the master, [`crate::ReferenceRunner`]), MODEL.md §8's rule statistic by
+//! statistic; and a Hunt–Crossley wall at 1 ms with the interface models against held
+//! inputs.
 
 use super::Loaded;
 use super::convergence;
@@ -12,18 +13,19 @@ use super::step_study::{
     closest_to_limit, event_counts, first_onset, largest_moment_change, left_out_list,
 };
 use super::svg::{self, BUCKETS, Figure, Line, Panel, Style};
-use crate::system::{Assignment, ParamValue};
-use contact_system::{Family, Scenario, Value, scenario};
+use crate::ReferenceRunner;
+use contact_system::{Family, Scenario, scenario};
 use std::fmt::Write;
 use std::path::PathBuf;
 
-/// The override that makes fixed-rigid's wall a Hunt–Crossley one.
-pub fn hunt_crossley() -> Assignment {
-    Assignment {
-        component: "environment".to_owned(),
-        variable: "wall.model".to_owned(),
-        value: ParamValue::Typed(Value::Integer(3)),
-    }
+/// The wall of a reference run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceWall {
+    /// The scenario's own.
+    Scenario,
+    /// A Hunt–Crossley wall (`environment.wall.model` = 3), the runs of
+    /// [`HuntCrossleyRuns`].
+    HuntCrossley,
 }
 
 /// The scenario the Hunt–Crossley comparison runs.
@@ -43,11 +45,17 @@ pub(crate) struct References {
     pub runs: Vec<(&'static str, Run)>,
     /// The Hunt–Crossley runs: (reference, with models, held).
     pub hunt_crossley: Option<(Run, Run, Run)>,
+    /// The tolerance the references were computed to.
+    pub tolerance: f64,
 }
 
-fn reference_run(s: &Scenario, overrides: &[Assignment], stop: f64) -> Result<Run, String> {
-    let table = crate::reference::run(s, overrides, Some(stop), &crate::reference::SETTINGS)
-        .map_err(|e| e.0)?;
+fn reference_run(
+    runner: &dyn ReferenceRunner,
+    s: &'static Scenario,
+    wall: ReferenceWall,
+    stop: f64,
+) -> Result<Run, String> {
+    let table = runner.run(s, wall, stop)?;
     Run::from_table(table, &format!("the reference of {}", s.name))
 }
 
@@ -57,6 +65,7 @@ impl References {
     pub fn compute(
         loaded: &[Loaded],
         hunt_crossley: Option<&HuntCrossleyRuns>,
+        runner: &dyn ReferenceRunner,
     ) -> Result<References, String> {
         // Each reference runs as long as the run it is compared with.
         let compared: Vec<(&'static Scenario, f64)> = loaded
@@ -68,7 +77,9 @@ impl References {
             let handles: Vec<_> = compared
                 .iter()
                 .map(|&(s, stop)| {
-                    scope.spawn(move || reference_run(s, &[], stop).map(|r| (s.name, r)))
+                    scope.spawn(move || {
+                        reference_run(runner, s, ReferenceWall::Scenario, stop).map(|r| (s.name, r))
+                    })
                 })
                 .collect();
             let hc = hunt_crossley.map(|runs| {
@@ -77,7 +88,7 @@ impl References {
                     let stop = *models.time.last().ok_or("an empty Hunt–Crossley run")?;
                     let s = hunt_crossley_scenario();
                     Ok((
-                        reference_run(s, &[self::hunt_crossley()], stop)?,
+                        reference_run(runner, s, ReferenceWall::HuntCrossley, stop)?,
                         models,
                         held,
                     ))
@@ -92,6 +103,7 @@ impl References {
             Ok(References {
                 runs,
                 hunt_crossley,
+                tolerance: runner.tolerance(),
             })
         })
     }
@@ -126,7 +138,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
         h = loaded
             .first()
             .map_or(contact_system::COMMUNICATION_STEP, |l| l.step),
-        tol = crate::reference::SETTINGS.tolerance,
+        tol = refs.tolerance,
         rel = 100.0 * convergence::RELATIVE,
         range = 100.0 * convergence::OF_RANGE,
         edge = 1e6 * convergence::KNIFE_EDGE,

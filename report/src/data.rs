@@ -1,10 +1,10 @@
-//! A scenario CSV (the master's result format, read by [`crate::csv::read`]) reduced to
+//! A scenario CSV (the master's result format, read by [`crate::table::read`]) reduced to
 //! the signals the report needs.
 //!
 //! Only the columns in [`Col`] are kept, and a file sampled finer than 1 ms is thinned to
 //! the 1 ms grid, the sampling of the paper's statistics.
 
-use crate::csv::Table;
+use crate::table::Table;
 use std::path::Path;
 
 /// Sampling of the paper's statistics (MODEL.md §8).
@@ -109,7 +109,7 @@ impl Run {
 
     /// Reads `path`; every column of [`Col`] must be present.
     pub fn load(path: &Path) -> Result<Run, String> {
-        Run::from_table(crate::csv::read(path)?, &path.display().to_string())
+        Run::from_table(crate::table::read(path)?, &path.display().to_string())
     }
 
     /// The report's columns of `table`; `what` names the source in error messages.

@@ -1,11 +1,23 @@
 //! The paper's tables and figures from the scenario CSVs.
 //!
-//! [`write_report`] reads one CSV per scenario (the master's result format: a header of
-//! double-quoted `<component>.<variable>` names after `time`, one row per output
-//! interval), computes the statistics of the paper's Tables V–XIII over the 1 ms
+//! [`write_report`] reads one CSV per scenario (the master's result format, [`table`]: a
+//! header of double-quoted `<component>.<variable>` names after `time`, one row per
+//! output interval), computes the statistics of the paper's Tables V–XIII over the 1 ms
 //! samples (MODEL.md §8), puts the paper's printed values beside ours, compares each run
-//! with the same run at half the communication step, and draws the paper's Figs. 3–18
-//! as SVG. Everything it writes goes to `report.md` and `figures/*.svg`.
+//! with the same run at half the communication step and with its converged reference,
+//! and draws the paper's Figs. 3–18 as SVG. Everything it writes goes to `report.md` and
+//! `figures/*.svg`.
+//!
+//! # Where the runs happen
+//!
+//! This crate runs no simulation and does not depend on the master (`cosim`): the master's
+//! `paper` command runs the scenarios and calls [`write_report`], so the dependency goes
+//! one way only. The report takes the runs as data, the CSV files the master wrote. The
+//! one thing it needs beyond them, the converged reference of each run it compares
+//! (the loop as one ODE, MODEL.md §8), is run by the master too: the report asks a
+//! [`ReferenceRunner`] for each reference, giving the scenario and the stop time it read
+//! off the run's CSV, and the master answers with `cosim::reference`. The report decides
+//! which runs are compared and for how long; the runner only runs.
 
 mod converged;
 pub mod convergence;
@@ -19,16 +31,34 @@ mod paper;
 pub(crate) mod stats;
 mod step_study;
 mod svg;
-#[cfg(test)]
-mod testdata;
+pub mod table;
 #[cfg(test)]
 mod tests;
 
 use contact_system::{Family, Scenario};
 use std::path::{Path, PathBuf};
 
-pub use converged::{HuntCrossleyRuns, hunt_crossley, hunt_crossley_scenario};
+pub use converged::{HuntCrossleyRuns, ReferenceWall, hunt_crossley_scenario};
 pub use stats::Stats;
+pub use table::Table;
+
+/// What runs the converged references the report compares runs with (MODEL.md §8).
+///
+/// The master's in-process ODE answers it; the report cannot run it itself without
+/// depending on the master, which depends on the report.
+pub trait ReferenceRunner: Sync {
+    /// The reference of `scenario` with `wall`, from 0 to `stop`, sampled every 1 ms in
+    /// the columns of a master's result file.
+    fn run(
+        &self,
+        scenario: &'static Scenario,
+        wall: ReferenceWall,
+        stop: f64,
+    ) -> Result<Table, String>;
+
+    /// The error tolerance the references are computed to, as the report states it.
+    fn tolerance(&self) -> f64;
+}
 
 /// One scenario's results.
 pub struct ScenarioResult {
@@ -41,7 +71,7 @@ pub struct ScenarioResult {
 }
 
 /// What the report is made from.
-pub struct ReportInputs {
+pub struct ReportInputs<'a> {
     /// Output interval of the CSVs (s).
     pub output_interval: f64,
     pub results: Vec<ScenarioResult>,
@@ -49,6 +79,8 @@ pub struct ReportInputs {
     pub wall_seconds: f64,
     /// fixed-rigid with a Hunt–Crossley wall, with the interface models and held.
     pub hunt_crossley: Option<HuntCrossleyRuns>,
+    /// Runs the converged references.
+    pub references: &'a dyn ReferenceRunner,
 }
 
 /// A scenario's run, loaded.
@@ -193,7 +225,8 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
         }
         figure_list.push((family, list));
     }
-    let references = converged::References::compute(&loaded, inputs.hunt_crossley.as_ref())?;
+    let references =
+        converged::References::compute(&loaded, inputs.hunt_crossley.as_ref(), inputs.references)?;
     if let Some(figure) = converged::hunt_crossley_figure(&references) {
         let path = figure_dir.join("hunt-crossley.svg");
         std::fs::write(&path, svg::render(&figure))

@@ -7,7 +7,7 @@
 use super::data::{Col, Run};
 use super::metrics::{ForceSource, Quantity, Row, arm_rows};
 use super::stats::{STAT_NAMES, Stats};
-use crate::csv::Table;
+use crate::table::Table;
 
 /// Share of a statistic's value it may change by.
 pub const RELATIVE: f64 = 1e-2;
