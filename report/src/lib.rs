@@ -8,6 +8,10 @@
 //! and draws the paper's Figs. 3–18 as SVG. Everything it writes goes to `report.md` and
 //! `figures/*.svg`.
 //!
+//! Runs are keyed by scenario name. The paper's tables have one column per tool in each
+//! environment; which scenario fills a cell is derived from the scenario itself, and two
+//! scenarios for one cell are an error, not one silently replacing the other.
+//!
 //! # Where the runs happen
 //!
 //! This crate runs no simulation and does not depend on the master (`cosim`): the master's
@@ -93,23 +97,79 @@ pub(crate) struct Loaded {
     pub halved: Option<(PathBuf, data::Run)>,
 }
 
-/// The three runs of one family, indexed by tool kind.
+/// The column of the paper's tables a scenario's run fills: its tool (0 rigid, 1 spring,
+/// 2 spring-damper, as [`metrics::ARM_NAMES`]).
+fn arm_of(scenario: &Scenario) -> Result<usize, String> {
+    usize::try_from(scenario.tool_kind)
+        .ok()
+        .filter(|&arm| arm < metrics::ARM_NAMES.len())
+        .ok_or_else(|| {
+            format!(
+                "scenario {}: tool kind {} has no column in the paper's tables",
+                scenario.name, scenario.tool_kind
+            )
+        })
+}
+
+/// The row of [`FAMILIES`] a family is.
+fn family_index(family: Family) -> usize {
+    match family {
+        Family::Fixed => 0,
+        Family::Variable => 1,
+        Family::VariablePublishedGains => 2,
+    }
+}
+
+/// Which scenario fills each (family, tool) cell of the paper's tables, by name, derived
+/// from the scenarios themselves.
+#[derive(Debug)]
+pub(crate) struct Grid {
+    cells: [[Option<&'static str>; 3]; 3],
+}
+
+impl Grid {
+    /// The grid of `scenarios`; an error for a name given twice or for two scenarios that
+    /// fill one cell, which the report would otherwise have to choose between.
+    pub fn of<'s>(scenarios: impl IntoIterator<Item = &'s Scenario>) -> Result<Grid, String> {
+        let mut names: Vec<&'static str> = Vec::new();
+        let mut cells = [[None; 3]; 3];
+        for s in scenarios {
+            if names.contains(&s.name) {
+                return Err(format!("scenario {} is given twice", s.name));
+            }
+            names.push(s.name);
+            let cell = &mut cells[family_index(s.family)][arm_of(s)?];
+            if let Some(other) = cell {
+                return Err(format!(
+                    "scenarios {other} and {} are both the {} run of the {}: the \
+                     paper's tables have one column for each tool",
+                    s.name,
+                    metrics::ARM_NAMES[arm_of(s)?],
+                    family_title(s.family),
+                ));
+            }
+            *cell = Some(s.name);
+        }
+        Ok(Grid { cells })
+    }
+
+    /// The names filling `family`'s row, by tool.
+    fn row(&self, family: Family) -> [Option<&'static str>; 3] {
+        self.cells[family_index(family)]
+    }
+}
+
+/// The runs of one family, by tool, each found by the name its cell of the [`Grid`] holds.
 pub(crate) struct FamilyData<'a> {
     pub family: Family,
     pub runs: [Option<&'a Loaded>; 3],
 }
 
 impl FamilyData<'_> {
-    fn new(family: Family, loaded: &[Loaded]) -> FamilyData<'_> {
-        let mut runs = [None, None, None];
-        for l in loaded.iter().filter(|l| l.scenario.family == family) {
-            if let Some(slot) = usize::try_from(l.scenario.tool_kind)
-                .ok()
-                .and_then(|k| runs.get_mut(k))
-            {
-                *slot = Some(l);
-            }
-        }
+    fn new<'a>(family: Family, grid: &Grid, loaded: &'a [Loaded]) -> FamilyData<'a> {
+        let runs = grid
+            .row(family)
+            .map(|name| name.and_then(|n| loaded.iter().find(|l| l.scenario.name == n)));
         FamilyData { family, runs }
     }
 
@@ -129,6 +189,19 @@ impl FamilyData<'_> {
     fn stats(&self, row: &metrics::Row, source: metrics::ForceSource) -> Option<Stats> {
         self.run_for(row)
             .map(|l| Stats::of(&row.signal.values(&l.run, source)))
+    }
+}
+
+/// The loaded runs, keyed by scenario name, with the grid of the paper's tables over them.
+pub(crate) struct Runs<'a> {
+    pub all: &'a [Loaded],
+    grid: Grid,
+}
+
+impl<'a> Runs<'a> {
+    /// `family`'s runs, by tool.
+    pub fn family(&self, family: Family) -> FamilyData<'a> {
+        FamilyData::new(family, &self.grid, self.all)
     }
 }
 
@@ -157,6 +230,8 @@ pub(crate) fn family_title(family: Family) -> &'static str {
 /// Writes `report.md` and `figures/*.svg` into `out_dir` (created if needed) and
 /// returns the paths written.
 pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf>, String> {
+    // Before reading anything: two runs for one cell of the tables is the caller's error.
+    let grid = Grid::of(inputs.results.iter().map(|r| r.scenario))?;
     // Reading back the CSVs (about 130 MB for the paper's runs) is most of the report's
     // time: one thread per run file, joined in order.
     let loads: Vec<Result<(data::Run, Option<data::Run>), String>> = std::thread::scope(|scope| {
@@ -195,13 +270,14 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
             halved: r.halved_csv.clone().zip(halved),
         });
     }
+    let runs = Runs { all: &loaded, grid };
     let figure_dir = out_dir.join("figures");
     std::fs::create_dir_all(&figure_dir)
         .map_err(|e| format!("cannot create {}: {e}", figure_dir.display()))?;
     let mut written = Vec::new();
     let mut figure_list = Vec::new();
     for family in FAMILIES {
-        let fd = FamilyData::new(family, &loaded);
+        let fd = runs.family(family);
         if !fd.any() {
             continue;
         }
@@ -233,7 +309,7 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
-    let text = markdown::report(inputs, &loaded, &references, &figure_list, out_dir);
+    let text = markdown::report(inputs, &runs, &references, &figure_list, out_dir);
     let path = out_dir.join("report.md");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     written.insert(0, path);

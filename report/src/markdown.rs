@@ -9,7 +9,7 @@ use super::metrics::{ARM_NAMES, ForceSource, Quantity, rows};
 use super::paper::{self, PaperTable};
 use super::stats::{STAT_NAMES, Stats, fmt_percent, fmt_value, percent_change, relative_change};
 use super::step_study;
-use super::{FamilyData, Loaded, ReportInputs, family_slug, family_title};
+use super::{FamilyData, Loaded, ReportInputs, Runs, family_slug, family_title};
 use contact_system::Family;
 use std::fmt::Write;
 use std::path::Path;
@@ -22,7 +22,7 @@ type FigureList = [(Family, Vec<(String, String)>)];
 
 pub(crate) fn report(
     inputs: &ReportInputs,
-    loaded: &[Loaded],
+    runs: &Runs,
     references: &References,
     figures: &FigureList,
     out_dir: &Path,
@@ -41,13 +41,14 @@ pub(crate) fn report(
          from the co-simulation of the three FMUs (robot, environment, controller) of \
          MODEL.md; the paper's are transcribed from its appendix and printed beside ours.\n"
     );
+    let loaded = runs.all;
     runs_section(o, inputs, loaded, out_dir);
     signals_section(o);
     for family in [Family::Fixed, Family::Variable] {
-        family_section(o, &FamilyData::new(family, loaded));
+        family_section(o, &runs.family(family));
     }
-    table_xiii_section(o, loaded);
-    published_gains_section(o, &FamilyData::new(Family::VariablePublishedGains, loaded));
+    table_xiii_section(o, runs);
+    published_gains_section(o, &runs.family(Family::VariablePublishedGains));
     converged::section(o, loaded, references);
     step_study::section(o, loaded);
     figures_section(o, figures);
@@ -421,7 +422,7 @@ pub(super) fn capitalize(s: &str) -> String {
     }
 }
 
-fn table_xiii_section(o: &mut String, loaded: &[Loaded]) {
+fn table_xiii_section(o: &mut String, runs: &Runs) {
     let _ = writeln!(
         o,
         "## Table XIII: spring-damper against rigid\n\n\
@@ -437,7 +438,7 @@ fn table_xiii_section(o: &mut String, loaded: &[Loaded]) {
         "| Environment | Metric | Rigid (ours) | Rigid (paper) | Spring-damper (ours) | Spring-damper (paper) | Change (ours) | Change (paper) |\n|---|---|---:|---:|---:|---:|---:|---:|"
     );
     for r in paper::TABLE_XIII {
-        let fd = FamilyData::new(r.family, loaded);
+        let fd = runs.family(r.family);
         let sources: &[ForceSource] = if r.quantity == Quantity::Force {
             &[ForceSource::Measured, ForceSource::Task]
         } else {
@@ -486,7 +487,7 @@ fn table_xiii_section(o: &mut String, loaded: &[Loaded]) {
     // tangential ones (the paper's tangential force is the latter).
     let (mut agree, mut total, mut differ) = (0, 0, Vec::new());
     for r in paper::TABLE_XIII {
-        let fd = FamilyData::new(r.family, loaded);
+        let fd = runs.family(r.family);
         let source = if r.rigid_row.contains("TD") {
             ForceSource::Task
         } else {
@@ -521,7 +522,7 @@ fn table_xiii_section(o: &mut String, loaded: &[Loaded]) {
         } else {
             let _ = write!(o, "; it differs in: {}.", differ.join("; "));
         }
-        let fixed = FamilyData::new(Family::Fixed, loaded);
+        let fixed = runs.family(Family::Fixed);
         if let (Some(r), Some(t)) = (fixed.runs[0], fixed.runs[2]) {
             let _ = write!(
                 o,

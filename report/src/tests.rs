@@ -1,10 +1,14 @@
-//! The report's own tests: a bad input, and the transcription of the paper's tables. The report end to end, from simulated runs and references, is tested by the
+//! The report's own tests: inputs it refuses, and the transcription of the paper's
+//! tables. The report end to end, from simulated runs and references, is tested by the
 //! master (`master/tests/report/`), which runs them.
 
 use super::metrics::Quantity;
 use super::paper::{self, TABLE_XIII};
-use super::{ReferenceRunner, ReferenceWall, ReportInputs, ScenarioResult, Table, write_report};
-use contact_system::{Family, SCENARIOS, Scenario};
+use super::{
+    Grid, ReferenceRunner, ReferenceWall, ReportInputs, ScenarioResult, Table, family_index,
+    write_report,
+};
+use contact_system::{Family, SCENARIOS, Scenario, scenario};
 
 /// For inputs refused before any comparison: asking it for a reference fails the test.
 struct NoReferences;
@@ -17,6 +21,82 @@ impl ReferenceRunner for NoReferences {
     fn tolerance(&self) -> f64 {
         f64::NAN
     }
+}
+
+/// A scenario like `name` under another name: the same family and tool.
+fn twin(name: &str, twin_name: &'static str) -> &'static Scenario {
+    Box::leak(Box::new(Scenario {
+        name: twin_name,
+        ..*scenario(name).unwrap()
+    }))
+}
+
+#[test]
+fn the_papers_scenarios_fill_one_cell_each() {
+    let grid = Grid::of(SCENARIOS).unwrap();
+    for s in SCENARIOS {
+        let arm = usize::try_from(s.tool_kind).unwrap();
+        assert_eq!(
+            grid.cells[family_index(s.family)][arm],
+            Some(s.name),
+            "{}",
+            s.name
+        );
+    }
+    let filled = grid.cells.iter().flatten().flatten().count();
+    assert_eq!(filled, SCENARIOS.len());
+}
+
+#[test]
+fn two_scenarios_for_one_cell_are_refused() {
+    let rigid = scenario("fixed-rigid").unwrap();
+    let other = twin("fixed-rigid", "fixed-rigid-again");
+    let e = Grid::of([rigid, other]).unwrap_err();
+    assert!(
+        e.contains("fixed-rigid and fixed-rigid-again")
+            && e.contains("rigid run of the fixed environment"),
+        "{e}"
+    );
+    // The same in either order, and with other scenarios between them.
+    let spring = scenario("fixed-spring").unwrap();
+    let e = Grid::of([other, spring, rigid]).unwrap_err();
+    assert!(e.contains("fixed-rigid-again and fixed-rigid"), "{e}");
+    // A twin in another family's cell is no clash.
+    let variable = twin("variable-rigid", "variable-rigid-again");
+    assert!(Grid::of([rigid, variable]).is_ok());
+}
+
+#[test]
+fn a_scenario_given_twice_is_refused() {
+    let rigid = scenario("fixed-rigid").unwrap();
+    let e = Grid::of([rigid, rigid]).unwrap_err();
+    assert_eq!(e, "scenario fixed-rigid is given twice");
+}
+
+#[test]
+fn write_report_refuses_a_clash_before_reading_any_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let result = |scenario| ScenarioResult {
+        scenario,
+        step: 1e-3,
+        // Never read: the clash is found first.
+        csv: dir.path().join("missing.csv"),
+        halved_csv: None,
+    };
+    let inputs = ReportInputs {
+        output_interval: 1e-3,
+        results: vec![
+            result(scenario("variable-spring").unwrap()),
+            result(twin("variable-spring", "variable-spring-2")),
+        ],
+        wall_seconds: 0.0,
+        hunt_crossley: None,
+        references: &NoReferences,
+    };
+    let out = dir.path().join("out");
+    let e = write_report(&out, &inputs).unwrap_err();
+    assert!(e.contains("variable-spring and variable-spring-2"), "{e}");
+    assert!(!out.exists(), "a refused report wrote {}", out.display());
 }
 
 #[test]
