@@ -4,7 +4,7 @@
 //! (environment.penetration > 0); a run that never touches it has NaN for those.
 
 use crate::csv::Table;
-use crate::report::stats::Stats;
+use contact_report::Stats;
 
 /// Band around the desired force within which the force counts as settled (N).
 pub const SETTLED_BAND: f64 = 1.0;
