@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{04b49138-ce5b-0f1d-5236-88ceab9d7bae}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{5f5ab380-e367-c9a4-d3fd-bd3d74a41697}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -238,16 +238,16 @@
     <ScalarVariable name="dls.lambda" valueReference="55" description="Damping lambda of the damped least-squares inverse (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="model.L1" valueReference="56" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.L1" valueReference="56" description="Controller model: length of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="model.L2" valueReference="57" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.L2" valueReference="57" description="Controller model: length of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="model.m1" valueReference="58" description="Controller model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.m1" valueReference="58" description="Controller model: mass of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="model.m2" valueReference="59" description="Controller model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.m2" valueReference="59" description="Controller model: mass of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="model.lc1" valueReference="60" description="Controller model: centre of mass of link 1" causality="parameter" variability="fixed" initial="exact">

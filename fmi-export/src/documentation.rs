@@ -34,15 +34,7 @@ pub fn index_html<M: Model>() -> String {
 fn page(info: &ModelInfo, variables: &[Variable], equations: &str) -> String {
     let mut rows = String::new();
     for v in variables {
-        let mut description = escape(v.description);
-        if !v.choices.is_empty() {
-            let choices: Vec<String> = v
-                .choices
-                .iter()
-                .map(|(k, n)| format!("{k} = {}", escape(n)))
-                .collect();
-            description.push_str(&format!(" ({})", choices.join(", ")));
-        }
+        let mut description = escape(&v.full_description());
         match v.dependencies {
             Some(inputs) if !inputs.is_empty() => description.push_str(&format!(
                 "<br><small>direct feedthrough from: {}</small>",
@@ -62,7 +54,11 @@ fn page(info: &ModelInfo, variables: &[Variable], equations: &str) -> String {
             v.variability.as_str(),
             escape(v.unit.unwrap_or("")),
             start_text(v),
-            bound(v.min),
+            if v.min_exclusive {
+                format!("&gt; {}", bound(v.min))
+            } else {
+                bound(v.min)
+            },
             bound(v.max),
             description
         ));

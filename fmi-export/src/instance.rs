@@ -236,8 +236,6 @@ pub(crate) struct Instance<M: Model> {
     /// computes (on-demand ones may lie inside it).
     results_span: std::ops::Range<usize>,
     real_inputs: Vec<usize>,
-    /// The declared [min, max] of each Real value reference (infinite where none).
-    real_bounds: Vec<(f64, f64)>,
     /// Value references of the Real outputs and locals that `update_outputs` computes, and
     /// of those `update_on_demand_outputs` computes.
     real_results: Vec<usize>,
@@ -295,21 +293,7 @@ impl<M: Model> Instance<M> {
             _ => 0..0,
         };
         let starts = Values::from_starts(&variables);
-        let real_bounds = by_reference[0]
-            .iter()
-            .map(|&index| {
-                variables
-                    .get(index)
-                    .map_or((f64::NEG_INFINITY, f64::INFINITY), |v| {
-                        (
-                            v.min.unwrap_or(f64::NEG_INFINITY),
-                            v.max.unwrap_or(f64::INFINITY),
-                        )
-                    })
-            })
-            .collect();
         Instance {
-            real_bounds,
             flags,
             results_span,
             logger,
@@ -483,7 +467,7 @@ impl<M: Model> Instance<M> {
             ));
         }
         if self.core.phase == Phase::InitializationMode {
-            let model = M::configure(&self.core.values)
+            let model = crate::configure_declared::<M>(&self.variables, &self.core.values)
                 .map_err(|e| self.error(function, format_args!("{e}")))?;
             self.core.model = Some(model);
         }
@@ -709,7 +693,7 @@ impl<M: Model> Instance<M> {
             store[vr as usize] = T::from_c(value);
         }
         if reconfigure {
-            match M::configure(&self.core.values) {
+            match crate::configure_declared::<M>(&self.variables, &self.core.values) {
                 Ok(model) => self.core.model = Some(model),
                 Err(e) => {
                     let backup = T::store(&self.backup);
@@ -743,18 +727,11 @@ impl<M: Model> Instance<M> {
             if table[vr as usize] & flag::BOUNDED_INPUT == 0 || !x.is_finite() {
                 return None;
             }
-            let (lo, hi) = self.real_bounds[vr as usize];
-            let name = self.variables[self.by_reference[0][vr as usize]].name;
-            let rule = if x < lo {
-                format!("must be >= {lo} (its declared min)")
-            } else if x > hi {
-                format!("must be <= {hi} (its declared max)")
-            } else {
-                return None;
-            };
+            let v = &self.variables[self.by_reference[0][vr as usize]];
+            let rule = v.real_rule(x)?;
             Some(self.error(
                 function,
-                format_args!("input `{name}` = {x}: {rule}; nothing of this call was set"),
+                format_args!("{}; nothing of this call was set", v.refusal(x, &rule)),
             ))
         })
     }
@@ -873,7 +850,7 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.require(F, &[Phase::InitializationMode]) {
             return status;
         }
-        match M::configure(&self.core.values) {
+        match crate::configure_declared::<M>(&self.variables, &self.core.values) {
             Ok(mut model) => {
                 model.start(&mut self.core.values, self.core.time);
                 self.core.model = Some(model);
@@ -1035,7 +1012,9 @@ impl<M: Model> Instance<M> {
     pub(crate) fn rebuild_model(&self, core: &mut Core<M>) -> Result<(), String> {
         core.model = match core.phase {
             Phase::Instantiated | Phase::InitializationMode => None,
-            _ => Some(M::configure(&core.values).map_err(|e| e.0)?),
+            _ => Some(
+                crate::configure_declared::<M>(&self.variables, &core.values).map_err(|e| e.0)?,
+            ),
         };
         core.outputs_stale = true;
         Ok(())
@@ -1445,7 +1424,7 @@ mod tests {
         assert!(
             log[0]
                 .1
-                .starts_with("fmi2ExitInitializationMode: parameter `fail` = 7: must be 0, 1 or 2"),
+                .starts_with("fmi2ExitInitializationMode: parameter `fail` = 7: must be 0 (never), 1 (discarded) or 2 (panics) (declared bound)"),
             "{log:?}"
         );
         assert_eq!(inst.core.phase, Phase::InitializationMode);
@@ -1454,6 +1433,83 @@ mod tests {
         let s = inst.exit_initialization_mode();
         ok(&mut inst, s);
         assert_eq!(inst.core.phase, Phase::StepComplete);
+    }
+
+    fn set_gain(inst: &mut Instance<Tiny>, gain: f64) -> Status {
+        inst.set::<f64>("fmi2SetReal", &[test_model::GAIN.0], &[gain])
+    }
+
+    /// The layer refuses a parameter outside its declaration before the model sees it:
+    /// at exitInitializationMode, which keeps the instance in initialization mode, and at
+    /// a late set of a tunable one, which keeps the previous value; one message each.
+    #[test]
+    fn declared_bounds_are_enforced_by_the_layer() {
+        let cases = [
+            (0.0, "must be > 0"),
+            (-1.0, "must be > 0"),
+            (100.5, "must be <= 100"),
+            (f64::NAN, "must be finite"),
+            (f64::INFINITY, "must be finite"),
+        ];
+        for (bad, rule) in cases {
+            let mut inst = in_phase(Phase::InitializationMode);
+            let s = set_gain(&mut inst, bad);
+            ok(&mut inst, s);
+            assert_eq!(inst.exit_initialization_mode(), Status::Error);
+            let log = inst.logger.take_messages();
+            assert_eq!(
+                log,
+                vec![(
+                    Status::Error,
+                    format!(
+                        "fmi2ExitInitializationMode: parameter `gain` = {bad}: {rule} (declared bound) (the FMU stays in initialization mode; set a valid value and call again)"
+                    )
+                )]
+            );
+            assert_eq!(inst.core.phase, Phase::InitializationMode);
+
+            let mut inst = in_phase(Phase::StepComplete);
+            let before = inst.core.values.clone();
+            assert_eq!(set_gain(&mut inst, bad), Status::Error);
+            let log = inst.logger.take_messages();
+            assert_eq!(
+                log,
+                vec![(
+                    Status::Error,
+                    format!(
+                        "fmi2SetReal: parameter `gain` = {bad}: {rule} (declared bound) (the previous value is kept)"
+                    )
+                )]
+            );
+            assert_eq!(inst.core.values, before, "the previous value is kept");
+            assert_eq!(inst.core.model.as_ref().map(|m| m.gain), Some(2.0));
+        }
+        // On and inside the bounds: accepted, at both points.
+        for good in [1e-300, 1.0, 100.0] {
+            let mut inst = in_phase(Phase::InitializationMode);
+            let s = set_gain(&mut inst, good);
+            ok(&mut inst, s);
+            let s = inst.exit_initialization_mode();
+            ok(&mut inst, s);
+            let s = set_gain(&mut inst, good / 2.0);
+            ok(&mut inst, s);
+            assert_eq!(inst.core.model.as_ref().map(|m| m.gain), Some(good / 2.0));
+        }
+    }
+
+    /// A restored FMU state is checked as well: the model is rebuilt through the same
+    /// checks, so a state with a value outside its declaration is refused.
+    #[test]
+    fn a_rebuilt_model_is_checked_against_the_declaration() {
+        let inst = in_phase(Phase::StepComplete);
+        let mut core = inst.core.clone();
+        core.values[test_model::GAIN] = -3.0;
+        assert_eq!(
+            inst.rebuild_model(&mut core),
+            Err("parameter `gain` = -3: must be > 0 (declared bound)".to_owned())
+        );
+        core.values[test_model::GAIN] = 3.0;
+        assert_eq!(inst.rebuild_model(&mut core), Ok(()));
     }
 
     #[test]

@@ -19,12 +19,14 @@ mod test_model;
 pub mod units;
 mod variables;
 
+pub use contact_choice::{Choice, choice_enum};
 pub use instance::Phase;
 #[doc(hidden)]
 pub use instance::Slot;
 pub use logging::Log;
 pub use variables::{
     Boolean, Causality, Initial, Integer, Real, Start, Values, VarType, Variability, Variable,
+    check_parameters,
 };
 
 /// The log categories every FMU declares, with their meaning.
@@ -71,10 +73,21 @@ impl std::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// An enumeration-like Integer parameter as its Rust enum, or the error naming the
-/// parameter, its value and the rule (`rule` lists the allowed values).
-pub fn choice<T: TryFrom<i32>>(value: i32, name: &str, rule: &str) -> Result<T, ModelError> {
-    T::try_from(value).map_err(|_| ModelError(format!("parameter `{name}` = {value}: {rule}")))
+/// The model `values` configure, as the layer builds it: every parameter checked against
+/// its declaration first ([`check_parameters`]), then [`Model::configure`]. An in-process
+/// run that configures a model outside an FMU calls this, so it refuses what the FMU
+/// refuses, with the same message.
+pub fn configure<M: Model>(values: &Values) -> Result<M, ModelError> {
+    configure_declared(&M::variables(), values)
+}
+
+/// [`configure`] with the declaration at hand (the layer holds it).
+pub(crate) fn configure_declared<M: Model>(
+    variables: &[Variable],
+    values: &Values,
+) -> Result<M, ModelError> {
+    check_parameters(variables, values)?;
+    M::configure(values)
 }
 
 /// A model that the layer turns into an FMI 2.0 Co-Simulation FMU.
@@ -88,9 +101,12 @@ pub trait Model: Sized + Clone + Send + 'static {
     /// The one declaration of the variables (from [`declare_variables!`]).
     fn variables() -> Vec<Variable>;
 
-    /// Checks the parameters and builds what is derived from them (a planned trajectory,
-    /// parameter structs). Called when initialization ends and whenever a tunable
-    /// parameter changes; an error names the parameter, its value and the rule.
+    /// Builds what is derived from the parameters (a planned trajectory, parameter
+    /// structs), checking only the rules a declaration cannot state (one parameter
+    /// against another). Called when initialization ends and whenever a tunable parameter
+    /// changes, always after the layer has checked every parameter against its declared
+    /// bounds, choices and finiteness ([`configure`]); an error names the parameter, its
+    /// value and the rule.
     fn configure(values: &Values) -> Result<Self, ModelError>;
 
     /// Sets the initial states from the parameters, at the start time.

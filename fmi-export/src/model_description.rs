@@ -309,15 +309,7 @@ pub fn check_declaration(variables: &[Variable]) -> Result<(), DeclarationError>
 }
 
 fn description_of(v: &Variable) -> String {
-    if v.choices.is_empty() {
-        return v.description.to_owned();
-    }
-    let choices: Vec<String> = v
-        .choices
-        .iter()
-        .map(|(k, n)| format!("{k} = {n}"))
-        .collect();
-    format!("{} ({})", v.description, choices.join(", "))
+    v.full_description()
 }
 
 fn scalar_variable(v: &Variable) -> ScalarVariable {

@@ -12,11 +12,12 @@ crate::declare_variables! {
             .depends_on_nothing(),
         Y = crate::Variable::real("y", crate::Causality::Output, crate::Variability::Continuous, 0.0)
             .depends_on(&["u"]),
-        GAIN = crate::Variable::real("gain", crate::Causality::Parameter, crate::Variability::Tunable, 2.0),
+        GAIN = crate::Variable::real("gain", crate::Causality::Parameter, crate::Variability::Tunable, 2.0)
+            .positive().max(100.0),
     }
     integer {
         FAIL = crate::Variable::integer("fail", crate::Causality::Parameter, crate::Variability::Tunable, 0)
-            .describe("0 never, 1 the next step is discarded, 2 the next step panics"),
+            .describe("What the next step does").choice::<Fail>(),
     }
     boolean {
         ENABLED = crate::Variable::boolean("enabled", crate::Causality::Parameter, crate::Variability::Tunable, true),
@@ -25,11 +26,20 @@ crate::declare_variables! {
     }
 }
 
+crate::choice_enum! {
+    /// What the next step does (`fail`).
+    pub(crate) enum Fail {
+        Never = 0 => "never",
+        Discard = 1 => "discarded",
+        Panic = 2 => "panics",
+    }
+}
+
 /// The configured parameters.
 #[derive(Clone, Debug)]
 pub(crate) struct Tiny {
-    gain: f64,
-    fail: i32,
+    pub(crate) gain: f64,
+    pub(crate) fail: Fail,
 }
 
 impl Model for Tiny {
@@ -47,15 +57,9 @@ impl Model for Tiny {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let fail = v[FAIL];
-        if !(0..=2).contains(&fail) {
-            return Err(ModelError(format!(
-                "parameter `fail` = {fail}: must be 0, 1 or 2"
-            )));
-        }
         Ok(Tiny {
             gain: v[GAIN],
-            fail,
+            fail: v.choice::<Fail>(FAIL)?,
         })
     }
 
@@ -76,9 +80,9 @@ impl Model for Tiny {
         _log: &mut Log,
     ) -> Result<(), ModelError> {
         match self.fail {
-            1 => Err(ModelError(format!("injected discard at t = {time}"))),
-            2 => panic!("injected panic at t = {time}"),
-            _ => {
+            Fail::Discard => Err(ModelError(format!("injected discard at t = {time}"))),
+            Fail::Panic => panic!("injected panic at t = {time}"),
+            Fail::Never => {
                 v[X] += v[U] * step;
                 Ok(())
             }

@@ -107,10 +107,10 @@ fmi_export::declare_variables! {
             .describe("Normal force gain k_NP (fixed set 1e7; published variable set 10)"),
         GAIN_KNV = Variable::real("gain.kNV", Parameter, Fixed, 1e3).unit("1/s").min(0.0)
             .describe("Normal force-rate gain k_NV (fixed set 1e3; published variable set 0.01)"),
-        K_ENV = Variable::real("kEnv", Parameter, Fixed, 1e6).unit("N/m").min(0.0)
-            .describe("The controller's estimate of the wall stiffness (> 0)"),
-        FORCE_RATE_TAU = Variable::real("forceRate.tau", Parameter, Fixed, 1e-3).unit("s").min(0.0)
-            .describe("Time constant of the measured-force derivative filter (> 0)"),
+        K_ENV = Variable::real("kEnv", Parameter, Fixed, 1e6).unit("N/m").positive()
+            .describe("The controller's estimate of the wall stiffness"),
+        FORCE_RATE_TAU = Variable::real("forceRate.tau", Parameter, Fixed, 1e-3).unit("s").positive()
+            .describe("Time constant of the measured-force derivative filter"),
         REF_FN = Variable::real("ref.fN", Parameter, Fixed, 10.0).unit("N")
             .describe("Desired normal force f_D"),
         WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
@@ -119,22 +119,22 @@ fmi_export::declare_variables! {
             .describe("Start of the tangential double-S profile"),
         TRAJ_Y1 = Variable::real("traj.y1", Parameter, Fixed, 0.45).unit("m")
             .describe("End of the tangential double-S profile"),
-        TRAJ_VMAX = Variable::real("traj.vmax", Parameter, Fixed, 0.04).unit("m/s").min(0.0)
-            .describe("Velocity limit of the profile (> 0)"),
-        TRAJ_AMAX = Variable::real("traj.amax", Parameter, Fixed, 0.01).unit("m/s2").min(0.0)
-            .describe("Acceleration limit of the profile (> 0)"),
-        TRAJ_JMAX = Variable::real("traj.jmax", Parameter, Fixed, 0.005).unit("m/s3").min(0.0)
-            .describe("Jerk limit of the profile (> 0)"),
+        TRAJ_VMAX = Variable::real("traj.vmax", Parameter, Fixed, 0.04).unit("m/s").positive()
+            .describe("Velocity limit of the profile"),
+        TRAJ_AMAX = Variable::real("traj.amax", Parameter, Fixed, 0.01).unit("m/s2").positive()
+            .describe("Acceleration limit of the profile"),
+        TRAJ_JMAX = Variable::real("traj.jmax", Parameter, Fixed, 0.005).unit("m/s3").positive()
+            .describe("Jerk limit of the profile"),
         TRAJ_T_START = Variable::real("traj.tStart", Parameter, Fixed, 0.0).unit("s")
             .describe("Start time of the profile"),
         DLS_THRESHOLD = Variable::real("dls.threshold", Parameter, Fixed, 1e-3).unit("m2").min(0.0)
             .describe("|det J| below which damped least squares replaces the inverse"),
-        DLS_LAMBDA = Variable::real("dls.lambda", Parameter, Fixed, 1e-2).unit("m").min(0.0)
-            .describe("Damping lambda of the damped least-squares inverse (> 0)"),
-        MODEL_L1 = Variable::real("model.L1", Parameter, Fixed, 0.4).unit("m").min(0.0).describe("Controller model: length of link 1"),
-        MODEL_L2 = Variable::real("model.L2", Parameter, Fixed, 0.3).unit("m").min(0.0).describe("Controller model: length of link 2"),
-        MODEL_M1 = Variable::real("model.m1", Parameter, Fixed, 1.0).unit("kg").min(0.0).describe("Controller model: mass of link 1"),
-        MODEL_M2 = Variable::real("model.m2", Parameter, Fixed, 0.5).unit("kg").min(0.0).describe("Controller model: mass of link 2"),
+        DLS_LAMBDA = Variable::real("dls.lambda", Parameter, Fixed, 1e-2).unit("m").positive()
+            .describe("Damping lambda of the damped least-squares inverse"),
+        MODEL_L1 = Variable::real("model.L1", Parameter, Fixed, 0.4).unit("m").positive().describe("Controller model: length of link 1"),
+        MODEL_L2 = Variable::real("model.L2", Parameter, Fixed, 0.3).unit("m").positive().describe("Controller model: length of link 2"),
+        MODEL_M1 = Variable::real("model.m1", Parameter, Fixed, 1.0).unit("kg").positive().describe("Controller model: mass of link 1"),
+        MODEL_M2 = Variable::real("model.m2", Parameter, Fixed, 0.5).unit("kg").positive().describe("Controller model: mass of link 2"),
         MODEL_LC1 = Variable::real("model.lc1", Parameter, Fixed, 0.2).unit("m").min(0.0).describe("Controller model: centre of mass of link 1"),
         MODEL_LC2 = Variable::real("model.lc2", Parameter, Fixed, 0.15).unit("m").min(0.0).describe("Controller model: centre of mass of link 2"),
         MODEL_I1 = Variable::real("model.I1", Parameter, Fixed, 1.0 * 0.4 * 0.4 / 12.0).unit("kg.m2").min(0.0).describe("Controller model: inertia of link 1"),
@@ -142,15 +142,14 @@ fmi_export::declare_variables! {
         MODEL_G = Variable::real("model.g", Parameter, Fixed, 9.81).unit("m/s2").describe("Controller model: gravity along -y"),
         MODEL_TOOL_MASS = Variable::real("model.toolMass", Parameter, Fixed, 0.1).unit("kg").min(0.0)
             .describe("Controller model: tool mass, lumped at the wrist"),
-        LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+        LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Torque limit |tau1| of the command (0 = no limit)"),
-        LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+        LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Torque limit |tau2| of the command (0 = no limit)"),
     }
     integer {
-        FORCE_RATE_SOURCE = Variable::integer("forceRate.source", Parameter, Fixed, 0).min(0.0).max(1.0)
-            .describe("Force rate used by the normal law")
-            .choices(&[(0, "model: kEnv * xdot (Eq. 20 differentiated)"), (1, "measured: filtered derivative of force.fx")]),
+        FORCE_RATE_SOURCE = Variable::integer("forceRate.source", Parameter, Fixed, 0).choice::<ForceRateSource>()
+            .describe("Force rate used by the normal law"),
     }
     boolean {
         SINGULAR = Variable::boolean("singular", Output, Discrete, false)
@@ -212,11 +211,7 @@ impl Model for Controller {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let force_rate_source: ForceRateSource = fmi_export::choice(
-            v[FORCE_RATE_SOURCE],
-            "forceRate.source",
-            "must be 0 (model) or 1 (measured)",
-        )?;
+        let force_rate_source = v.choice::<ForceRateSource>(FORCE_RATE_SOURCE)?;
         let params = ControllerParams {
             model: ArmParams {
                 l1: v[MODEL_L1],

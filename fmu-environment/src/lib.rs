@@ -67,30 +67,28 @@ fmi_export::declare_variables! {
             .describe("Wall stiffness K_env (N/m^n for hunt-crossley)"),
         WALL_D = Variable::real("wall.d", Parameter, Fixed, 1e2).unit("N.s/m").min(0.0)
             .describe("Wall damping D_env of the kelvin-voigt model"),
-        WALL_N = Variable::real("wall.n", Parameter, Fixed, 1.5).min(0.0)
-            .describe("Hunt-Crossley exponent n (> 0)"),
+        WALL_N = Variable::real("wall.n", Parameter, Fixed, 1.5).positive()
+            .describe("Hunt-Crossley exponent n"),
         WALL_LAMBDA = Variable::real("wall.lambda", Parameter, Fixed, 0.0).min(0.0)
             .describe("Hunt-Crossley damping lambda (N.s/m^(n+1))"),
         DISTURBANCE_A = Variable::real("disturbance.A", Parameter, Fixed, 10.0).unit("N")
             .describe("Disturbance amplitude A of d(t) = A sin(2 pi t / T + phi) + B"),
         DISTURBANCE_B = Variable::real("disturbance.B", Parameter, Fixed, 50.0).unit("N")
             .describe("Disturbance offset B"),
-        DISTURBANCE_T = Variable::real("disturbance.T", Parameter, Fixed, 22.0).unit("s").min(0.0)
-            .describe("Disturbance period T (> 0)"),
+        DISTURBANCE_T = Variable::real("disturbance.T", Parameter, Fixed, 22.0).unit("s").positive()
+            .describe("Disturbance period T"),
         DISTURBANCE_PHI = Variable::real("disturbance.phi", Parameter, Fixed, 0.0).unit("rad").display_unit("deg")
             .describe("Disturbance phase phi"),
         FRICTION_MU = Variable::real("friction.mu", Parameter, Fixed, 0.0).min(0.0)
             .describe("Tangential friction coefficient mu (0: frictionless wall)"),
-        FRICTION_V_EPS = Variable::real("friction.vEps", Parameter, Fixed, 1e-3).unit("m/s").min(0.0)
-            .describe("Velocity scale v_eps of the tanh friction law (> 0)"),
+        FRICTION_V_EPS = Variable::real("friction.vEps", Parameter, Fixed, 1e-3).unit("m/s").positive()
+            .describe("Velocity scale v_eps of the tanh friction law"),
     }
     integer {
-        WALL_MODEL = Variable::integer("wall.model", Parameter, Fixed, 2).min(0.0).max(3.0)
-            .describe("Normal contact law")
-            .choices(&[(0, "none"), (1, "elastic"), (2, "kelvin-voigt"), (3, "hunt-crossley")]),
-        DISTURBANCE_GATING = Variable::integer("disturbance.gating", Parameter, Fixed, 0).min(0.0).max(1.0)
-            .describe("Where the disturbance acts")
-            .choices(&[(0, "only while in contact"), (1, "always")]),
+        WALL_MODEL = Variable::integer("wall.model", Parameter, Fixed, 2).choice::<WallModel>()
+            .describe("Normal contact law"),
+        DISTURBANCE_GATING = Variable::integer("disturbance.gating", Parameter, Fixed, 0).choice::<DisturbanceGating>()
+            .describe("Where the disturbance acts"),
     }
     boolean {
         IN_CONTACT = Variable::boolean("inContact", Output, Discrete, false)
@@ -107,7 +105,8 @@ fmi_export::declare_variables! {
     }
 }
 
-/// The environment model: its parameters, checked once; it has no state of its own.
+/// The environment model: its parameters, checked once (by the layer, against the
+/// declaration); it has no state of its own.
 #[derive(Clone, Debug)]
 pub struct Environment {
     params: EnvironmentParams,
@@ -136,11 +135,7 @@ impl Model for Environment {
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
         let params = EnvironmentParams {
-            model: fmi_export::choice::<WallModel>(
-                v[WALL_MODEL],
-                "wall.model",
-                "must be 0 (none), 1 (elastic), 2 (kelvin-voigt) or 3 (hunt-crossley)",
-            )?,
+            model: v.choice::<WallModel>(WALL_MODEL)?,
             wall_x: v[WALL_X],
             k: v[WALL_K],
             d: v[WALL_D],
@@ -152,16 +147,13 @@ impl Model for Environment {
                 offset: v[DISTURBANCE_B],
                 period: v[DISTURBANCE_T],
                 phase: v[DISTURBANCE_PHI],
-                gating: fmi_export::choice::<DisturbanceGating>(
-                    v[DISTURBANCE_GATING],
-                    "disturbance.gating",
-                    "must be 0 (only while in contact) or 1 (always)",
-                )?,
+                gating: v.choice::<DisturbanceGating>(DISTURBANCE_GATING)?,
             },
             mu: v[FRICTION_MU],
             v_eps: v[FRICTION_V_EPS],
         };
-        params.validate().map_err(|e| ModelError(e.to_string()))?;
+        // Every rule of these parameters is a declared bound, checked by the layer before
+        // this runs; none ties two of them together.
         Ok(Environment { params })
     }
 

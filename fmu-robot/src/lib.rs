@@ -183,10 +183,10 @@ fmi_export::declare_variables! {
             .describe("The error estimate of the last accepted internal step, relative to the tolerance (the step control's memory)"),
         SOLVER_HOLD_UNTIL = Variable::real("solver.holdUntil", Local, Continuous, 0.0).unit("s")
             .describe("Until when the contact mode is held after its last switch (solver.minDwell)"),
-        L1 = Variable::real("L1", Parameter, Fixed, 0.4).unit("m").min(0.0).describe("Length of link 1 (> 0)"),
-        L2 = Variable::real("L2", Parameter, Fixed, 0.3).unit("m").min(0.0).describe("Length of link 2 (> 0)"),
-        M1 = Variable::real("m1", Parameter, Fixed, 1.0).unit("kg").min(0.0).describe("Mass of link 1 (> 0)"),
-        M2 = Variable::real("m2", Parameter, Fixed, 0.5).unit("kg").min(0.0).describe("Mass of link 2 (> 0)"),
+        L1 = Variable::real("L1", Parameter, Fixed, 0.4).unit("m").positive().describe("Length of link 1"),
+        L2 = Variable::real("L2", Parameter, Fixed, 0.3).unit("m").positive().describe("Length of link 2"),
+        M1 = Variable::real("m1", Parameter, Fixed, 1.0).unit("kg").positive().describe("Mass of link 1"),
+        M2 = Variable::real("m2", Parameter, Fixed, 0.5).unit("kg").positive().describe("Mass of link 2"),
         LC1 = Variable::real("lc1", Parameter, Fixed, 0.2).unit("m").min(0.0)
             .describe("Distance of link 1's centre of mass from joint 1 (uniform rod: L1/2)"),
         LC2 = Variable::real("lc2", Parameter, Fixed, 0.15).unit("m").min(0.0)
@@ -204,17 +204,17 @@ fmi_export::declare_variables! {
             .describe("Coulomb friction of joint 1 (smoothed by tanh(qd / friction.vEps))"),
         FRICTION_FC2 = Variable::real("friction.fc2", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
             .describe("Coulomb friction of joint 2"),
-        FRICTION_V_EPS = Variable::real("friction.vEps", Parameter, Fixed, 1e-3).unit("rad/s").min(0.0)
-            .describe("Velocity scale of the smoothed Coulomb friction (> 0)"),
+        FRICTION_V_EPS = Variable::real("friction.vEps", Parameter, Fixed, 1e-3).unit("rad/s").positive()
+            .describe("Velocity scale of the smoothed Coulomb friction"),
         TOOL_MASS = Variable::real("tool.mass", Parameter, Fixed, 0.1).unit("kg").min(0.0)
             .describe("Tool mass m_t carried at the tip (> 0 for a compliant tool)"),
         TOOL_K = Variable::real("tool.k", Parameter, Fixed, 1e3).unit("N/m").min(0.0)
             .describe("Passive spring stiffness K_p (fixed scenarios 1e3, variable 1e4)"),
         TOOL_D = Variable::real("tool.d", Parameter, Fixed, 75.0).unit("N.s/m").min(0.0)
             .describe("Passive damper B_p, used by tool.kind = 2 only (fixed scenarios 75, variable 1e3)"),
-        TOOL_S_MIN = Variable::real("tool.sMin", Parameter, Fixed, -1e3).unit("m")
+        TOOL_S_MIN = Variable::real("tool.sMin", Parameter, Fixed, -1e3).unit("m").infinite_allowed()
             .describe("Lower stroke limit of the passive element (stiff end stop beyond it; the default is effectively unlimited)"),
-        TOOL_S_MAX = Variable::real("tool.sMax", Parameter, Fixed, 1e3).unit("m")
+        TOOL_S_MAX = Variable::real("tool.sMax", Parameter, Fixed, 1e3).unit("m").infinite_allowed()
             .describe("Upper stroke limit of the passive element"),
         INIT_Q1 = Variable::real("init.q1", Parameter, Fixed, 0.109190).unit("rad").display_unit("deg")
             .describe("Initial joint 1 angle (tip 0.1351 m from the wall)"),
@@ -222,26 +222,24 @@ fmi_export::declare_variables! {
             .describe("Initial joint 2 angle"),
         INIT_QD1 = Variable::real("init.qd1", Parameter, Fixed, 0.0).unit("rad/s").describe("Initial joint 1 velocity"),
         INIT_QD2 = Variable::real("init.qd2", Parameter, Fixed, 0.0).unit("rad/s").describe("Initial joint 2 velocity"),
-        LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+        LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Actuator limit |tau1| (0 = no limit)"),
-        LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0)
+        LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Actuator limit |tau2| (0 = no limit)"),
-        SOLVER_MAX_STEP = Variable::real("solver.maxStep", Parameter, Fixed, 1e-5).unit("s").min(0.0)
-            .describe("Longest RK4 substep inside a communication step with every input held (> 0)"),
+        SOLVER_MAX_STEP = Variable::real("solver.maxStep", Parameter, Fixed, 1e-5).unit("s").positive()
+            .describe("Longest RK4 substep inside a communication step with every input held"),
         SOLVER_MIN_DWELL = Variable::real("solver.minDwell", Parameter, Fixed, DEFAULT_MIN_DWELL).unit("s").min(0.0)
             .describe("Least time a contact phase is held after a located switch while law.valid (>= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)"),
         CONTACT_REST_TIME = Variable::real("contact.restTime", Parameter, Fixed, DEFAULT_REST_TIME).unit("s").min(0.0)
             .describe("An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (>= 0; 0 never rests). Longer bounces are located one by one"),
-        SOLVER_TOLERANCE = Variable::real("solver.tolerance", Parameter, Fixed, DEFAULT_TOLERANCE).min(0.0)
-            .describe("Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (> 0)"),
+        SOLVER_TOLERANCE = Variable::real("solver.tolerance", Parameter, Fixed, DEFAULT_TOLERANCE).positive()
+            .describe("Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|)"),
     }
     integer {
-        TOOL_KIND = Variable::integer("tool.kind", Parameter, Fixed, 0).min(0.0).max(2.0)
-            .describe("End-effector")
-            .choices(&[(0, "rigid"), (1, "spring"), (2, "spring-damper")]),
-        SENSOR_LOCATION = Variable::integer("sensor.location", Parameter, Fixed, 0).min(0.0).max(1.0)
-            .describe("Force sensor location")
-            .choices(&[(0, "tool tip"), (1, "wrist, between flange and passive module")]),
+        TOOL_KIND = Variable::integer("tool.kind", Parameter, Fixed, 0).choice::<ToolKind>()
+            .describe("End-effector"),
+        SENSOR_LOCATION = Variable::integer("sensor.location", Parameter, Fixed, 0).choice::<SensorLocation>()
+            .describe("Force sensor location"),
         EVENT_ONSETS = Variable::integer("event.onsets", Output, Discrete, 0)
             .describe("Contact onsets located so far (delta rising through 0 inside a step with law.valid)")
             .depends_on_nothing(),
@@ -454,16 +452,6 @@ impl Model for Robot {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let kind: ToolKind = fmi_export::choice(
-            v[TOOL_KIND],
-            "tool.kind",
-            "must be 0 (rigid), 1 (spring) or 2 (spring-damper)",
-        )?;
-        let sensor_location: SensorLocation = fmi_export::choice(
-            v[SENSOR_LOCATION],
-            "sensor.location",
-            "must be 0 (tool tip) or 1 (wrist)",
-        )?;
         let params = PlantParams {
             arm: ArmParams {
                 l1: v[L1],
@@ -477,7 +465,7 @@ impl Model for Robot {
                 g: v[G],
             },
             tool: ToolParams {
-                kind,
+                kind: v.choice::<ToolKind>(TOOL_KIND)?,
                 mass: v[TOOL_MASS],
                 k: v[TOOL_K],
                 d: v[TOOL_D],
@@ -490,51 +478,16 @@ impl Model for Robot {
                 v_eps: v[FRICTION_V_EPS],
             },
             torque_limits: Vector2::new(v[LIMITS_TAU1], v[LIMITS_TAU2]),
-            sensor_location,
+            sensor_location: v.choice::<SensorLocation>(SENSOR_LOCATION)?,
             rest_time: v[CONTACT_REST_TIME],
         };
         params.validate().map_err(|e| ModelError(e.to_string()))?;
-        let max_substep = v[SOLVER_MAX_STEP];
-        if !(max_substep.is_finite() && max_substep > 0.0) {
-            return Err(ModelError(format!(
-                "parameter `solver.maxStep` = {max_substep}: must be finite and > 0"
-            )));
-        }
-        let tolerance = v[SOLVER_TOLERANCE];
-        if !(tolerance.is_finite() && tolerance > 0.0) {
-            return Err(ModelError(format!(
-                "parameter `solver.tolerance` = {tolerance}: must be finite and > 0"
-            )));
-        }
-        let rest_time = v[CONTACT_REST_TIME];
-        if !(rest_time.is_finite() && rest_time >= 0.0) {
-            return Err(ModelError(format!(
-                "parameter `contact.restTime` = {rest_time}: must be finite and >= 0"
-            )));
-        }
-        let min_dwell = v[SOLVER_MIN_DWELL];
-        if !(min_dwell.is_finite() && min_dwell >= 0.0) {
-            return Err(ModelError(format!(
-                "parameter `solver.minDwell` = {min_dwell}: must be finite and >= 0"
-            )));
-        }
-        for (name, x) in [
-            ("init.q1", v[INIT_Q1]),
-            ("init.q2", v[INIT_Q2]),
-            ("init.qd1", v[INIT_QD1]),
-            ("init.qd2", v[INIT_QD2]),
-        ] {
-            if !x.is_finite() {
-                return Err(ModelError(format!(
-                    "parameter `{name}` = {x}: must be finite"
-                )));
-            }
-        }
+        // solver.* and contact.restTime have bounds only, which the layer checked.
         Ok(Robot {
             params,
-            max_substep,
-            tolerance,
-            min_dwell,
+            max_substep: v[SOLVER_MAX_STEP],
+            tolerance: v[SOLVER_TOLERANCE],
+            min_dwell: v[SOLVER_MIN_DWELL],
             observed: None,
         })
     }

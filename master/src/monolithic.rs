@@ -1,5 +1,6 @@
 //! The paper's system as one in-process loop (no FMI), configured by exactly the code that
-//! configures the FMUs: a scenario's settings go through each model's own `configure`.
+//! configures the FMUs: a scenario's settings go through the export layer's
+//! `fmi_export::configure`, the declared bounds and then each model's own `configure`.
 
 use crate::MasterError;
 use crate::fmu::Kind;
@@ -41,17 +42,19 @@ fn values_for<M: Model>(
 pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
     let err = |e: fmi_export::ModelError| MasterError(e.0);
     let robot_values = values_for::<robot::Robot>("robot", assignments)?;
-    let robot = robot::Robot::configure(&robot_values).map_err(err)?;
-    let controller = controller::Controller::configure(&values_for::<controller::Controller>(
-        "controller",
-        assignments,
+    let robot = fmi_export::configure::<robot::Robot>(&robot_values).map_err(err)?;
+    let controller = fmi_export::configure::<controller::Controller>(&values_for::<
+        controller::Controller,
+    >(
+        "controller", assignments
     )?)
     .map_err(err)?;
-    let environment = environment::Environment::configure(&values_for::<environment::Environment>(
-        "environment",
-        assignments,
-    )?)
-    .map_err(err)?;
+    let environment =
+        fmi_export::configure::<environment::Environment>(&values_for::<environment::Environment>(
+            "environment",
+            assignments,
+        )?)
+        .map_err(err)?;
     let params = SystemParams {
         plant: *robot.params(),
         controller: *controller.params(),

@@ -45,58 +45,6 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// Rejects anything that is not a finite number > 0 (lengths, masses, time constants).
-pub fn check_positive(prefix: &str, name: &str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            prefix,
-            name,
-            value,
-            "must be finite and > 0",
-        ))
-    }
-}
-
-/// Rejects anything that is not a finite number >= 0 (stiffnesses, dampings, gains).
-pub fn check_non_negative(prefix: &str, name: &str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            prefix,
-            name,
-            value,
-            "must be finite and >= 0",
-        ))
-    }
-}
-
-/// Rejects NaN and infinities (offsets and positions, where any sign is meaningful).
-pub fn check_finite(prefix: &str, name: &str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::new(prefix, name, value, "must be finite"))
-    }
-}
-
-/// Rejects a torque limit that is negative or NaN; 0 means "no limit" and +inf is
-/// accepted as the same thing spelt differently.
-pub fn check_torque_limit(prefix: &str, name: &str, value: f64) -> Result<(), ParamError> {
-    if value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            prefix,
-            name,
-            value,
-            "must be >= 0 (0 = no limit)",
-        ))
-    }
-}
-
 /// Clips each joint torque to `[-limit, limit]` where its limit is > 0; a limit of 0
 /// means the actuator is unlimited (MODEL.md §2.1). A clipped torque is the constant
 /// limit, so its derivatives are zero.
@@ -270,25 +218,22 @@ impl ArmParams {
         }
     }
 
-    /// Checks every parameter, naming it `prefix` + its MODEL.md §10 name (`L1`, `lc2`,
-    /// `I1`, `g`, ...), so the plant passes "" and the controller passes "model.".
+    /// Checks the rules that tie one parameter to another, naming the parameter
+    /// `prefix` + its MODEL.md §10 name (`lc2`, `I1`, ...), so the plant passes "" and the
+    /// controller passes "model.". The bounds of each parameter alone (L1 > 0, I1 >= 0,
+    /// g finite, ...) are the FMU declaration's, which the export layer enforces before
+    /// these run: they are not repeated here.
     pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_positive(prefix, "L1", self.l1)?;
-        check_positive(prefix, "L2", self.l2)?;
-        check_positive(prefix, "m1", self.m1)?;
-        check_positive(prefix, "m2", self.m2)?;
         for (name, lc, l) in [("lc1", self.lc1, self.l1), ("lc2", self.lc2, self.l2)] {
-            if !(lc.is_finite() && (0.0..=l).contains(&lc)) {
+            if lc > l {
                 return Err(ParamError::new(
                     prefix,
                     name,
                     lc,
-                    "must lie in [0, link length]",
+                    "must be <= the link length (the centre of mass lies on the link)",
                 ));
             }
         }
-        check_non_negative(prefix, "I1", self.i1)?;
-        check_non_negative(prefix, "I2", self.i2)?;
         // A link with its mass on the joint axis and no inertia of its own adds nothing
         // to the mass matrix and leaves it singular.
         for (name, inertia, lc) in [("I1", self.i1, self.lc1), ("I2", self.i2, self.lc2)] {
@@ -301,7 +246,7 @@ impl ArmParams {
                 ));
             }
         }
-        check_finite(prefix, "g", self.g)
+        Ok(())
     }
 
     /// Wrist point W(q), the end of link 2, where the tool is mounted.
@@ -741,16 +686,10 @@ mod tests {
     fn validate_names_each_bad_parameter() {
         let ok = ArmParams::default();
         type Spoil = fn(&mut ArmParams);
-        let cases: [(&str, Spoil); 13] = [
-            ("L1", |a| a.l1 = 0.0),
-            ("L2", |a| a.l2 = -0.3),
-            ("m1", |a| a.m1 = f64::NAN),
-            ("m2", |a| a.m2 = 0.0),
+        let cases: [(&str, Spoil); 5] = [
             ("lc1", |a| a.lc1 = 0.5),
-            ("lc2", |a| a.lc2 = -0.01),
-            ("lc2", |a| a.lc2 = f64::NAN),
-            ("I1", |a| a.i1 = -1e-3),
-            ("I2", |a| a.i2 = f64::INFINITY),
+            ("lc2", |a| a.lc2 = 0.3 + 1e-12),
+            ("lc1", |a| a.l1 = 0.1),
             ("I1", |a| {
                 a.lc1 = 0.0;
                 a.i1 = 0.0;
@@ -759,8 +698,6 @@ mod tests {
                 a.lc2 = 0.0;
                 a.i2 = 0.0;
             }),
-            ("g", |a| a.g = f64::NAN),
-            ("L1", |a| a.l1 = f64::INFINITY),
         ];
         for (name, spoil) in cases {
             let mut bad = ok;
@@ -782,15 +719,24 @@ mod tests {
         edge.i1 = 0.0;
         edge.g = 0.0;
         assert!(edge.validate("").is_ok());
+        // What a declaration states is not checked here: the layer refuses it first.
+        let declared: [Spoil; 4] = [
+            |a| a.m1 = f64::NAN,
+            |a| a.i2 = -1.0,
+            |a| a.lc2 = -0.01,
+            |a| a.g = f64::INFINITY,
+        ];
+        for spoil in declared {
+            let mut declared_only = ok;
+            spoil(&mut declared_only);
+            assert!(declared_only.validate("").is_ok());
+        }
     }
 
     #[test]
     fn param_error_display() {
-        let e = ParamError::new("model.", "L1", -1.0, "must be finite and > 0");
-        assert_eq!(
-            e.to_string(),
-            "parameter `model.L1` = -1: must be finite and > 0"
-        );
+        let e = ParamError::new("model.", "lc1", 1.0, "must be <= L1");
+        assert_eq!(e.to_string(), "parameter `model.lc1` = 1: must be <= L1");
     }
 
     fn trig_values(t: &JointTrig) -> [f64; 6] {

@@ -7,33 +7,18 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::arm::{
-    ArmParams, ParamError, check_finite, check_non_negative, check_positive, check_torque_limit,
-    clip_torque,
-};
+use crate::arm::{ArmParams, ParamError, clip_torque};
 use crate::scalar::Scalar;
 
-/// Where the normal force rate ḟ in the force law comes from (`forceRate.source`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[repr(i32)]
-pub enum ForceRateSource {
-    /// ḟ = K̂_env ẋ, Eq. (20) differentiated: bounds the free-space approach speed.
-    #[default]
-    Model = 0,
-    /// ḟ from the measured fx through a first-order "dirty derivative" filter.
-    Measured = 1,
-}
-
-impl TryFrom<i32> for ForceRateSource {
-    /// The rejected `forceRate.source` value.
-    type Error = i32;
-
-    fn try_from(value: i32) -> Result<Self, i32> {
-        match value {
-            0 => Ok(ForceRateSource::Model),
-            1 => Ok(ForceRateSource::Measured),
-            other => Err(other),
-        }
+contact_choice::choice_enum! {
+    /// Where the normal force rate ḟ in the force law comes from (`forceRate.source`).
+    #[derive(Default)]
+    pub enum ForceRateSource {
+        /// ḟ = K̂_env ẋ, Eq. (20) differentiated: bounds the free-space approach speed.
+        #[default]
+        Model = 0 => "model: kEnv * xdot (Eq. 20 differentiated)",
+        /// ḟ from the measured fx through a first-order "dirty derivative" filter.
+        Measured = 1 => "measured: filtered derivative of force.fx",
     }
 }
 
@@ -187,23 +172,12 @@ pub fn jacobian_inverse<T: Scalar>(
 }
 
 impl ControllerParams {
-    /// Checks every parameter and names the first bad one by its MODEL.md §10 name.
+    /// Checks the rules that tie one parameter to another (those of the arm model) and
+    /// names the parameter by its MODEL.md §10 name. The bounds of each parameter alone
+    /// (kEnv > 0, gains >= 0, finiteness, ...) are the FMU declaration's, which the export
+    /// layer enforces before this runs: they are not repeated here.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.model.validate("model.")?;
-        check_non_negative("", "model.toolMass", self.tool_mass)?;
-        check_non_negative("", "gain.kTP", self.gains.k_tp)?;
-        check_non_negative("", "gain.kTV", self.gains.k_tv)?;
-        check_non_negative("", "gain.kNP", self.gains.k_np)?;
-        check_non_negative("", "gain.kNV", self.gains.k_nv)?;
-        check_positive("", "kEnv", self.k_env)?;
-        check_positive("", "forceRate.tau", self.force_rate_tau)?;
-        check_finite("", "ref.fN", self.force_ref)?;
-        check_finite("", "wall.x", self.wall_x)?;
-        check_non_negative("", "dls.threshold", self.dls_threshold)?;
-        check_positive("", "dls.lambda", self.dls_lambda)?;
-        check_torque_limit("", "limits.tau1", self.torque_limits.x)?;
-        check_torque_limit("", "limits.tau2", self.torque_limits.y)?;
-        Ok(())
+        self.model.validate("model.")
     }
 
     /// Task-space acceleration command a = (a_x, a_y): Eq. (24) on the normal axis with
@@ -546,26 +520,13 @@ mod tests {
     #[test]
     fn validate_names_each_bad_parameter() {
         type Spoil = fn(&mut ControllerParams);
-        let cases: [(&str, Spoil); 19] = [
-            ("model.L1", |c| c.model.l1 = 0.0),
-            ("model.m2", |c| c.model.m2 = f64::NAN),
+        let cases: [(&str, Spoil); 3] = [
             ("model.lc2", |c| c.model.lc2 = 1.0),
-            ("model.I1", |c| c.model.i1 = -1.0),
-            ("model.g", |c| c.model.g = f64::NAN),
-            ("model.toolMass", |c| c.tool_mass = -0.1),
-            ("gain.kTP", |c| c.gains.k_tp = -1.0),
-            ("gain.kTV", |c| c.gains.k_tv = f64::NAN),
-            ("gain.kNP", |c| c.gains.k_np = f64::INFINITY),
-            ("gain.kNV", |c| c.gains.k_nv = -1e-3),
-            ("kEnv", |c| c.k_env = 0.0),
-            ("forceRate.tau", |c| c.force_rate_tau = 0.0),
-            ("ref.fN", |c| c.force_ref = f64::NAN),
-            ("wall.x", |c| c.wall_x = f64::INFINITY),
-            ("dls.threshold", |c| c.dls_threshold = -1e-3),
-            ("dls.lambda", |c| c.dls_lambda = 0.0),
-            ("limits.tau1", |c| c.torque_limits.x = -1.0),
-            ("limits.tau2", |c| c.torque_limits.y = f64::NAN),
-            ("model.L2", |c| c.model.l2 = -0.3),
+            ("model.lc1", |c| c.model.l1 = 0.1),
+            ("model.I1", |c| {
+                c.model.lc1 = 0.0;
+                c.model.i1 = 0.0;
+            }),
         ];
         for (name, spoil) in cases {
             let mut c = ControllerParams::default();

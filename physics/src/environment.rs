@@ -11,62 +11,35 @@
 
 use nalgebra::Vector2;
 
-use crate::arm::ParamError;
 pub use crate::contact::ContactOutput;
 use crate::contact::{ContactMode, Friction, Guards, NormalLaw, contact_output};
 
-/// Constitutive law of the wall's normal force (`wall.model`).
-#[repr(i32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum WallModel {
-    /// Free space: the wall exerts no force (δ and the in-contact flag are still
-    /// reported, so a contact-gated disturbance still acts for δ > 0).
-    None = 0,
-    /// Spring: K δ.
-    Elastic = 1,
-    /// Spring and damper in parallel, the paper's Eq. (9): K δ + D δ̇.
-    #[default]
-    KelvinVoigt = 2,
-    /// Nonlinear spring and penetration-scaled damper: K δⁿ + λ δⁿ δ̇.
-    HuntCrossley = 3,
-}
-
-impl TryFrom<i32> for WallModel {
-    /// The rejected FMU value.
-    type Error = i32;
-
-    fn try_from(value: i32) -> Result<Self, i32> {
-        match value {
-            0 => Ok(Self::None),
-            1 => Ok(Self::Elastic),
-            2 => Ok(Self::KelvinVoigt),
-            3 => Ok(Self::HuntCrossley),
-            other => Err(other),
-        }
+contact_choice::choice_enum! {
+    /// Constitutive law of the wall's normal force (`wall.model`).
+    #[derive(Default)]
+    pub enum WallModel {
+        /// Free space: the wall exerts no force (δ and the in-contact flag are still
+        /// reported, so a contact-gated disturbance still acts for δ > 0).
+        None = 0 => "none",
+        /// Spring: K δ.
+        Elastic = 1 => "elastic",
+        /// Spring and damper in parallel, the paper's Eq. (9): K δ + D δ̇.
+        #[default]
+        KelvinVoigt = 2 => "kelvin-voigt",
+        /// Nonlinear spring and penetration-scaled damper: K δⁿ + λ δⁿ δ̇.
+        HuntCrossley = 3 => "hunt-crossley",
     }
 }
 
-/// When the normal disturbance acts (`disturbance.gating`).
-#[repr(i32)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum DisturbanceGating {
-    /// Only while the tip penetrates the wall: it acts at the contact interface.
-    #[default]
-    Contact = 0,
-    /// At all times, in free space too.
-    Always = 1,
-}
-
-impl TryFrom<i32> for DisturbanceGating {
-    /// The rejected FMU value.
-    type Error = i32;
-
-    fn try_from(value: i32) -> Result<Self, i32> {
-        match value {
-            0 => Ok(Self::Contact),
-            1 => Ok(Self::Always),
-            other => Err(other),
-        }
+contact_choice::choice_enum! {
+    /// When the normal disturbance acts (`disturbance.gating`).
+    #[derive(Default)]
+    pub enum DisturbanceGating {
+        /// Only while the tip penetrates the wall: it acts at the contact interface.
+        #[default]
+        Contact = 0 => "only while in contact",
+        /// At all times, in free space too.
+        Always = 1 => "always",
     }
 }
 
@@ -147,49 +120,6 @@ impl Default for EnvironmentParams {
 pub const HUNT_CROSSLEY_MIN_CHORD: f64 = 1e-6;
 
 impl EnvironmentParams {
-    /// Checks every parameter, whatever the wall model, so that switching
-    /// `wall.model` later never exposes an invalid value.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let error = |parameter: &str, value: f64, rule: &'static str| ParamError {
-            parameter: parameter.to_owned(),
-            value,
-            rule,
-        };
-        let finite = |parameter: &str, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(error(parameter, value, "must be finite"))
-            }
-        };
-        let non_negative = |parameter: &str, value: f64| {
-            if value.is_finite() && value >= 0.0 {
-                Ok(())
-            } else {
-                Err(error(parameter, value, "must be finite and >= 0"))
-            }
-        };
-        let positive = |parameter: &str, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(error(parameter, value, "must be finite and > 0"))
-            }
-        };
-        finite("wall.x", self.wall_x)?;
-        non_negative("wall.k", self.k)?;
-        non_negative("wall.d", self.d)?;
-        positive("wall.n", self.n)?;
-        non_negative("wall.lambda", self.lambda)?;
-        finite("disturbance.A", self.disturbance.amplitude)?;
-        finite("disturbance.B", self.disturbance.offset)?;
-        positive("disturbance.T", self.disturbance.period)?;
-        finite("disturbance.phi", self.disturbance.phase)?;
-        non_negative("friction.mu", self.mu)?;
-        positive("friction.vEps", self.v_eps)?;
-        Ok(())
-    }
-
     /// d(t) (N) if the disturbance is enabled, else 0, regardless of contact: the
     /// gating is applied by [`Self::contact`].
     pub fn disturbance_at(&self, t: f64) -> f64 {
@@ -364,7 +294,6 @@ mod tests {
             (10.0, 50.0, 22.0, 0.0)
         );
         assert_eq!(d.gating, DisturbanceGating::Contact);
-        assert_eq!(p.validate(), Ok(()));
     }
 
     #[test]
@@ -683,110 +612,5 @@ mod tests {
         assert_eq!((law.c0, law.d), (0.0, 0.0));
         let law = p.law(0.0, tip(0.49995, 0.0), tip(-0.1, 0.0), 1e-3);
         assert!((law.k - p.k * HUNT_CROSSLEY_MIN_CHORD.powf(p.n - 1.0)).abs() < 1e-6 * law.k);
-    }
-
-    #[test]
-    fn validate_names_the_parameter() {
-        let base = EnvironmentParams::default();
-        let d = base.disturbance;
-        let cases: [(EnvironmentParams, &str); 15] = [
-            (
-                EnvironmentParams {
-                    wall_x: f64::NAN,
-                    ..base
-                },
-                "wall.x",
-            ),
-            (
-                EnvironmentParams {
-                    wall_x: f64::INFINITY,
-                    ..base
-                },
-                "wall.x",
-            ),
-            (EnvironmentParams { k: -1.0, ..base }, "wall.k"),
-            (EnvironmentParams { d: -1e-9, ..base }, "wall.d"),
-            (EnvironmentParams { n: 0.0, ..base }, "wall.n"),
-            (
-                EnvironmentParams {
-                    lambda: -2.0,
-                    ..base
-                },
-                "wall.lambda",
-            ),
-            (
-                EnvironmentParams {
-                    lambda: f64::INFINITY,
-                    ..base
-                },
-                "wall.lambda",
-            ),
-            (
-                EnvironmentParams {
-                    disturbance: Disturbance {
-                        amplitude: f64::NAN,
-                        ..d
-                    },
-                    ..base
-                },
-                "disturbance.A",
-            ),
-            (
-                EnvironmentParams {
-                    disturbance: Disturbance {
-                        offset: f64::INFINITY,
-                        ..d
-                    },
-                    ..base
-                },
-                "disturbance.B",
-            ),
-            (
-                EnvironmentParams {
-                    disturbance: Disturbance { period: 0.0, ..d },
-                    ..base
-                },
-                "disturbance.T",
-            ),
-            (
-                EnvironmentParams {
-                    disturbance: Disturbance { period: -22.0, ..d },
-                    ..base
-                },
-                "disturbance.T",
-            ),
-            (
-                EnvironmentParams {
-                    disturbance: Disturbance {
-                        phase: f64::NAN,
-                        ..d
-                    },
-                    ..base
-                },
-                "disturbance.phi",
-            ),
-            (EnvironmentParams { mu: -0.1, ..base }, "friction.mu"),
-            (EnvironmentParams { v_eps: 0.0, ..base }, "friction.vEps"),
-            (
-                EnvironmentParams {
-                    k: f64::NAN,
-                    ..base
-                },
-                "wall.k",
-            ),
-        ];
-        for (params, name) in cases {
-            let e = params.validate().unwrap_err();
-            assert_eq!(e.parameter, name);
-            assert!(e.value.is_nan() || e.value.is_infinite() || e.value <= 0.0);
-        }
-        // Zero stiffness, damping and friction are legitimate.
-        let soft = EnvironmentParams {
-            k: 0.0,
-            d: 0.0,
-            mu: 0.0,
-            ..base
-        };
-        assert_eq!(soft.validate(), Ok(()));
     }
 }

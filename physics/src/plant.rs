@@ -7,10 +7,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::arm::{
-    ArmDynamics, ArmParams, JointTrig, ParamError, check_non_negative, check_positive,
-    check_torque_limit, clip_torque,
-};
+use crate::arm::{ArmDynamics, ArmParams, JointTrig, ParamError, clip_torque};
 
 /// Stiffness of the stroke end stops (N/m), stiff enough that the stroke is respected
 /// to well under a millimetre at contact forces of tens of newtons.
@@ -32,17 +29,18 @@ pub struct PlantObservation {
 /// Default initial joint angles (rad) of MODEL.md §2.4: the tip 0.1351 m from the wall.
 pub const DEFAULT_INITIAL_Q: Vector2<f64> = Vector2::new(0.109190, 1.570883);
 
-/// How the tool is attached to the wrist (`tool.kind`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[repr(i32)]
-pub enum ToolKind {
-    /// Tool fixed to the wrist: tip T = W.
-    #[default]
-    Rigid = 0,
-    /// Passive prismatic joint along x held by a spring K_p (no damper).
-    Spring = 1,
-    /// As `Spring`, with a viscous damper B_p in parallel.
-    SpringDamper = 2,
+contact_choice::choice_enum! {
+    /// How the tool is attached to the wrist (`tool.kind`).
+    #[derive(Default)]
+    pub enum ToolKind {
+        /// Tool fixed to the wrist: tip T = W.
+        #[default]
+        Rigid = 0 => "rigid",
+        /// Passive prismatic joint along x held by a spring K_p (no damper).
+        Spring = 1 => "spring",
+        /// As `Spring`, with a viscous damper B_p in parallel.
+        SpringDamper = 2 => "spring-damper",
+    }
 }
 
 impl ToolKind {
@@ -52,41 +50,15 @@ impl ToolKind {
     }
 }
 
-impl TryFrom<i32> for ToolKind {
-    /// The rejected `tool.kind` value.
-    type Error = i32;
-
-    fn try_from(value: i32) -> Result<Self, i32> {
-        match value {
-            0 => Ok(ToolKind::Rigid),
-            1 => Ok(ToolKind::Spring),
-            2 => Ok(ToolKind::SpringDamper),
-            other => Err(other),
-        }
-    }
-}
-
-/// Where the force sensor sits (`sensor.location`, MODEL.md §2.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[repr(i32)]
-pub enum SensorLocation {
-    /// At the tool tip: reads the contact force, f = −F.
-    #[default]
-    Tip = 0,
-    /// At the wrist flange: reads what the passive element transmits.
-    Wrist = 1,
-}
-
-impl TryFrom<i32> for SensorLocation {
-    /// The rejected `sensor.location` value.
-    type Error = i32;
-
-    fn try_from(value: i32) -> Result<Self, i32> {
-        match value {
-            0 => Ok(SensorLocation::Tip),
-            1 => Ok(SensorLocation::Wrist),
-            other => Err(other),
-        }
+contact_choice::choice_enum! {
+    /// Where the force sensor sits (`sensor.location`, MODEL.md §2.3).
+    #[derive(Default)]
+    pub enum SensorLocation {
+        /// At the tool tip: reads the contact force, f = −F.
+        #[default]
+        Tip = 0 => "tool tip",
+        /// At the wrist flange: reads what the passive element transmits.
+        Wrist = 1 => "wrist, between flange and passive module",
     }
 }
 
@@ -278,33 +250,25 @@ pub struct PlantInputs {
 }
 
 impl PlantParams {
-    /// Checks every parameter and names the first bad one by its MODEL.md §10 name.
+    /// Checks the rules that tie one parameter to another (the arm's, a compliant tool's
+    /// mass, the stroke) and names the parameter by its MODEL.md §10 name. The bounds of
+    /// each parameter alone (tool.k >= 0, friction.vEps > 0, finiteness, ...) are the FMU
+    /// declaration's, which the export layer enforces before this runs: they are not
+    /// repeated here.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.arm.validate("")?;
         let tool = &self.tool;
-        if tool.kind.is_compliant() {
-            if !(tool.mass.is_finite() && tool.mass > 0.0) {
-                return Err(ParamError::new(
-                    "",
-                    "tool.mass",
-                    tool.mass,
-                    "must be finite and > 0 for a compliant tool (tool.kind 1 or 2)",
-                ));
-            }
-        } else {
-            check_non_negative("", "tool.mass", tool.mass)?;
-        }
-        check_non_negative("", "tool.k", tool.k)?;
-        check_non_negative("", "tool.d", tool.d)?;
-        if tool.s_min.is_nan() || tool.s_min == f64::INFINITY {
+        // A compliant tool's mass carries the passive coordinate s: without it s has no
+        // dynamics. A rigid tool may be massless.
+        if tool.kind.is_compliant() && tool.mass <= 0.0 {
             return Err(ParamError::new(
                 "",
-                "tool.sMin",
-                tool.s_min,
-                "must be a number < +inf",
+                "tool.mass",
+                tool.mass,
+                "must be > 0 for a compliant tool (tool.kind 1 or 2)",
             ));
         }
-        if tool.s_max.is_nan() || tool.s_max <= tool.s_min {
+        if tool.s_max.partial_cmp(&tool.s_min) != Some(std::cmp::Ordering::Greater) {
             return Err(ParamError::new(
                 "",
                 "tool.sMax",
@@ -312,13 +276,6 @@ impl PlantParams {
                 "must be > tool.sMin",
             ));
         }
-        check_non_negative("", "friction.b1", self.friction.viscous.x)?;
-        check_non_negative("", "friction.b2", self.friction.viscous.y)?;
-        check_non_negative("", "friction.fc1", self.friction.coulomb.x)?;
-        check_non_negative("", "friction.fc2", self.friction.coulomb.y)?;
-        check_positive("", "friction.vEps", self.friction.v_eps)?;
-        check_torque_limit("", "limits.tau1", self.torque_limits.x)?;
-        check_torque_limit("", "limits.tau2", self.torque_limits.y)?;
         Ok(())
     }
 
@@ -1151,39 +1108,22 @@ mod tests {
     #[test]
     fn validate_names_each_bad_parameter() {
         type Spoil = fn(&mut PlantParams);
-        let cases: [(&str, ToolKind, Spoil); 19] = [
-            ("L1", ToolKind::Rigid, |p| p.arm.l1 = 0.0),
-            ("m2", ToolKind::Rigid, |p| p.arm.m2 = -1.0),
-            ("lc1", ToolKind::Rigid, |p| p.arm.lc1 = f64::NAN),
-            ("I2", ToolKind::Rigid, |p| p.arm.i2 = -0.1),
-            ("g", ToolKind::Rigid, |p| p.arm.g = f64::INFINITY),
+        let cases: [(&str, ToolKind, Spoil); 7] = [
+            ("lc1", ToolKind::Rigid, |p| p.arm.lc1 = 1.0),
+            ("I2", ToolKind::Rigid, |p| {
+                p.arm.lc2 = 0.0;
+                p.arm.i2 = 0.0;
+            }),
             ("tool.mass", ToolKind::Spring, |p| p.tool.mass = 0.0),
             ("tool.mass", ToolKind::SpringDamper, |p| p.tool.mass = 0.0),
-            ("tool.mass", ToolKind::Rigid, |p| p.tool.mass = -0.1),
-            ("tool.mass", ToolKind::Rigid, |p| p.tool.mass = f64::NAN),
-            ("tool.k", ToolKind::Spring, |p| p.tool.k = -1.0),
-            ("tool.d", ToolKind::SpringDamper, |p| p.tool.d = f64::NAN),
             ("tool.sMax", ToolKind::Spring, |p| {
                 p.tool.s_min = 0.01;
                 p.tool.s_max = 0.01;
             }),
-            ("tool.sMin", ToolKind::Spring, |p| p.tool.s_min = f64::NAN),
-            ("friction.b1", ToolKind::Rigid, |p| {
-                p.friction.viscous.x = -0.1
+            ("tool.sMax", ToolKind::Rigid, |p| {
+                p.tool.s_min = f64::INFINITY;
             }),
-            ("friction.b2", ToolKind::Rigid, |p| {
-                p.friction.viscous.y = f64::NAN
-            }),
-            ("friction.fc1", ToolKind::Rigid, |p| {
-                p.friction.coulomb.x = -0.1
-            }),
-            ("friction.fc2", ToolKind::Rigid, |p| {
-                p.friction.coulomb.y = -0.1
-            }),
-            ("limits.tau1", ToolKind::Rigid, |p| p.torque_limits.x = -1.0),
-            ("limits.tau2", ToolKind::Rigid, |p| {
-                p.torque_limits.y = f64::NAN
-            }),
+            ("tool.sMax", ToolKind::Rigid, |p| p.tool.s_max = f64::NAN),
         ];
         for (name, kind, spoil) in cases {
             let mut p = params(kind);
@@ -1197,8 +1137,10 @@ mod tests {
         p.tool.mass = 0.0;
         p.torque_limits = Vector2::new(f64::INFINITY, 5.0);
         assert!(p.validate().is_ok());
+        // An unlimited stroke is an infinite one.
         let mut p = params(ToolKind::Spring);
-        p.friction.v_eps = 0.0;
-        assert_eq!(p.validate().unwrap_err().parameter, "friction.vEps");
+        p.tool.s_min = f64::NEG_INFINITY;
+        p.tool.s_max = f64::INFINITY;
+        assert!(p.validate().is_ok());
     }
 }

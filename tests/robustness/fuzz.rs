@@ -25,7 +25,8 @@
 //!
 //! The model decides what is illegal from the state machine and the arguments; whether a
 //! set of parameter values is valid (fmi2ExitInitializationMode, deserialized states) it
-//! asks the model crate's own `Model::configure`, the rules the FMU applies.
+//! asks `fmi_export::configure` (the declared bounds, then the model crate's own
+//! `Model::configure`), the rules the FMU applies.
 //!
 //! Every sequence runs twice over: through the raw fmi2 function pointers (the library
 //! loaded once per test, components from `fmi2Instantiate` with fmi-rs's logger callback,
@@ -78,7 +79,7 @@ struct Target {
     real_inputs: Vec<u32>,
     /// Values stored per type (one per value reference).
     counts: [usize; 3],
-    /// `Model::configure`: Ok(largest step) or the refusal.
+    /// `fmi_export::configure`: Ok(largest step) or the refusal.
     configure: fn(&Values) -> Result<f64, String>,
     /// A fresh instance's serialized state, and decoded (the start values).
     fresh: Vec<u8>,
@@ -90,7 +91,7 @@ struct Target {
 }
 
 fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
-    M::configure(values)
+    fmi_export::configure::<M>(values)
         .map(|m| m.max_step_size())
         .map_err(|e| e.0)
 }
