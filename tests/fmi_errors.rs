@@ -752,14 +752,14 @@ fn inputs_outside_their_declared_range_are_refused_when_set() {
     for fmu in Fmu::all() {
         for input in fmu.real_inputs() {
             let (lo, hi) = fmu_tests::real_bounds(input);
-            let bad: Vec<(f64, &str)> = [
-                (lo.is_finite()).then(|| (lo - 1.0 - lo.abs(), "min")),
-                (hi.is_finite()).then(|| (hi + 1.0 + hi.abs(), "max")),
+            let bad: Vec<(f64, String)> = [
+                (lo.is_finite()).then(|| (lo - 1.0 - lo.abs(), format!("must be >= {lo}"))),
+                (hi.is_finite()).then(|| (hi + 1.0 + hi.abs(), format!("must be <= {hi}"))),
             ]
             .into_iter()
             .flatten()
             .collect();
-            for (value, bound) in bad {
+            for (value, rule) in bad {
                 let inst = fmu.instantiate("bounded input");
                 inst.init(0.0, None);
                 assert_eq!(inst.doStep(0.0, 1e-3, 1), fmi2Status::Ok);
@@ -769,7 +769,7 @@ fn inputs_outside_their_declared_range_are_refused_when_set() {
                     &[
                         "fmi2SetReal",
                         &format!("input `{}` = {value}", input.name),
-                        &format!("(its declared {bound})"),
+                        &format!("{rule} (declared bound); nothing of this call was set"),
                     ],
                 );
                 assert_eq!(inst.doStep(1e-3, 1e-3, 1), fmi2Status::Ok);

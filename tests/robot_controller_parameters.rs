@@ -51,7 +51,7 @@ fn robot_parameters_are_checked_with_name_value_and_rule() {
     let cases: Vec<(Vec<V>, Vec<&str>, V)> = vec![
         (
             vec![V::R("L1", 0.0)],
-            vec!["`L1` = 0", "> 0"],
+            vec!["`L1` = 0: must be > 0 (declared bound)"],
             V::R("L1", 0.4),
         ),
         (
@@ -76,7 +76,7 @@ fn robot_parameters_are_checked_with_name_value_and_rule() {
         ),
         (
             vec![V::R("tool.k", -1.0)],
-            vec!["`tool.k` = -1", ">= 0"],
+            vec!["`tool.k` = -1: must be >= 0 (declared bound)"],
             V::R("tool.k", 1e3),
         ),
         (
@@ -104,7 +104,10 @@ fn robot_parameters_are_checked_with_name_value_and_rule() {
         ),
         (
             vec![V::I("sensor.location", 2)],
-            vec!["`sensor.location` = 2", "0 (tool tip) or 1 (wrist)"],
+            vec![
+                "`sensor.location` = 2",
+                "must be 0 (tool tip) or 1 (wrist, between flange and passive module) (declared bound)",
+            ],
             V::I("sensor.location", 1),
         ),
         (
@@ -139,7 +142,7 @@ fn controller_parameters_are_checked_with_name_value_and_rule() {
     let cases: Vec<(Vec<V>, Vec<&str>, V)> = vec![
         (
             vec![V::R("model.L1", 0.0)],
-            vec!["`model.L1` = 0", "> 0"],
+            vec!["`model.L1` = 0: must be > 0 (declared bound)"],
             V::R("model.L1", 0.4),
         ),
         (
@@ -169,22 +172,25 @@ fn controller_parameters_are_checked_with_name_value_and_rule() {
         ),
         (
             vec![V::I("forceRate.source", 2)],
-            vec!["`forceRate.source` = 2", "0 (model) or 1 (measured)"],
+            vec![
+                "`forceRate.source` = 2",
+                "must be 0 (model: kEnv * xdot (Eq. 20 differentiated)) or 1 (measured: filtered derivative of force.fx) (declared bound)",
+            ],
             V::I("forceRate.source", 1),
         ),
         (
             vec![V::R("traj.vmax", 0.0)],
-            vec!["infeasible tangential trajectory", "traj.vmax = 0"],
+            vec!["`traj.vmax` = 0: must be > 0 (declared bound)"],
             V::R("traj.vmax", 0.04),
         ),
         (
             vec![V::R("traj.jmax", -0.005)],
-            vec!["infeasible tangential trajectory", "traj.jmax = -0.005"],
+            vec!["`traj.jmax` = -0.005: must be > 0 (declared bound)"],
             V::R("traj.jmax", 0.005),
         ),
         (
             vec![V::R("traj.y1", f64::INFINITY)],
-            vec!["infeasible tangential trajectory", "traj.y1 = inf"],
+            vec!["`traj.y1` = inf: must be finite (declared bound)"],
             V::R("traj.y1", 0.45),
         ),
     ];

@@ -111,7 +111,7 @@ fn parameter_errors_name_the_parameter_and_change_nothing() {
     // A value the FMU itself refuses: its message comes through.
     let e = run(vec![set("robot.L1=-1")]);
     assert!(
-        e.contains("parameter `L1` = -1: must be finite and > 0"),
+        e.contains("parameter `L1` = -1: must be > 0 (declared bound)"),
         "{e}"
     );
     assert!(

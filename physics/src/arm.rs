@@ -18,17 +18,17 @@ pub struct ParamError {
     pub parameter: String,
     /// The rejected value.
     pub value: f64,
-    /// The rule the value breaks, e.g. "must be > 0".
-    pub rule: &'static str,
+    /// The rule the value breaks, e.g. "must be <= L1".
+    pub rule: String,
 }
 
 impl ParamError {
     /// Builds the error for `prefix` + `name`, so callers can namespace a shared check.
-    pub fn new(prefix: &str, name: &str, value: f64, rule: &'static str) -> Self {
+    pub fn new(prefix: &str, name: &str, value: f64, rule: impl Into<String>) -> Self {
         Self {
             parameter: format!("{prefix}{name}"),
             value,
-            rule,
+            rule: rule.into(),
         }
     }
 }
@@ -224,13 +224,18 @@ impl ArmParams {
     /// g finite, ...) are the FMU declaration's, which the export layer enforces before
     /// these run: they are not repeated here.
     pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        for (name, lc, l) in [("lc1", self.lc1, self.l1), ("lc2", self.lc2, self.l2)] {
+        for (name, lc, link, l) in [
+            ("lc1", self.lc1, "L1", self.l1),
+            ("lc2", self.lc2, "L2", self.l2),
+        ] {
             if lc > l {
                 return Err(ParamError::new(
                     prefix,
                     name,
                     lc,
-                    "must be <= the link length (the centre of mass lies on the link)",
+                    format!(
+                        "must be <= {prefix}{link} = {l} (the centre of mass lies on the link)"
+                    ),
                 ));
             }
         }
@@ -242,7 +247,10 @@ impl ArmParams {
                     prefix,
                     name,
                     inertia,
-                    "must be > 0 when the centre of mass lies on the joint axis (lc = 0)",
+                    format!(
+                        "must be > 0 when the centre of mass lies on the joint axis ({prefix}lc{} = 0)",
+                        &name[1..]
+                    ),
                 ));
             }
         }

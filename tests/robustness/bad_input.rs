@@ -1163,7 +1163,7 @@ fn non_finite_and_huge_parameters() {
                 if s == S::Error {
                     refused += 1;
                     // The message names the parameter, or the one whose rule involves it
-                    // (`lc1` must lie in [0, L1] refuses L1 = 1e-300; traj.y1 - traj.y0
+                    // (`lc1` must be <= L1 refuses L1 = 1e-300; traj.y1 - traj.y0
                     // too long for the limits refuses traj.y0 = 1e308).
                     let messages = inst.log.take();
                     let names_it = |m: &Logged| m.message.contains(p.name.as_str());
