@@ -360,7 +360,7 @@ impl<M: Model> Raw<M> {
             ffi::setup_experiment::<M>(self.c, 0, 0.0, 0.0, 0, 0.0),
         );
         for s in scenario
-            .settings
+            .settings()
             .iter()
             .filter(|s| s.component == component)
         {

@@ -70,31 +70,13 @@ impl Initial {
     }
 }
 
-/// The FMI base type of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-}
+/// The FMI base type of a variable: the project's one type enum, shared with the packer
+/// and the master.
+pub use contact_system::Type as VarType;
 
-impl VarType {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        }
-    }
-}
-
-/// The start value of a variable, in its own type.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Start {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-}
+/// The start value of a variable, in its own type: the project's one value type, shared
+/// with the scenarios, the packer and the master.
+pub use contact_system::Value as Start;
 
 /// Index of a Real variable in the value store; its value reference is the same number.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

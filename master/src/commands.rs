@@ -372,7 +372,7 @@ pub fn converged(
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let (first, reference_rows) = (result.time[0], result.time.len());
     let comparisons =
-        convergence::compare(reference, result, scenario.tool_kind, o.event_tolerance)
+        convergence::compare(reference, result, scenario.tool_kind(), o.event_tolerance)
             .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     for c in &comparisons {
         let verdict = match (&c.left_out, c.agrees()) {
@@ -479,9 +479,9 @@ pub fn list(json: bool) {
                 serde_json::json!({
                     "name": s.name,
                     "family": format!("{:?}", s.family),
-                    "tool_kind": s.tool_kind,
+                    "tool_kind": s.tool_kind(),
                     "stop_time": s.stop_time,
-                    "settings": s.settings.iter().map(setting_json).collect::<Vec<_>>(),
+                    "settings": s.settings().iter().map(setting_json).collect::<Vec<_>>(),
                 })
             })
             .collect();
@@ -491,7 +491,9 @@ pub fn list(json: bool) {
     for s in SCENARIOS {
         println!(
             "{:<40} tool.kind {}  stop {} s",
-            s.name, s.tool_kind, s.stop_time
+            s.name,
+            s.tool_kind(),
+            s.stop_time
         );
     }
 }

@@ -150,7 +150,7 @@ impl Assignment {
     /// The settings of a scenario.
     pub fn of_scenario(scenario: &Scenario) -> Vec<Assignment> {
         scenario
-            .settings
+            .settings()
             .iter()
             .map(|s| Assignment {
                 component: s.component.to_owned(),

@@ -137,11 +137,11 @@ fn list_json_gives_every_scenario_with_its_settings() {
     assert_eq!(listed.len(), SCENARIOS.len());
     for (json, s) in listed.iter().zip(SCENARIOS) {
         assert_eq!(json["name"], s.name);
-        assert_eq!(json["tool_kind"], s.tool_kind);
+        assert_eq!(json["tool_kind"], s.tool_kind());
         assert_eq!(json["stop_time"], s.stop_time);
         let settings = json["settings"].as_array().unwrap();
-        assert_eq!(settings.len(), s.settings.len(), "{}", s.name);
-        for (j, setting) in settings.iter().zip(s.settings) {
+        assert_eq!(settings.len(), s.settings().len(), "{}", s.name);
+        for (j, setting) in settings.iter().zip(s.settings()) {
             assert_eq!(j["component"], setting.component);
             assert_eq!(j["name"], setting.name);
             match setting.value {

@@ -74,7 +74,7 @@ fn the_fixed_scenarios_at_1_ms_give_the_converged_answer() {
         let comparisons = convergence::compare(
             reference(s, &[]),
             ours,
-            s.tool_kind,
+            s.tool_kind(),
             convergence::EVENT_BETWEEN_MASTERS,
         )
         .unwrap();
@@ -89,7 +89,7 @@ fn the_variable_scenarios_at_1_ms_give_the_converged_means_and_spreads() {
     let mut failing = Vec::new();
     for s in SCENARIOS.iter().filter(|s| s.family == Family::Variable) {
         let ours = cosim_run(s, &[], true, COMMUNICATION_STEP, s.stop_time);
-        let moments = convergence::moments(reference(s, &[]), ours, s.tool_kind).unwrap();
+        let moments = convergence::moments(reference(s, &[]), ours, s.tool_kind()).unwrap();
         let worst = moments
             .iter()
             .max_by(|a, b| a.1.total_cmp(&b.1))
@@ -218,9 +218,13 @@ fn the_reference_is_converged() {
         let s = scenario(name).unwrap();
         let tight = reference(s, &[]);
         let loose = cosim::reference::run(s, &[], None, &looser).unwrap();
-        let comparisons =
-            convergence::compare(tight, loose, s.tool_kind, convergence::EVENT_UNDER_HALVING)
-                .unwrap();
+        let comparisons = convergence::compare(
+            tight,
+            loose,
+            s.tool_kind(),
+            convergence::EVENT_UNDER_HALVING,
+        )
+        .unwrap();
         let worst = comparisons
             .iter()
             .max_by(|a, b| a.share_of_allowed().total_cmp(&b.share_of_allowed()))

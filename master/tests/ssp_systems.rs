@@ -184,7 +184,7 @@ fn component_bindings_and_mappings_set_what_the_system_binding_sets() {
             "<?xml version=\"1.0\"?>\n<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"mine\"><ssv:Parameters>",
         );
         for s in scenario
-            .settings
+            .settings()
             .iter()
             .filter(|s| s.component == component)
         {
@@ -205,7 +205,7 @@ fn component_bindings_and_mappings_set_what_the_system_binding_sets() {
         "<ssm:ParameterMapping xmlns:ssm=\"http://ssp-standard.org/SSP1/SystemStructureParameterMapping\" version=\"1.0\">",
     );
     for s in scenario
-        .settings
+        .settings()
         .iter()
         .filter(|s| s.component == "environment")
     {
@@ -256,7 +256,7 @@ fn component_bindings_and_mappings_set_what_the_system_binding_sets() {
         assignments,
         ..
     } = load(&archive, &SspOptions::default()).unwrap();
-    assert_eq!(assignments.len(), scenario.settings.len());
+    assert_eq!(assignments.len(), scenario.settings().len());
     let bound = csv_of(system, &assignments, 2.0, 1e-3);
     let LoadedSsp {
         system,

@@ -118,7 +118,7 @@ fn round_trip_gives_the_declared_system() {
             .map(|p| (p.name.clone(), p.value))
             .collect();
         let expected: Vec<_> = s
-            .settings
+            .settings()
             .iter()
             .map(|x| (format!("{}.{}", x.component, x.name), x.value))
             .collect();

@@ -580,7 +580,7 @@ pub fn check_system() -> Result<(), PackError> {
         }
     }
     for scenario in SCENARIOS {
-        for setting in scenario.settings {
+        for setting in &scenario.settings() {
             let declarations = declarations(component(setting.component)?.model_identifier)?;
             let variable = find(&declarations, setting.component, setting.name)?;
             let at = || {
@@ -653,7 +653,7 @@ fn connectors_of(component: &Component) -> Result<Vec<Connector>, PackError> {
         .collect();
     let parameters: BTreeSet<&str> = SCENARIOS
         .iter()
-        .flat_map(|s| s.settings)
+        .flat_map(|s| s.settings())
         .filter(|s| s.component == component.name)
         .map(|s| s.name)
         .collect();
@@ -814,7 +814,7 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
 pub fn parameter_set(scenario: &Scenario) -> Result<String, PackError> {
     let mut parameters = Vec::new();
     let mut unit_names = Vec::new();
-    for setting in scenario.settings {
+    for setting in &scenario.settings() {
         let declarations = declarations(component(setting.component)?.model_identifier)?;
         let variable = find(&declarations, setting.component, setting.name)?;
         let mut parameter = Parameter {
@@ -844,7 +844,9 @@ pub fn parameter_set(scenario: &Scenario) -> Result<String, PackError> {
         name: scenario.name.to_owned(),
         description: Some(format!(
             "MODEL.md section 7: {:?} family, tool kind {}, stop time {} s",
-            scenario.family, scenario.tool_kind, scenario.stop_time
+            scenario.family,
+            scenario.tool_kind(),
+            scenario.stop_time
         )),
         parameters: Parameters { parameters },
         units: (!units.units.is_empty()).then_some(units),
@@ -987,7 +989,7 @@ mod tests {
         assert_eq!(inputs, CONNECTIONS.len());
         // Every parameter a scenario's set writes is a parameter of its FMU, of its type,
         // and a parameter connector.
-        for p in SCENARIOS.iter().flat_map(|s| s.settings.iter()) {
+        for p in SCENARIOS.iter().flat_map(|s| s.settings()) {
             let id = component(p.component).unwrap().model_identifier;
             let declarations = declarations(id).unwrap();
             let v = find(&declarations, p.component, p.name).unwrap();

@@ -150,7 +150,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
         let comparisons = convergence::compare_runs(
             reference,
             &l.run,
-            l.scenario.tool_kind,
+            l.scenario.tool_kind(),
             convergence::EVENT_BETWEEN_MASTERS,
         );
         let agree = comparisons.iter().filter(|c| c.agrees()).count();

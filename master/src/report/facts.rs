@@ -106,7 +106,7 @@ impl Facts {
 /// A Real setting of `scenario`, or `default`.
 pub fn setting(scenario: &Scenario, component: &str, name: &str, default: f64) -> f64 {
     scenario
-        .settings
+        .settings()
         .iter()
         .find(|s| s.component == component && s.name == name)
         .map(|s| match s.value {

@@ -106,7 +106,7 @@ fn runs_section(o: &mut String, inputs: &ReportInputs, loaded: &[Loaded], out_di
             o,
             "| {} | {} | {} | {} | {} | {} |",
             l.scenario.name,
-            tool_name(l.scenario.tool_kind),
+            tool_name(l.scenario.tool_kind()),
             l.scenario.stop_time,
             l.run.len(),
             display_path(&l.csv, out_dir),

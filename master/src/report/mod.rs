@@ -71,7 +71,7 @@ impl FamilyData<'_> {
     fn new(family: Family, loaded: &[Loaded]) -> FamilyData<'_> {
         let mut runs = [None, None, None];
         for l in loaded.iter().filter(|l| l.scenario.family == family) {
-            if let Some(slot) = usize::try_from(l.scenario.tool_kind)
+            if let Some(slot) = usize::try_from(l.scenario.tool_kind())
                 .ok()
                 .and_then(|k| runs.get_mut(k))
             {

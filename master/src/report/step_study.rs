@@ -246,7 +246,7 @@ pub(super) fn section(o: &mut String, loaded: &[Loaded]) {
                     let c = convergence::compare_runs(
                         &l.run,
                         half,
-                        l.scenario.tool_kind,
+                        l.scenario.tool_kind(),
                         convergence::EVENT_UNDER_HALVING,
                     );
                     (l, half, c)
