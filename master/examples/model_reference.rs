@@ -10,8 +10,9 @@
 
 use contact_physics::controller::{ControllerInputs, ForceRateFilter};
 use contact_physics::plant::{PlantInputs, PlantState};
+use contact_system::Value;
 use cosim::csv::{CsvWriter, read};
-use fmi_export::{Model, Values, VarType};
+use fmi_export::{Model, Values};
 use nalgebra::Vector2;
 use std::path::Path;
 
@@ -25,10 +26,10 @@ fn values<M: Model>(settings: &[String]) -> Values {
             .find(|v| v.name == name)
             .unwrap_or_else(|| panic!("no variable {name}"));
         let slot = v.value_reference as usize;
-        match v.var_type {
-            VarType::Real => values.reals[slot] = value.parse().unwrap(),
-            VarType::Integer => values.integers[slot] = value.parse().unwrap(),
-            VarType::Boolean => values.booleans[slot] = value == "true" || value == "1",
+        match Value::parse(value, v.var_type).unwrap_or_else(|e| panic!("{name}: {e}")) {
+            Value::Real(x) => values.reals[slot] = x,
+            Value::Integer(x) => values.integers[slot] = x,
+            Value::Boolean(x) => values.booleans[slot] = x,
         }
     }
     values

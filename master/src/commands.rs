@@ -497,3 +497,32 @@ pub fn list(json: bool) {
         );
     }
 }
+
+/// `cosim list --fmus [--json]`: the registry of FMUs (`contact_system::FMUS`), which the
+/// packer, the test suites and scripts read too.
+pub fn list_fmus(json: bool) {
+    if json {
+        let fmus: Vec<serde_json::Value> = contact_system::FMUS
+            .iter()
+            .map(|f| {
+                serde_json::json!({
+                    "model_identifier": f.model_identifier,
+                    "name": f.name,
+                    "package": f.package,
+                    "role": f.role.as_str(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(fmus));
+        return;
+    }
+    for f in contact_system::FMUS {
+        println!(
+            "{:<12} {:<10} {:<16} {}",
+            f.model_identifier,
+            f.role.as_str(),
+            f.package,
+            f.name
+        );
+    }
+}

@@ -37,23 +37,9 @@ impl Logger for CapturingLogger {
     }
 }
 
-/// The FMI base type of a variable as the master moves it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-}
-
-impl Kind {
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Real => "Real",
-            Kind::Integer => "Integer",
-            Kind::Boolean => "Boolean",
-        }
-    }
-}
+/// The FMI base type of a variable as the master moves it: the project's one type enum
+/// (the FMUs declare theirs with it, the parser of values reads by it).
+pub use contact_system::Type as Kind;
 
 /// What the master needs of one variable.
 #[derive(Clone, Debug)]

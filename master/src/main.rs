@@ -144,11 +144,14 @@ enum Command {
         #[arg(long)]
         no_halving: bool,
     },
-    /// The scenarios
+    /// The scenarios, or with --fmus the project's FMUs
     List {
         /// As JSON, for scripts
         #[arg(long)]
         json: bool,
+        /// The FMUs of the registry (the paper's and the test-only ones) instead
+        #[arg(long)]
+        fmus: bool,
     },
 }
 
@@ -398,8 +401,12 @@ impl FromArgs for Options {
 fn main() -> ExitCode {
     let o = Options::defaults();
     let result = match Cli::parse().command {
-        Command::List { json } => {
-            commands::list(json);
+        Command::List { json, fmus } => {
+            if fmus {
+                commands::list_fmus(json);
+            } else {
+                commands::list(json);
+            }
             return ExitCode::SUCCESS;
         }
         Command::Run {

@@ -2,12 +2,11 @@
 //! configures the FMUs: a scenario's settings go through each model's own `configure`.
 
 use crate::MasterError;
-use crate::fmu::Kind;
 use crate::system::{Assignment, convert};
 use contact_physics::plant::PlantState;
 use contact_physics::system::{Monolithic, SystemParams};
 use contact_system::Value;
-use fmi_export::{Model, Values, VarType, Variable};
+use fmi_export::{Model, Values, Variable};
 
 fn values_for<M: Model>(
     component: &str,
@@ -23,12 +22,11 @@ fn values_for<M: Model>(
                 MasterError(format!("unknown parameter `{component}.{}`", a.variable))
             })?;
         let slot = v.value_reference as usize;
-        let kind = match v.var_type {
-            VarType::Real => Kind::Real,
-            VarType::Integer => Kind::Integer,
-            VarType::Boolean => Kind::Boolean,
-        };
-        match convert(kind, &a.value, &format!("`{component}.{}`", a.variable))? {
+        match convert(
+            v.var_type,
+            &a.value,
+            &format!("`{component}.{}`", a.variable),
+        )? {
             Value::Real(x) => values.reals[slot] = x,
             Value::Integer(x) => values.integers[slot] = x,
             Value::Boolean(x) => values.booleans[slot] = x,
@@ -77,7 +75,7 @@ mod tests {
         assert_eq!(
             set("environment.disturbance.enabled=yes").map(|e| e.0),
             Some(
-                "`environment.disturbance.enabled` is Boolean: 'yes' is not true/false/1/0"
+                "`environment.disturbance.enabled` is Boolean: 'yes' is not true, false, 1 or 0"
                     .to_owned()
             )
         );

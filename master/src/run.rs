@@ -385,8 +385,8 @@ impl System {
             if out.kind != inp.kind || out.kind.is_none() {
                 return Err(MasterError(format!(
                     "connection {what}: type mismatch ({} to {})",
-                    out.kind.map_or("String", |k| k.name()),
-                    inp.kind.map_or("String", |k| k.name())
+                    out.kind.map_or("String", |k| k.as_str()),
+                    inp.kind.map_or("String", |k| k.as_str())
                 )));
             }
             if !connection.conversion.is_identity() && out.kind != Some(Kind::Real) {
@@ -485,7 +485,7 @@ impl System {
                         if kind != Kind::Real {
                             return Err(MasterError(format!(
                                 "algebraic loop through {name}: a {} connection, and only Real loops are solved",
-                                kind.name()
+                                kind.as_str()
                             )));
                         }
                         torn.push(Torn {

@@ -518,7 +518,7 @@ fn watched(system: &System, event: &Event) -> Result<(usize, u32), MasterError> 
             event.component,
             event.output,
             var.causality,
-            var.kind.map_or("String", |k| k.name())
+            var.kind.map_or("String", |k| k.as_str())
         )));
     }
     Ok((index, var.value_reference))

@@ -37,7 +37,15 @@ impl Affine {
     }
 }
 
-/// A connection from a component's output to another's input, by name.
+/// A connection from a component's output to another's input, by name, as the master runs
+/// it.
+///
+/// Why beside [`contact_system::Connection`]: that one is the paper's system as static data
+/// (`&'static str` names, and whether the connection carries an interface model, which
+/// decides `paper` against `paper_held`); this one is what any system loaded at run time
+/// has (names read from someone's SSP, hence owned; a unit conversion or SSP linear
+/// transformation; the file and line it came from). The paper's connections become these
+/// only through `From`, never by a second table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Connection {
     /// (component, output).
@@ -49,6 +57,13 @@ pub struct Connection {
     pub conversion: Affine,
     /// Where the connection is declared (`file line N`), for messages.
     pub origin: Option<String>,
+}
+
+impl From<&contact_system::Connection> for Connection {
+    /// One of the paper's connections, with no conversion (the FMUs share their units).
+    fn from(c: &contact_system::Connection) -> Connection {
+        Connection::new(c.from, c.to)
+    }
 }
 
 impl Connection {
@@ -105,13 +120,15 @@ impl SystemSpec {
             connections: CONNECTIONS
                 .iter()
                 .filter(|c| interface_models || !c.interface_model)
-                .map(|c| Connection::new(c.from, c.to))
+                .map(Connection::from)
                 .collect(),
         }
     }
 }
 
-/// A parameter value before it meets the variable's declared type.
+/// A parameter value before it meets the variable's declared type. Not a second value
+/// type: a `--set` text cannot be read until the FMU says the variable's type, so it is
+/// kept as text until [`convert`] reads it with the one parser, [`Value::parse`].
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamValue {
     /// From the command line: parsed according to the variable's type.
@@ -168,7 +185,7 @@ pub fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Value, Mast
     let mismatch = |v: &dyn std::fmt::Debug| {
         MasterError(format!(
             "{what} is {} but the value {v:?} is not",
-            kind.name()
+            kind.as_str()
         ))
     };
     Ok(match (kind, value) {
@@ -177,27 +194,8 @@ pub fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Value, Mast
         (Kind::Integer, ParamValue::Typed(Value::Integer(x))) => Value::Integer(*x),
         (Kind::Boolean, ParamValue::Typed(Value::Boolean(x))) => Value::Boolean(*x),
         (_, ParamValue::Typed(v)) => return Err(mismatch(v)),
-        (Kind::Real, ParamValue::Text(t)) => match t.parse::<f64>() {
-            Ok(x) if x.is_finite() => Value::Real(x),
-            _ => {
-                return Err(MasterError(format!(
-                    "{what} is Real: '{t}' is not a finite number"
-                )));
-            }
-        },
-        (Kind::Integer, ParamValue::Text(t)) => Value::Integer(
-            t.parse::<i32>()
-                .map_err(|_| MasterError(format!("{what} is Integer: '{t}' is not an integer")))?,
-        ),
-        (Kind::Boolean, ParamValue::Text(t)) => Value::Boolean(match t.as_str() {
-            "true" | "1" => true,
-            "false" | "0" => false,
-            _ => {
-                return Err(MasterError(format!(
-                    "{what} is Boolean: '{t}' is not true/false/1/0"
-                )));
-            }
-        }),
+        (_, ParamValue::Text(t)) => Value::parse(t, kind)
+            .map_err(|e| MasterError(format!("{what} is {}: {e}", kind.as_str())))?,
     })
 }
 

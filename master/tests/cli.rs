@@ -44,7 +44,7 @@ fn every_command_has_help_listing_its_options() {
             &["--scenario", "--result", "--event-tolerance"],
         ),
         ("report", &["--results", "--no-halving"]),
-        ("list", &["--json"]),
+        ("list", &["--json", "--fmus"]),
     ] {
         let out = cosim(&[command, "--help"]);
         let help = text(&out.stdout);
@@ -150,6 +150,38 @@ fn list_json_gives_every_scenario_with_its_settings() {
                 Value::Boolean(b) => assert_eq!(j["value"].as_bool(), Some(b)),
             }
         }
+    }
+}
+
+/// `cosim list --fmus` is the registry, test-only FMUs (the fault FMU) included: a
+/// registry entry is all it takes to be listed.
+#[test]
+fn list_fmus_gives_the_registry() {
+    let out = cosim(&["list", "--fmus", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let listed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let listed = listed.as_array().unwrap();
+    assert_eq!(listed.len(), contact_system::FMUS.len());
+    for (json, f) in listed.iter().zip(contact_system::FMUS) {
+        assert_eq!(json["model_identifier"], f.model_identifier);
+        assert_eq!(json["package"], f.package);
+        assert_eq!(json["name"], f.name);
+        assert_eq!(json["role"], f.role.as_str());
+    }
+    let fault = listed
+        .iter()
+        .find(|j| j["model_identifier"] == "fault")
+        .expect("the test-only fault FMU is registered");
+    assert_eq!(fault["role"], "test-only");
+    let out = cosim(&["list", "--fmus"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let lines: Vec<String> = text(&out.stdout).lines().map(str::to_owned).collect();
+    assert_eq!(lines.len(), contact_system::FMUS.len());
+    for (line, f) in lines.iter().zip(contact_system::FMUS) {
+        assert!(
+            line.starts_with(f.model_identifier) && line.contains(f.role.as_str()),
+            "{line}"
+        );
     }
 }
 

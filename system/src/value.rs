@@ -69,6 +69,27 @@ impl Value {
         }
     }
 
+    pub fn as_real(self) -> Option<f64> {
+        match self {
+            Value::Real(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    pub fn as_integer(self) -> Option<i32> {
+        match self {
+            Value::Integer(i) => Some(i),
+            _ => None,
+        }
+    }
+
+    pub fn as_boolean(self) -> Option<bool> {
+        match self {
+            Value::Boolean(b) => Some(b),
+            _ => None,
+        }
+    }
+
     /// `text` read as a value of type `ty`, the same way wherever a value comes as text (a
     /// `--set` on the command line, an SSP attribute, a tool's argument):
     ///

@@ -254,7 +254,7 @@ fn check_connectors(
                     k.name,
                     c.name,
                     k.connector_type.expect("a type"),
-                    v.kind.map_or("String", |k| k.name())
+                    v.kind.map_or("String", |k| k.as_str())
                 )));
             }
         }

@@ -4,7 +4,7 @@
 use super::units::Affine;
 use super::xml::{Element, check_root};
 use crate::MasterError;
-use contact_system::Value;
+use contact_system::{Type, Value};
 
 pub const SSV_NAMESPACE: &str = fmu_packer::ssp::SSV_NAMESPACE;
 pub const SSM_NAMESPACE: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
@@ -53,28 +53,19 @@ pub fn read_set(set: &Element) -> Result<RawSet, MasterError> {
                     values.len()
                 )));
             };
-            let value = match value.name() {
-                "Real" => Value::Real(
-                    value
-                        .real("value")?
-                        .ok_or_else(|| value.error("has no attribute 'value'"))?,
-                ),
-                "Integer" => Value::Integer(
-                    value
-                        .integer("value")?
-                        .ok_or_else(|| value.error("has no attribute 'value'"))?,
-                ),
-                "Boolean" => Value::Boolean(
-                    value
-                        .boolean("value")?
-                        .ok_or_else(|| value.error("has no attribute 'value'"))?,
-                ),
+            let ty = match value.name() {
+                "Real" => Type::Real,
+                "Integer" => Type::Integer,
+                "Boolean" => Type::Boolean,
                 other => {
                     return Err(value.error(format!(
                         "parameter '{name}': {other} values are not supported (Real, Integer and Boolean are)"
                     )));
                 }
             };
+            let value = value
+                .value("value", ty)?
+                .ok_or_else(|| value.error("has no attribute 'value'"))?;
             parameters.push(RawParameter {
                 name,
                 value,

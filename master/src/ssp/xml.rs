@@ -2,6 +2,7 @@
 //! refusal names the file, the element and its line (roxmltree keeps the positions).
 
 use crate::MasterError;
+use contact_system::{Type, Value};
 use roxmltree::{Document, Node, ParsingOptions};
 
 /// The largest XML file of an SSP the master parses: a system of a few hundred FMUs and
@@ -92,39 +93,33 @@ impl<'a, 'input> Element<'a, 'input> {
             .ok_or_else(|| self.error(format!("has no attribute '{name}'")))
     }
 
-    /// An optional attribute read as a finite number.
-    pub fn real(&self, name: &str) -> Result<Option<f64>, MasterError> {
+    /// An optional attribute read as a value of type `ty` by the project's one parser of
+    /// values ([`Value::parse`]: a finite Real, a 32-bit Integer, an `xs:boolean`).
+    pub fn value(&self, name: &str, ty: Type) -> Result<Option<Value>, MasterError> {
         self.attribute(name)
             .map(|text| {
-                text.trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| self.error(format!("{name}=\"{text}\" is not a finite number")))
+                Value::parse(text, ty)
+                    .map_err(|e| self.error(format!("{name}=\"{text}\" {}", e.reason())))
             })
             .transpose()
+    }
+
+    // The three typed readers below unwrap what `value` read: `Value::parse` gives a value
+    // of the type asked for, so `as_*` never turns a present attribute into None.
+
+    /// An optional attribute read as a finite number.
+    pub fn real(&self, name: &str) -> Result<Option<f64>, MasterError> {
+        Ok(self.value(name, Type::Real)?.and_then(Value::as_real))
     }
 
     /// An optional attribute read as a 32-bit integer.
     pub fn integer(&self, name: &str) -> Result<Option<i32>, MasterError> {
-        self.attribute(name)
-            .map(|text| {
-                text.trim()
-                    .parse::<i32>()
-                    .map_err(|_| self.error(format!("{name}=\"{text}\" is not an integer")))
-            })
-            .transpose()
+        Ok(self.value(name, Type::Integer)?.and_then(Value::as_integer))
     }
 
     /// An optional attribute read as an XML Schema boolean.
     pub fn boolean(&self, name: &str) -> Result<Option<bool>, MasterError> {
-        self.attribute(name)
-            .map(|text| match text.trim() {
-                "true" | "1" => Ok(true),
-                "false" | "0" => Ok(false),
-                _ => Err(self.error(format!("{name}=\"{text}\" is not true, false, 1 or 0"))),
-            })
-            .transpose()
+        Ok(self.value(name, Type::Boolean)?.and_then(Value::as_boolean))
     }
 
     /// The child elements, in document order.
