@@ -1,7 +1,7 @@
 //! The whole FMI 2.0 Co-Simulation life cycle of every packaged FMU, through fmi-rs.
 
 use fmu_tests::raw::{RawLib, status};
-use fmu_tests::{FMUS, Fmu, STEPS, assert_logged, assert_refused, fmi2Status, fmi2StatusKind};
+use fmu_tests::{Fmu, STEPS, assert_logged, assert_refused, fmi2Status, fmi2StatusKind};
 
 #[test]
 fn version_and_types_platform() {
@@ -12,18 +12,21 @@ fn version_and_types_platform() {
     }
 }
 
+/// The FMUs these generic tests run against are the registry's paper FMUs, those the
+/// packer puts into dist/ (the list is derived from the registry, not written again here).
 #[test]
-fn fmu_list_matches_the_packer() {
-    let packed: Vec<&str> = fmu_packer::all_fmus()
+fn the_tested_fmus_are_the_packed_ones() {
+    let packed: Vec<&str> = fmu_packer::paper_fmus()
         .expect("declarations")
         .iter()
         .map(|f| f.model_identifier)
         .collect();
-    let tested: Vec<&str> = FMUS.iter().map(|e| e.id).collect();
-    assert_eq!(
-        packed, tested,
-        "tests/support/lib.rs FMUS must list every FMU the packer builds"
-    );
+    let tested: Vec<&str> = Fmu::all().iter().map(|f| f.id).collect();
+    assert_eq!(packed, tested);
+    let paper: Vec<&str> = contact_system::paper_fmus()
+        .map(|f| f.model_identifier)
+        .collect();
+    assert_eq!(tested, paper);
 }
 
 /// Instantiate, set up (with tolerance, without stop time), initialize with inputs set,

@@ -5,17 +5,13 @@
 
 use fmi_rs::model_description::fmi2::Causality;
 use fmu_tests::raw::FMI2_FUNCTIONS;
-use fmu_tests::{FMUS, Fmu, FmuEntry, fmi2Status, workspace_root};
+use fmu_tests::{Fmu, entry, fmi2Status, workspace_root};
 use std::collections::BTreeSet;
 use std::process::Command;
 
-fn entry(id: &str) -> &'static FmuEntry {
-    FMUS.iter().find(|e| e.id == id).expect("listed")
-}
-
 #[test]
 fn committed_generated_and_packaged_xml_agree() {
-    let specs = fmu_packer::all_fmus().expect("every declaration is valid");
+    let specs = fmu_packer::paper_fmus().expect("every declaration is valid");
     for fmu in Fmu::all() {
         let spec = specs
             .iter()

@@ -1,14 +1,58 @@
 //! Packaging of the FMUs: release build of the shared libraries, then one `.fmu` (zip) per
 //! model with its modelDescription.xml, binaries and documentation.
+//!
+//! Which FMUs there are comes from the registry `contact_system::FMUS`: `package` writes the
+//! paper's into `dist/` with `fmus.json` (the registry's paper entries, for scripts and the
+//! Python tests), `package_test_fmu` a test-only one wherever a test suite wants it.
 
 pub mod ssp;
 
-use fmi_export::Model;
+use contact_system::FmuEntry;
+use fmi_export::{Model, ModelInfo, Values, Variable};
 use std::fmt;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// A registry entry (`contact_system::FMUS`) with its model linked: what only the Rust
+/// type knows. [`MODELS`] holds one per entry, generated from the registry by build.rs.
+pub struct LinkedModel {
+    pub entry: &'static FmuEntry,
+    pub info: ModelInfo,
+    pub variables: fn() -> Vec<Variable>,
+    /// `Model::configure`: the largest step the configured model takes, or its refusal
+    /// (the rules the FMU applies, for tests that predict what it accepts).
+    pub configure: fn(&Values) -> Result<f64, String>,
+    documentation: fn() -> String,
+}
+
+fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
+    M::configure(values)
+        .map(|m| m.max_step_size())
+        .map_err(|e| e.0)
+}
+
+impl LinkedModel {
+    pub const fn of<M: Model>(entry: &'static FmuEntry) -> LinkedModel {
+        LinkedModel {
+            entry,
+            info: M::INFO,
+            variables: M::variables,
+            configure: configure_of::<M>,
+            documentation: fmi_export::documentation::index_html::<M>,
+        }
+    }
+}
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+/// The linked model of the FMU whose modelIdentifier is `model_identifier`.
+pub fn model(model_identifier: &str) -> Option<&'static LinkedModel> {
+    MODELS
+        .iter()
+        .find(|m| m.entry.model_identifier == model_identifier)
+}
 
 /// What the packer knows of one FMU, taken from the model's own declaration.
 pub struct FmuSpec {
@@ -21,27 +65,28 @@ pub struct FmuSpec {
 }
 
 impl FmuSpec {
-    pub fn of<M: Model>(package: &'static str) -> Result<Self, PackError> {
+    pub fn of(model: &LinkedModel) -> Result<Self, PackError> {
         let (model_description, guid) =
-            fmi_export::model_description::generate(&M::INFO, &M::variables())
-                .map_err(|e| PackError(format!("{}: {e}", M::INFO.model_identifier)))?;
+            fmi_export::model_description::generate(&model.info, &(model.variables)())
+                .map_err(|e| PackError(format!("{}: {e}", model.info.model_identifier)))?;
         Ok(FmuSpec {
-            package,
-            model_identifier: M::INFO.model_identifier,
+            package: model.entry.package,
+            model_identifier: model.info.model_identifier,
             model_description,
             guid,
-            documentation: fmi_export::documentation::index_html::<M>(),
+            documentation: (model.documentation)(),
         })
     }
 }
 
-/// The FMUs this project builds.
-pub fn all_fmus() -> Result<Vec<FmuSpec>, PackError> {
-    Ok(vec![
-        FmuSpec::of::<robot::Robot>("fmu-robot")?,
-        FmuSpec::of::<controller::Controller>("fmu-controller")?,
-        FmuSpec::of::<environment::Environment>("fmu-environment")?,
-    ])
+/// The FMUs `dist/` holds: the registry's paper FMUs (a test-only one is packaged by
+/// [`package_test_fmu`] where a test asks for it).
+pub fn paper_fmus() -> Result<Vec<FmuSpec>, PackError> {
+    MODELS
+        .iter()
+        .filter(|m| m.entry.is_paper())
+        .map(FmuSpec::of)
+        .collect()
 }
 
 #[derive(Debug)]
@@ -146,7 +191,7 @@ pub fn library_path(fmu: &FmuSpec) -> PathBuf {
 /// `<out_dir>/robot-contact.ssp` (see [`ssp`]), and refreshes the committed
 /// `modelDescription/<modelIdentifier>.xml` files. Returns the paths written, the `.ssp` last.
 pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
-    let fmus = all_fmus()?;
+    let fmus = paper_fmus()?;
     for extra in &options.extra_binaries {
         if !fmus
             .iter()
@@ -206,10 +251,70 @@ pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
         write_fmu(&path, fmu, &binaries)?;
         written.push(path);
     }
+    let listing = options.out_dir.join(FMUS_JSON);
+    fs::write(&listing, fmus_json())?;
+    written.push(listing);
     let ssp = options.out_dir.join(ssp::SSP_FILE);
     ssp::write_ssp(&ssp, &options.out_dir, ssp::DEFAULT_SCENARIO)?;
     written.push(ssp);
     Ok(written)
+}
+
+/// The file beside the `.fmu`s that lists them (the registry's paper entries).
+pub const FMUS_JSON: &str = "fmus.json";
+
+/// `text` as a JSON string.
+fn json_string(text: &str) -> String {
+    let mut out = String::from('"');
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if u32::from(c) < 0x20 => out.push_str(&format!("\\u{:04x}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The text of `fmus.json`: the paper's FMUs of the registry, in its order, with the fields
+/// `cosim list --fmus --json` gives (scripts can read this without building the master).
+pub fn fmus_json() -> String {
+    let entries: Vec<String> = contact_system::paper_fmus()
+        .map(|f| {
+            format!(
+                "  {{\"model_identifier\": {}, \"name\": {}, \"package\": {}, \"role\": {}}}",
+                json_string(f.model_identifier),
+                json_string(f.name),
+                json_string(f.package),
+                json_string(f.role.as_str())
+            )
+        })
+        .collect();
+    format!("[\n{}\n]\n", entries.join(",\n"))
+}
+
+/// Builds (with `build`) and packages the FMU `model_identifier` of the registry as
+/// `<out_dir>/<model_identifier>.fmu`, as [`package`] does the paper's: for the test suites,
+/// which package the test-only FMUs where they need them. Returns the path written.
+pub fn package_test_fmu(
+    model_identifier: &str,
+    out_dir: &Path,
+    build: bool,
+) -> Result<PathBuf, PackError> {
+    let linked = model(model_identifier)
+        .ok_or_else(|| PackError(format!("no FMU of the registry is '{model_identifier}'")))?;
+    let fmu = FmuSpec::of(linked)?;
+    if build {
+        build_libraries(std::slice::from_ref(&fmu))?;
+    }
+    let library = fs::read(library_path(&fmu))
+        .map_err(|e| PackError(format!("{}: {e}", library_path(&fmu).display())))?;
+    fs::create_dir_all(out_dir)?;
+    let path = out_dir.join(format!("{model_identifier}.fmu"));
+    write_fmu(&path, &fmu, &[("linux64".to_owned(), library, "so")])?;
+    Ok(path)
 }
 
 fn write_fmu(
@@ -217,7 +322,8 @@ fn write_fmu(
     fmu: &FmuSpec,
     binaries: &[(String, Vec<u8>, &str)],
 ) -> Result<(), PackError> {
-    let partial = path.with_extension("fmu.partial");
+    // Named by process: the test suites package test-only FMUs from several processes.
+    let partial = path.with_extension(format!("fmu.partial.{}", std::process::id()));
     let file = fs::File::create(&partial)?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
@@ -237,4 +343,50 @@ fn write_fmu(
     zip.finish()?;
     fs::rename(&partial, path)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contact_system::{FMUS, Role};
+
+    /// The generated table links every registry entry to the model it names: the same
+    /// modelIdentifier and modelName, and a declaration the generator accepts.
+    #[test]
+    fn every_registry_entry_is_linked_to_its_model() {
+        assert_eq!(MODELS.len(), FMUS.len());
+        for (m, f) in MODELS.iter().zip(FMUS) {
+            assert_eq!(m.entry, f);
+            assert_eq!(m.info.model_identifier, f.model_identifier, "{}", f.model);
+            assert_eq!(m.info.model_name, f.name, "{}", f.model);
+            let spec = FmuSpec::of(m).unwrap();
+            assert_eq!(spec.package, f.package);
+            assert!(
+                spec.model_description
+                    .contains(&format!("modelIdentifier=\"{}\"", f.model_identifier))
+            );
+        }
+        // The fault FMU is registered as a test-only FMU and linked like the others.
+        let fault = model("fault").expect("the test-only fault FMU is in the registry");
+        assert_eq!(fault.entry.role, Role::TestOnly);
+        assert!(model("nonesuch").is_none());
+    }
+
+    /// dist/ gets the paper's FMUs only, and fmus.json lists exactly those.
+    #[test]
+    fn dist_holds_the_paper_fmus_and_lists_them() {
+        let packed: Vec<&str> = paper_fmus()
+            .unwrap()
+            .iter()
+            .map(|f| f.model_identifier)
+            .collect();
+        assert_eq!(packed, ["robot", "controller", "environment"]);
+        let json = fmus_json();
+        for f in FMUS {
+            let listed =
+                json.contains(&format!("\"model_identifier\": \"{}\"", f.model_identifier));
+            assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier);
+        }
+        assert_eq!(json_string("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\"");
+    }
 }

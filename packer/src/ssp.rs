@@ -21,7 +21,7 @@ use crate::PackError;
 use contact_system::{
     self as system, COMPONENTS, CONNECTIONS, Component, SCENARIOS, Scenario, Value,
 };
-use fmi_export::{Causality, Model, VarType, Variable};
+use fmi_export::{Causality, VarType, Variable};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::fs;
@@ -485,29 +485,12 @@ struct BooleanValue {
 // The FMUs' declarations
 // ---------------------------------------------------------------------------------------
 
-/// A model's `variables()` function.
-type Declare = fn() -> Vec<Variable>;
-
-/// The variable declarations of the FMU whose modelIdentifier is `model_identifier`.
+/// The variable declarations of the FMU whose modelIdentifier is `model_identifier`: any
+/// FMU of the registry, test-only ones included (a system may put one in a component's
+/// place).
 pub fn declarations(model_identifier: &str) -> Result<Vec<Variable>, PackError> {
-    let models: [(&str, Declare); 3] = [
-        (
-            robot::Robot::INFO.model_identifier,
-            <robot::Robot as Model>::variables,
-        ),
-        (
-            controller::Controller::INFO.model_identifier,
-            <controller::Controller as Model>::variables,
-        ),
-        (
-            environment::Environment::INFO.model_identifier,
-            <environment::Environment as Model>::variables,
-        ),
-    ];
-    models
-        .iter()
-        .find(|(id, _)| *id == model_identifier)
-        .map(|(_, variables)| variables())
+    crate::model(model_identifier)
+        .map(|m| (m.variables)())
         .ok_or_else(|| {
             PackError(format!(
                 "no FMU has the modelIdentifier '{model_identifier}'"
@@ -515,15 +498,18 @@ pub fn declarations(model_identifier: &str) -> Result<Vec<Variable>, PackError> 
         })
 }
 
-/// The default communication step of the system: the smallest default step of its FMUs.
-fn default_step_size() -> f64 {
-    [
-        robot::Robot::INFO.default_step_size,
-        controller::Controller::INFO.default_step_size,
-        environment::Environment::INFO.default_step_size,
-    ]
-    .into_iter()
-    .fold(f64::INFINITY, f64::min)
+/// The default communication step of the system: the smallest default step of its
+/// components' FMUs.
+fn default_step_size() -> Result<f64, PackError> {
+    COMPONENTS.iter().try_fold(f64::INFINITY, |step, c| {
+        let m = crate::model(c.model_identifier).ok_or_else(|| {
+            PackError(format!(
+                "component {}: no FMU has the modelIdentifier '{}'",
+                c.name, c.model_identifier
+            ))
+        })?;
+        Ok(step.min(m.info.default_step_size))
+    })
 }
 
 fn component(name: &str) -> Result<&'static Component, PackError> {
@@ -542,14 +528,6 @@ fn find<'v>(
         .iter()
         .find(|v| v.name == name)
         .ok_or_else(|| PackError(format!("{component} declares no variable '{name}'")))
-}
-
-fn value_type(value: &Value) -> VarType {
-    match value {
-        Value::Real(_) => VarType::Real,
-        Value::Integer(_) => VarType::Integer,
-        Value::Boolean(_) => VarType::Boolean,
-    }
 }
 
 /// Checks `system`'s tables against the FMUs' declarations: every connection goes from an
@@ -596,12 +574,12 @@ pub fn check_system() -> Result<(), PackError> {
                     variable.causality.as_str()
                 )));
             }
-            if variable.var_type != value_type(&setting.value) {
+            if variable.var_type != setting.value.ty() {
                 return Err(PackError(format!(
                     "{}: is a {}, the scenario gives a {}",
                     at(),
                     variable.var_type.as_str(),
-                    value_type(&setting.value).as_str()
+                    setting.value.ty().as_str()
                 )));
             }
             if let Value::Real(x) = setting.value
@@ -788,7 +766,7 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
             annotations: Some(oms_annotations(OmsSimulationInformation {
                 fixed_step_master: Some(OmsFixedStepMaster {
                     description: Some("oms-ma".to_owned()),
-                    step_size: Some(default_step_size()),
+                    step_size: Some(default_step_size()?),
                 }),
                 ..OmsSimulationInformation::default()
             })),
@@ -1000,13 +978,7 @@ mod tests {
                 p.component,
                 p.name
             );
-            assert_eq!(
-                value_type(&p.value),
-                v.var_type,
-                "{}.{}",
-                p.component,
-                p.name
-            );
+            assert_eq!(p.value.ty(), v.var_type, "{}.{}", p.component, p.name);
             assert_eq!(
                 kinds.get(&(p.component.to_owned(), p.name.to_owned())),
                 Some(&Causality::Parameter),
@@ -1119,6 +1091,40 @@ mod tests {
             text.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\">"),
             "{text}"
         );
+    }
+
+    /// The SSD writer describes a component from any FMU of the registry: the test-only
+    /// fault FMU in the environment's place has the environment's tip inputs and force
+    /// outputs as connectors; an FMU the registry lacks is refused.
+    #[test]
+    fn a_test_only_fmu_can_take_a_components_place() {
+        let stand_in = Component {
+            name: "environment",
+            model_identifier: "fault",
+        };
+        let names: Vec<String> = connectors_of(&stand_in)
+            .unwrap()
+            .into_iter()
+            .map(|c| format!("{} {}", c.kind, c.name))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "input tip.x",
+                "input tip.y",
+                "input tip.vx",
+                "input tip.vy",
+                "output force.fx",
+                "output force.fy",
+                "output steps",
+                "output armed",
+            ]
+        );
+        let unknown = Component {
+            name: "environment",
+            model_identifier: "nonesuch",
+        };
+        assert!(connectors_of(&unknown).is_err());
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Call-sequence fuzzing of each packaged FMU through its C ABI.
+//! Call-sequence fuzzing of each FMU of the registry (`fmu_tests::FMUS`, the test-only ones
+//! too) through its C ABI.
 //!
 //! proptest draws random sequences of FMI 2.0 calls — setupExperiment, entering and
 //! leaving initialization, get/set of every type with valid and invalid value references
@@ -36,11 +37,11 @@
 //!
 //! Bounded by default: FMI_FUZZ_CASES sequences per FMU and importer (2000, about a second
 //! each), with fixed seeds, so that a failure reproduces. With FMI_FUZZ_SECONDS=N,
-//! `long_run` fuzzes all three FMUs through both importers for N seconds with fresh random
+//! `long_run` fuzzes every FMU of the registry through both importers for N seconds with fresh random
 //! seeds and prints how many sequences and calls it ran; a failure prints its seed and the
 //! shrunk sequence.
 
-use fmi_export::{Model, Values};
+use fmi_export::Values;
 use fmi_rs::model_description::fmi2::{Causality, Variability};
 use fmu_tests::raw::{FMI2_CO_SIMULATION, RawInstance, RawLib, status as raw_status};
 use fmu_tests::{Capture, Fmu, Logged, Ty, fmi2Status, fmi2StatusKind, ty};
@@ -89,12 +90,6 @@ struct Target {
     interpolates: bool,
 }
 
-fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
-    M::configure(values)
-        .map(|m| m.max_step_size())
-        .map_err(|e| e.0)
-}
-
 fn fresh_blob(fmu: &Fmu) -> Vec<u8> {
     fmu.instantiate("fresh").state_bytes()
 }
@@ -102,12 +97,7 @@ fn fresh_blob(fmu: &Fmu) -> Vec<u8> {
 impl Target {
     fn new(id: &'static str) -> Target {
         let fmu = Fmu::open(id);
-        let configure: fn(&Values) -> Result<f64, String> = match id {
-            "robot" => configure_of::<robot::Robot>,
-            "controller" => configure_of::<controller::Controller>,
-            "environment" => configure_of::<environment::Environment>,
-            other => panic!("no model crate for {other}"),
-        };
+        let configure = fmu_tests::entry(id).configure;
         let mut vars: [Vec<VarInfo>; 3] = Default::default();
         let mut outputs: [Vec<u32>; 3] = Default::default();
         for v in &fmu.md.modelVariables {
@@ -147,8 +137,9 @@ impl Target {
                 "{id}: dense value references per type"
             );
         }
-        let foreign = ["robot", "controller", "environment"]
-            .into_iter()
+        let foreign = fmu_tests::FMUS
+            .iter()
+            .map(|e| e.entry.model_identifier)
             .filter(|&other| other != id)
             .map(|other| fresh_blob(&Fmu::open(other)))
             .collect();
@@ -2515,34 +2506,24 @@ fn bounded(id: &'static str, via: Via) {
     }
 }
 
-#[test]
-fn robot_c_abi() {
-    bounded("robot", Via::Raw);
+/// The ids of every FMU of the registry, test-only ones included: one registry entry puts
+/// an FMU under the fuzzer.
+fn registered() -> impl Iterator<Item = &'static str> {
+    fmu_tests::FMUS.iter().map(|e| e.entry.model_identifier)
 }
 
 #[test]
-fn controller_c_abi() {
-    bounded("controller", Via::Raw);
+fn every_registered_fmu_through_the_c_abi() {
+    for id in registered() {
+        bounded(id, Via::Raw);
+    }
 }
 
 #[test]
-fn environment_c_abi() {
-    bounded("environment", Via::Raw);
-}
-
-#[test]
-fn robot_fmi_rs() {
-    bounded("robot", Via::FmiRs);
-}
-
-#[test]
-fn controller_fmi_rs() {
-    bounded("controller", Via::FmiRs);
-}
-
-#[test]
-fn environment_fmi_rs() {
-    bounded("environment", Via::FmiRs);
+fn every_registered_fmu_through_fmi_rs() {
+    for id in registered() {
+        bounded(id, Via::FmiRs);
+    }
 }
 
 /// FMI_FUZZ_SECONDS=N: all FMUs through both importers, fresh seeds, for N seconds.
@@ -2555,17 +2536,14 @@ fn long_run() {
         println!("long run skipped (set FMI_FUZZ_SECONDS=N to fuzz for N seconds)");
         return;
     };
-    let benches: Vec<Bench> = ["robot", "controller", "environment"]
-        .into_iter()
-        .map(Bench::new)
-        .collect();
+    let benches: Vec<Bench> = registered().map(Bench::new).collect();
     let base = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(1, |d| d.as_nanos() as u64);
     let started = Instant::now();
     let deadline = started + Duration::from_secs_f64(seconds);
     let mut total = Stats::default();
-    let mut per = [[0u64; 2]; 3];
+    let mut per = vec![[0u64; 2]; benches.len()];
     let mut round = 0u64;
     while Instant::now() < deadline {
         for (b, bench) in benches.iter().enumerate() {
@@ -2587,10 +2565,11 @@ fn long_run() {
         started.elapsed().as_secs_f64(),
         total.summary()
     );
-    println!(
-        "  sequences (raw C ABI, fmi-rs): robot {:?}, controller {:?}, environment {:?}",
-        per[0], per[1], per[2]
-    );
+    let per: Vec<String> = registered()
+        .zip(&per)
+        .map(|(id, n)| format!("{id} {n:?}"))
+        .collect();
+    println!("  sequences (raw C ABI, fmi-rs): {}", per.join(", "));
     for (f, [legal, illegal]) in &total.functions {
         println!("  {f:<30} {legal:>10} legal {illegal:>10} illegal");
     }

@@ -1,4 +1,4 @@
-//! Each FMU instantiated, run and freed 10 000 times: the resident memory of the process
+//! Each FMU of the registry (`fmu_tests::FMUS`) instantiated, run and freed 10 000 times: the resident memory of the process
 //! grows by less than 1 MB after a warm-up.
 //!
 //! One test function in its own test binary, so no other test allocates meanwhile. The
@@ -167,8 +167,10 @@ fn mib(bytes: u64) -> f64 {
 #[test]
 fn ten_thousand_life_cycles_per_fmu_do_not_grow_memory() {
     let mut report = Vec::new();
-    for id in ["robot", "controller", "environment"] {
-        let fmu = Fmu::open(id);
+    // Every FMU of the registry, the test-only ones too: one registry entry puts an FMU
+    // under this check.
+    for fmu in Fmu::every() {
+        let id = fmu.id;
         let lib = RawLib::load(&fmu);
         let plan = plan(&fmu);
         for n in 0..WARM_UP {

@@ -5,41 +5,20 @@
 
 pub mod raw;
 
-use fmi_export::{Model, ModelInfo, Variable};
 pub use fmi_rs::fmi2::types::{fmi2FMUstate, fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2, log::Logger};
 use fmi_rs::model_description::fmi2::{
     Causality, ModelDescription, ScalarVariable, Variability, VariableType,
 };
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-/// One FMU the project ships: its model identifier and the declaration its crate makes.
-pub struct FmuEntry {
-    pub id: &'static str,
-    /// The model's own description and variable declaration (for the checks of the
-    /// generated XML).
-    pub info: ModelInfo,
-    pub variables: fn() -> Vec<Variable>,
-}
-
-impl FmuEntry {
-    pub const fn of<M: Model>() -> FmuEntry {
-        FmuEntry {
-            id: M::INFO.model_identifier,
-            info: M::INFO,
-            variables: M::variables,
-        }
-    }
-}
-
-/// Every FMU of the project. The generic tests of the export layer run against each one;
-/// adding an FMU is one line here (and its crate in `tests/Cargo.toml`).
-pub const FMUS: &[FmuEntry] = &[
-    FmuEntry::of::<robot::Robot>(),
-    FmuEntry::of::<controller::Controller>(),
-    FmuEntry::of::<environment::Environment>(),
-];
+/// One FMU of the project with its model linked (modelIdentifier, `ModelInfo`, variable
+/// declaration, parameter check), and every FMU of the registry (`contact_system::FMUS`),
+/// test-only ones included, in registry order. Derived from the registry at build time
+/// (packer/build.rs): adding an FMU to the registry adds it here.
+pub use fmu_packer::{LinkedModel as FmuEntry, MODELS as FMUS};
 
 /// The command that writes the `.fmu` files the tests load.
 pub const PACKER_COMMAND: &str = "cargo run --release -q -p fmu-packer -- --out dist";
@@ -51,8 +30,22 @@ pub fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// `dist/<id>.fmu`, or a panic that says how to build it.
+/// The cargo target directory (`CARGO_TARGET_DIR` or `<root>/target`).
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+}
+
+/// The `.fmu` of the registry's FMU `id`: a paper FMU's is `dist/<id>.fmu` (or a panic that
+/// says how to build it); a test-only FMU is built and packaged by the packer into
+/// `<target>/test-fmus/<id>.fmu`, once per test process.
 pub fn fmu_file(id: &str) -> PathBuf {
+    let entry = contact_system::fmu(id)
+        .unwrap_or_else(|| panic!("'{id}' is no FMU of the registry (contact_system::FMUS)"));
+    if !entry.is_paper() {
+        return test_fmu_file(id);
+    }
     let path = workspace_root().join("dist").join(format!("{id}.fmu"));
     assert!(
         path.is_file(),
@@ -61,6 +54,23 @@ pub fn fmu_file(id: &str) -> PathBuf {
         workspace_root().display()
     );
     path
+}
+
+fn test_fmu_file(id: &str) -> PathBuf {
+    static BUILT: Mutex<BTreeMap<String, PathBuf>> = Mutex::new(BTreeMap::new());
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(path) = built.get(id) {
+        return path.clone();
+    }
+    let path = fmu_packer::package_test_fmu(id, &target_dir().join("test-fmus"), true)
+        .unwrap_or_else(|e| panic!("packaging the test-only FMU {id}: {e}"));
+    built.insert(id.to_owned(), path.clone());
+    path
+}
+
+/// The linked model of the FMU `id`.
+pub fn entry(id: &str) -> &'static FmuEntry {
+    fmu_packer::model(id).unwrap_or_else(|| panic!("'{id}' is no FMU of the registry"))
 }
 
 /// A message an FMU sent to the logger.
@@ -221,8 +231,20 @@ impl Fmu {
     }
 
     /// Every FMU of [`FMUS`].
+    /// The paper's FMUs (those in `dist/`), which the generic tests of the export layer
+    /// check; [`Fmu::every`] adds the test-only ones.
     pub fn all() -> Vec<Fmu> {
-        FMUS.iter().map(|e| Fmu::open(e.id)).collect()
+        FMUS.iter()
+            .filter(|e| e.entry.is_paper())
+            .map(|e| Fmu::open(e.entry.model_identifier))
+            .collect()
+    }
+
+    /// Every FMU of the registry, test-only ones included (the fuzz and memory suites).
+    pub fn every() -> Vec<Fmu> {
+        FMUS.iter()
+            .map(|e| Fmu::open(e.entry.model_identifier))
+            .collect()
     }
 
     pub fn dir(&self) -> &Path {

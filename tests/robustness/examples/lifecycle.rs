@@ -167,8 +167,9 @@ fn life_cycle(fmu: &Fmu) -> Result<(), String> {
 
 fn main() -> ExitCode {
     let mut failed = false;
-    for id in ["robot", "controller", "environment"] {
-        let fmu = Fmu::open(id);
+    // Every FMU of the registry, the test-only ones too.
+    for fmu in Fmu::every() {
+        let id = fmu.id;
         match life_cycle(&fmu) {
             Ok(()) => println!("{id}: life cycle ok"),
             Err(e) => {

@@ -20,17 +20,12 @@ pub fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// The cargo target directory (`CARGO_TARGET_DIR` or `<root>/target`).
-pub fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace_root().join("target"))
-}
+pub use fmu_tests::target_dir;
 
-/// `dist/`, with the three packaged FMUs in it, or a panic that says how to make them.
+/// `dist/`, with the paper's packaged FMUs in it, or a panic that says how to make them.
 pub fn dist() -> PathBuf {
     let dir = workspace_root().join("dist");
-    for id in ["robot", "controller", "environment"] {
+    for id in contact_system::paper_fmus().map(|f| f.model_identifier) {
         let _ = fmu_tests::fmu_file(id);
     }
     dir

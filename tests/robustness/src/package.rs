@@ -1,58 +1,13 @@
-//! FMU archives made by the tests: the fault FMU (built and packaged like the packer does
-//! it for the real FMUs) and copies of a packaged FMU with one defect.
+//! FMU archives made by the tests: the fault FMU (built and packaged by the packer) and
+//! copies of a packaged FMU with one defect.
 
-use crate::{target_dir, workspace_root};
-use fmi_export::Model;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
 
-/// Builds the fault FMU's shared library (`cargo build --release -p fmu-fault --features
-/// export`) and packages it as `<target>/robustness/fault.fmu` with the modelDescription.xml
-/// the layer's generator writes for it. Once per test process.
+/// The fault FMU, a test-only FMU of the registry: built and packaged by the packer like
+/// the paper's (`fmu_tests::fmu_file`), once per test process.
 pub fn fault_fmu() -> PathBuf {
-    static BUILT: OnceLock<PathBuf> = OnceLock::new();
-    BUILT.get_or_init(build_fault_fmu).clone()
-}
-
-fn build_fault_fmu() -> PathBuf {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
-    let output = Command::new(cargo)
-        .current_dir(workspace_root())
-        .args([
-            "build",
-            "--release",
-            "--locked",
-            "-q",
-            "-p",
-            "fmu-fault",
-            "--features",
-            "export",
-        ])
-        .output()
-        .expect("running cargo");
-    assert!(
-        output.status.success(),
-        "cargo build -p fmu-fault failed:\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let library = target_dir().join("release").join("libfault.so");
-    let library = std::fs::read(&library).unwrap_or_else(|e| panic!("{}: {e}", library.display()));
-    let (xml, _guid) =
-        fmi_export::model_description::generate(&fault::Fault::INFO, &fault::Fault::variables())
-            .expect("the fault FMU's modelDescription.xml");
-    let dir = target_dir().join("robustness");
-    std::fs::create_dir_all(&dir).expect("target/robustness");
-    let path = dir.join("fault.fmu");
-    write_archive(
-        &path,
-        &[
-            ("modelDescription.xml".to_owned(), xml.into_bytes()),
-            ("binaries/linux64/fault.so".to_owned(), library),
-        ],
-    );
-    path
+    fmu_tests::fmu_file("fault")
 }
 
 /// Every entry (name, content) of a zip archive.
