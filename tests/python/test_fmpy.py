@@ -21,12 +21,14 @@ import fmpy
 import fmpy.validation
 from fmpy.fmi1 import FMICallException
 
+from registry import paper_fmus
+
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
 PACKER = "cargo run --release -q -p fmu-packer -- --out dist"
 
-# Every FMU of the project (as in tests/support/lib.rs).
-FMUS = ["robot", "controller", "environment"]
+# Every FMU in dist/, as the packer lists them from the registry.
+FMUS = paper_fmus()
 
 
 def fmu_path(model_id):
@@ -38,7 +40,7 @@ def fmu_path(model_id):
 
 def test_every_packaged_fmu_is_checked():
     packaged = sorted(p.stem for p in DIST.glob("*.fmu"))
-    assert packaged == sorted(FMUS), f"add new FMUs to FMUS in {__file__}"
+    assert packaged == sorted(FMUS), "dist/ holds FMUs that dist/fmus.json does not list"
 
 
 @pytest.mark.parametrize("model_id", FMUS)

@@ -22,6 +22,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from registry import paper_fmus
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
@@ -47,7 +48,7 @@ def read(path):
 def runs(request, tmp_path_factory):
     stop, step, models = request.param
     held = [] if models else ["--held-inputs"]
-    for model_id in ["robot", "controller", "environment"]:
+    for model_id in paper_fmus():
         if not (DIST / f"{model_id}.fmu").is_file():
             pytest.fail(f"dist/{model_id}.fmu is missing: package the FMUs with `{PACKER}`")
     # Up to date with the sources (a no-op after `cargo test --release`).

@@ -41,6 +41,7 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
+from registry import paper_fmus
 from peer_bounds import IMPACT, OUTPUT_INTERVAL, STEP, STOP, disagreements
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -62,12 +63,12 @@ def connection_sources():
 
 
 def require_dist():
-    for name in ["robot.fmu", "controller.fmu", "environment.fmu", "robot-contact.ssp"]:
+    for name in [f"{m}.fmu" for m in paper_fmus()] + ["robot-contact.ssp"]:
         if not (DIST / name).is_file():
             pytest.fail(f"dist/{name} is missing: package the FMUs with `{PACKER}`")
 
 
-@pytest.mark.parametrize("model_id", ["robot", "controller", "environment"])
+@pytest.mark.parametrize("model_id", paper_fmus())
 def test_fmutool_finds_no_error(model_id):
     require_dist()
     out = subprocess.run([str(BIN / "fmutool"), "-input", str(DIST / f"{model_id}.fmu"), "-check"],

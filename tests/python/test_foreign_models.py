@@ -29,6 +29,7 @@ from pathlib import Path
 
 import pytest
 from fmpy import simulate_fmu
+from registry import paper_fmus
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "foreign"))
@@ -69,7 +70,7 @@ def read_csv(path):
 @pytest.fixture(scope="module")
 def foreign(tmp_path_factory):
     """The PythonFMU FMUs and the SSPs of the foreign systems."""
-    for name in ["robot.fmu", "controller.fmu", "environment.fmu", "robot-contact.ssp"]:
+    for name in [f"{m}.fmu" for m in paper_fmus()] + ["robot-contact.ssp"]:
         if not (DIST / name).is_file():
             pytest.fail(f"dist/{name} is missing: package the FMUs first")
     out = tmp_path_factory.mktemp("foreign")

@@ -44,6 +44,7 @@ from fmpy.ssp.ssd import read_ssd, read_ssv
 from fmpy.ssp.simulation import simulate_ssp
 
 import converged
+from registry import paper_fmus
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples"))
 from fmpy_ssp_settled import settled_start  # noqa: E402  (the example is code under test)
@@ -96,7 +97,7 @@ def test_ssd_and_ssv_validate_against_the_ssp_1_0_schema(ssp):
             assert ssv_schema.validate(ssv), (name, ssv_schema.error_log)
             assert ssv.get("version") == "1.0"
             assert f"resources/{ssv.get('name')}.ssv" == name
-    for fmu in ("robot", "controller", "environment"):
+    for fmu in paper_fmus():
         assert f"resources/{fmu}.fmu" in names
 
 
