@@ -37,6 +37,10 @@ pub struct FmuEntry {
     /// which the packer's build script generates the table of linked models.
     pub model: &'static str,
     pub role: Role,
+    /// Parameters that make the FMU fail on purpose (the fault FMU's `fault.kind`): the
+    /// call-sequence fuzzer leaves them at their start values, since no model of FMI 2.0
+    /// predicts a failure the FMU was asked for.
+    pub failure_switches: &'static [&'static str],
 }
 
 impl FmuEntry {
@@ -54,6 +58,7 @@ pub const FMUS: &[FmuEntry] = &[
         package: "fmu-robot",
         model: "robot::Robot",
         role: Role::Paper,
+        failure_switches: &[],
     },
     FmuEntry {
         name: "Hybrid force/position controller",
@@ -61,6 +66,7 @@ pub const FMUS: &[FmuEntry] = &[
         package: "fmu-controller",
         model: "controller::Controller",
         role: Role::Paper,
+        failure_switches: &[],
     },
     FmuEntry {
         name: "Contact environment",
@@ -68,6 +74,7 @@ pub const FMUS: &[FmuEntry] = &[
         package: "fmu-environment",
         model: "environment::Environment",
         role: Role::Paper,
+        failure_switches: &[],
     },
     FmuEntry {
         name: "Fault injection (test only)",
@@ -75,6 +82,7 @@ pub const FMUS: &[FmuEntry] = &[
         package: "fmu-fault",
         model: "fault::Fault",
         role: Role::TestOnly,
+        failure_switches: &["fault.kind"],
     },
 ];
 

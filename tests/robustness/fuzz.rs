@@ -88,6 +88,9 @@ struct Target {
     foreign: Vec<Vec<u8>>,
     /// canInterpolateInputs: fmi2SetRealInputDerivatives is honoured, not refused.
     interpolates: bool,
+    /// Value references, per type, of the registry's `failure_switches`: sets and crafted
+    /// states leave them at their start values.
+    held: [Vec<u32>; 3],
 }
 
 fn fresh_blob(fmu: &Fmu) -> Vec<u8> {
@@ -97,7 +100,8 @@ fn fresh_blob(fmu: &Fmu) -> Vec<u8> {
 impl Target {
     fn new(id: &'static str) -> Target {
         let fmu = Fmu::open(id);
-        let configure = fmu_tests::entry(id).configure;
+        let linked = fmu_tests::entry(id);
+        let configure = linked.configure;
         let mut vars: [Vec<VarInfo>; 3] = Default::default();
         let mut outputs: [Vec<u32>; 3] = Default::default();
         for v in &fmu.md.modelVariables {
@@ -143,7 +147,15 @@ impl Target {
             .filter(|&other| other != id)
             .map(|other| fresh_blob(&Fmu::open(other)))
             .collect();
+        let held = std::array::from_fn(|t| {
+            vars[t]
+                .iter()
+                .filter(|v| linked.entry.failure_switches.contains(&v.name.as_str()))
+                .map(|v| v.vr)
+                .collect()
+        });
         Target {
+            held,
             start: decoded,
             interpolates: fmu
                 .md
@@ -1301,6 +1313,9 @@ impl<'t, I: Importer> Checker<'t, I> {
 
     fn real_value(&self, vr: u32, arg: RealArg) -> f64 {
         let start = self.t.start.values.reals[vr as usize];
+        if self.t.held[0].contains(&vr) {
+            return start;
+        }
         match arg {
             RealArg::Start => start,
             RealArg::Near(x) => start * (1.0 + x) + x,
@@ -1310,6 +1325,11 @@ impl<'t, I: Importer> Checker<'t, I> {
 
     fn int_value(&self, ty: usize, vr: u32, arg: IntArg) -> c_int {
         let fresh = &self.t.start;
+        let arg = if self.t.held[ty].contains(&vr) {
+            IntArg::Start
+        } else {
+            arg
+        };
         match arg {
             IntArg::Start if ty == 1 => fresh.values.integers[vr as usize],
             IntArg::Start => c_int::from(fresh.values.booleans[vr as usize]),
@@ -2283,6 +2303,7 @@ impl<'t, I: Importer> Checker<'t, I> {
                             .copied()
                             .unwrap_or(0.0);
                         d.values.reals[vr as usize] = match *x {
+                            _ if self.t.held[0].contains(&vr) => d.values.reals[vr as usize],
                             RealArg::Start => start,
                             RealArg::Near(e) => start * (1.0 + e) + e,
                             RealArg::Value(v) => v,
@@ -2290,7 +2311,7 @@ impl<'t, I: Importer> Checker<'t, I> {
                     }
                     Craft::Integer(i, x) => {
                         let n = d.values.integers.len();
-                        if n > 0 {
+                        if n > 0 && !self.t.held[1].contains(&((i % n) as u32)) {
                             d.values.integers[i % n] = *x;
                         }
                     }
