@@ -5,21 +5,22 @@
 //! is not refused by the layer. The expected messages are written here from the
 //! declaration's numbers, not taken from the layer's own formatting code.
 
+use contact_system::Value;
 use fmi_export::{Causality, VarType, Variability, Variable};
 use fmu_tests::{FMUS, Fmu, Instance, fmi2Status};
 
-/// A value of one parameter to try.
-#[derive(Clone, Copy, Debug)]
-enum Value {
-    Real(f64),
-    Integer(i32),
+/// A parameter value tried on an FMU (bounds are declared on Reals and Integers only).
+trait Trial {
+    fn text(self) -> String;
+    fn set(self, inst: &Instance<'_>, name: &str) -> fmi2Status;
 }
 
-impl Value {
+impl Trial for Value {
     fn text(self) -> String {
         match self {
             Value::Real(x) => x.to_string(),
             Value::Integer(x) => x.to_string(),
+            Value::Boolean(b) => panic!("no bound is declared on a Boolean ({b})"),
         }
     }
 
@@ -27,6 +28,7 @@ impl Value {
         match self {
             Value::Real(x) => inst.set_real(name, x),
             Value::Integer(x) => inst.set_integer(name, x),
+            Value::Boolean(b) => inst.set_boolean(name, b),
         }
     }
 }
@@ -127,7 +129,7 @@ fn initializing(inst: &Instance<'_>) {
 fn every_declared_bound_is_enforced_by_the_layer_with_one_message() {
     let (mut refused, mut accepted, mut by_cross_rule) = (0, 0, Vec::new());
     for entry in FMUS {
-        let fmu = Fmu::open(entry.id);
+        let fmu = Fmu::open(entry.entry.model_identifier);
         let inst = fmu.instantiate("declared bounds");
         for v in (entry.variables)()
             .iter()
@@ -233,7 +235,7 @@ fn every_declared_bound_is_enforced_by_the_layer_with_one_message() {
 #[test]
 fn a_strict_bound_is_said_in_the_xml() {
     for entry in FMUS {
-        let fmu = Fmu::open(entry.id);
+        let fmu = Fmu::open(entry.entry.model_identifier);
         for v in (entry.variables)().iter().filter(|v| v.min_exclusive) {
             let lo = v.min.expect("a strict bound has a value");
             let sv = fmu.var(v.name);
@@ -272,7 +274,8 @@ const PLANNER_PRECONDITIONS: &[&str] = &[
 
 /// `M::configure` (the model's own checks and the physics' `validate`), given the start
 /// values with one parameter outside its declaration.
-fn configure_alone<M: fmi_export::Model>(
+fn configure_alone(
+    alone: fn(&fmi_export::Values) -> Result<f64, String>,
     variables: &[Variable],
     v: &Variable,
     value: Value,
@@ -282,8 +285,9 @@ fn configure_alone<M: fmi_export::Model>(
     match value {
         Value::Real(x) => values.reals[slot] = x,
         Value::Integer(x) => values.integers[slot] = x,
+        Value::Boolean(x) => values.booleans[slot] = x,
     }
-    M::configure(&values).map(|_| ()).map_err(|e| e.0)
+    alone(&values).map(|_| ())
 }
 
 /// No model and no physics validation repeats a declared bound: with the layer's check
@@ -296,11 +300,8 @@ fn no_model_repeats_a_declared_bound() {
     let mut checked = 0;
     for entry in FMUS {
         let variables = (entry.variables)();
-        let configure: fn(&[Variable], &Variable, Value) -> Result<(), String> = match entry.id {
-            "robot" => configure_alone::<robot::Robot>,
-            "controller" => configure_alone::<controller::Controller>,
-            "environment" => configure_alone::<environment::Environment>,
-            other => panic!("{other}: add its model here"),
+        let configure = |variables: &[Variable], v: &Variable, value: Value| {
+            configure_alone(entry.configure_alone, variables, v, value)
         };
         for v in variables
             .iter()
@@ -336,7 +337,7 @@ fn no_model_repeats_a_declared_bound() {
                             assert!(
                                 others > 0,
                                 "{}: {} = {value:?} ({rule}) is refused again by the model: {e}",
-                                entry.id,
+                                entry.entry.model_identifier,
                                 v.name
                             );
                         }

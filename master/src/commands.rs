@@ -372,7 +372,7 @@ pub fn converged(
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let (first, reference_rows) = (result.time[0], result.time.len());
     let comparisons =
-        convergence::compare(reference, result, scenario.tool_kind, o.event_tolerance)
+        convergence::compare(reference, result, scenario.tool_kind(), o.event_tolerance)
             .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     for c in &comparisons {
         let verdict = match (&c.left_out, c.agrees()) {
@@ -479,9 +479,9 @@ pub fn list(json: bool) {
                 serde_json::json!({
                     "name": s.name,
                     "family": format!("{:?}", s.family),
-                    "tool_kind": s.tool_kind,
+                    "tool_kind": s.tool_kind(),
                     "stop_time": s.stop_time,
-                    "settings": s.settings.iter().map(setting_json).collect::<Vec<_>>(),
+                    "settings": s.settings().iter().map(setting_json).collect::<Vec<_>>(),
                 })
             })
             .collect();
@@ -491,7 +491,38 @@ pub fn list(json: bool) {
     for s in SCENARIOS {
         println!(
             "{:<40} tool.kind {}  stop {} s",
-            s.name, s.tool_kind, s.stop_time
+            s.name,
+            s.tool_kind(),
+            s.stop_time
+        );
+    }
+}
+
+/// `cosim list --fmus [--json]`: the registry of FMUs (`contact_system::FMUS`), which the
+/// packer, the test suites and scripts read too.
+pub fn list_fmus(json: bool) {
+    if json {
+        let fmus: Vec<serde_json::Value> = contact_system::FMUS
+            .iter()
+            .map(|f| {
+                serde_json::json!({
+                    "model_identifier": f.model_identifier,
+                    "name": f.name,
+                    "package": f.package,
+                    "role": f.role.as_str(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(fmus));
+        return;
+    }
+    for f in contact_system::FMUS {
+        println!(
+            "{:<12} {:<10} {:<16} {}",
+            f.model_identifier,
+            f.role.as_str(),
+            f.package,
+            f.name
         );
     }
 }

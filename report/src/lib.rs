@@ -100,13 +100,14 @@ pub(crate) struct Loaded {
 /// The column of the paper's tables a scenario's run fills: its tool (0 rigid, 1 spring,
 /// 2 spring-damper, as [`metrics::ARM_NAMES`]).
 fn arm_of(scenario: &Scenario) -> Result<usize, String> {
-    usize::try_from(scenario.tool_kind)
+    usize::try_from(scenario.tool_kind())
         .ok()
         .filter(|&arm| arm < metrics::ARM_NAMES.len())
         .ok_or_else(|| {
             format!(
                 "scenario {}: tool kind {} has no column in the paper's tables",
-                scenario.name, scenario.tool_kind
+                scenario.name,
+                scenario.tool_kind()
             )
         })
 }

@@ -35,7 +35,7 @@ fn twin(name: &str, twin_name: &'static str) -> &'static Scenario {
 fn the_papers_scenarios_fill_one_cell_each() {
     let grid = Grid::of(SCENARIOS).unwrap();
     for s in SCENARIOS {
-        let arm = usize::try_from(s.tool_kind).unwrap();
+        let arm = usize::try_from(s.tool_kind()).unwrap();
         assert_eq!(
             grid.cells[family_index(s.family)][arm],
             Some(s.name),

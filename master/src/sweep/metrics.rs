@@ -90,10 +90,7 @@ impl Metric {
                 if error.iter().any(|e| e.is_nan()) {
                     return f64::NAN;
                 }
-                match error
-                    .iter()
-                    .rposition(|e| e.abs() > SETTLED_BAND)
-                {
+                match error.iter().rposition(|e| e.abs() > SETTLED_BAND) {
                     None => 0.0,
                     Some(last) if last + 1 == error.len() => f64::NAN,
                     Some(last) => run.time[first + last + 1] - run.time[first],
