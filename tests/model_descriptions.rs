@@ -203,12 +203,11 @@ fn variables_and_model_structure_follow_the_declaration() {
 /// for an input, the output connected to it; for an output, the inputs that its entry in
 /// ModelStructure names (InitialUnknowns during initialization, else Outputs).
 fn feeders(fmus: &[Fmu], node: &(String, String), initialization: bool) -> Vec<(String, String)> {
-    use contact_system::{COMPONENTS, CONNECTIONS};
+    use contact_system::{COMPONENTS, connections};
     let (component, variable) = node;
-    let connected = CONNECTIONS
-        .iter()
-        .filter(|c| c.to.0 == component && c.to.1 == variable)
-        .map(|c| (c.from.0.to_owned(), c.from.1.to_owned()));
+    let connected = connections()
+        .filter(|c| c.to.0 == **component && c.to.1 == **variable)
+        .map(|c| (c.from.0.to_string(), c.from.1.to_string()));
     let id = COMPONENTS
         .iter()
         .find(|c| c.name == component)
@@ -237,12 +236,11 @@ fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
     // back to itself, through the connections of MODEL.md §6 and §11, is a loop.
     let fmus = Fmu::all();
     for initialization in [true, false] {
-        let mut nodes: Vec<(String, String)> = contact_system::CONNECTIONS
-            .iter()
+        let mut nodes: Vec<(String, String)> = contact_system::connections()
             .flat_map(|c| {
                 [
-                    (c.from.0.to_owned(), c.from.1.to_owned()),
-                    (c.to.0.to_owned(), c.to.1.to_owned()),
+                    (c.from.0.to_string(), c.from.1.to_string()),
+                    (c.to.0.to_string(), c.to.1.to_string()),
                 ]
             })
             .collect();

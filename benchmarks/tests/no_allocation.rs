@@ -26,7 +26,7 @@
 //!
 //! Run: `cargo test --release -p benchmarks --test no_allocation -- --nocapture`
 
-use contact_system::{COMMUNICATION_STEP, CONNECTIONS, Scenario, Value, scenario};
+use contact_system::{COMMUNICATION_STEP, Scenario, Value, connections, scenario};
 use cosim::run::{RunOptions, System};
 use cosim::system::{Assignment, SystemSpec};
 use fmi_export::ffi::{self, CallbackFunctions, Fmi2Component};
@@ -559,7 +559,7 @@ fn controller_steady_state_step_allocates_nothing() {
     );
 }
 
-/// The three FMUs coupled as the master couples them (packer's CONNECTIONS, the interface
+/// The three FMUs coupled as the master couples them (contact_system::connections(), the interface
 /// models of MODEL.md §11 included, settled in §6's order: robot tip -> environment ->
 /// robot contact force and law -> robot sensor and joints -> controller -> robot torques
 /// and torque model), every output read, then fmi2DoStep on each: the robot's
@@ -577,12 +577,11 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
         controller.initialize("controller", sc, &[]);
         let pairs = |from: &str, to: &str, ty: VarType| -> (Vec<u32>, Vec<u32>) {
             let ty_of = |c: &&contact_system::Connection| match from {
-                "robot" => robot.vr(c.from.1).0,
-                "environment" => environment.vr(c.from.1).0,
-                _ => controller.vr(c.from.1).0,
+                "robot" => robot.vr(&c.from.1).0,
+                "environment" => environment.vr(&c.from.1).0,
+                _ => controller.vr(&c.from.1).0,
             };
-            let wires: Vec<_> = CONNECTIONS
-                .iter()
+            let wires: Vec<_> = connections()
                 .filter(|c| c.from.0 == from && c.to.0 == to)
                 .filter(|c| ty_of(c) == ty)
                 .collect();
@@ -597,8 +596,8 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
                 _ => controller.vr(n).1,
             };
             (
-                wires.iter().map(|c| src(c.from.1)).collect(),
-                wires.iter().map(|c| dst(c.to.1)).collect(),
+                wires.iter().map(|c| src(&c.from.1)).collect(),
+                wires.iter().map(|c| dst(&c.to.1)).collect(),
             )
         };
         let (r2e_from, r2e_to) = pairs("robot", "environment", VarType::Real);
@@ -614,7 +613,7 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
                 + r2c_from.len()
                 + c2r_from.len()
                 + c2r_bfrom.len(),
-            CONNECTIONS.len()
+            connections().count()
         );
         let outs = |causality, ty| {
             (

@@ -9,7 +9,7 @@ use crate::ssp::{
 };
 use crate::system::{Assignment, ParamValue};
 use contact_report::{ReferenceRunner, ReferenceWall, Table};
-use contact_system::{CONNECTIONS, Scenario, Value};
+use contact_system::{INTERFACE_MODELS, Scenario, Value};
 use fmu_packer::ssp::SSP_FILE;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
@@ -80,10 +80,9 @@ pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
 /// The inputs the interface models of MODEL.md §11 feed, as (component, input): what
 /// `--held-inputs` leaves unconnected, so every input is held over a step.
 pub fn interface_model_inputs() -> Vec<(String, String)> {
-    CONNECTIONS
+    INTERFACE_MODELS
         .iter()
-        .filter(|c| c.interface_model)
-        .map(|c| (c.to.0.to_owned(), c.to.1.to_owned()))
+        .map(|c| (c.to.0.to_string(), c.to.1.to_string()))
         .collect()
 }
 

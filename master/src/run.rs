@@ -394,7 +394,10 @@ impl System {
                     "connection {what}: a conversion applies only to Real variables"
                 )));
             }
-            if let Some(j) = links.iter().position(|l: &Link| l.to == (b, input.clone())) {
+            if let Some(j) = links
+                .iter()
+                .position(|l: &Link| l.to.0 == b && l.to.1 == *input)
+            {
                 let l: &Link = &links[j];
                 return Err(MasterError(format!(
                     "input {to}.{input} is connected twice (from {}.{} and {from}.{output})",
@@ -402,8 +405,8 @@ impl System {
                 )));
             }
             links.push(Link {
-                from: (a, output.clone()),
-                to: (b, input.clone()),
+                from: (a, output.to_string()),
+                to: (b, input.to_string()),
             });
             kinds.push((
                 out.kind.expect("checked"),

@@ -2,7 +2,7 @@
 
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
-use contact_system::{COMPONENTS, CONNECTIONS, Scenario, Value};
+use contact_system::{COMPONENTS, SIGNALS, Scenario, Value};
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::model_description::fmi2::Causality;
 use std::path::{Path, PathBuf};
@@ -15,83 +15,7 @@ pub struct SystemSpec {
     pub connections: Vec<Connection>,
 }
 
-/// A conversion `target = factor · source + offset`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Affine {
-    pub factor: f64,
-    pub offset: f64,
-}
-
-impl Affine {
-    pub const IDENTITY: Affine = Affine {
-        factor: 1.0,
-        offset: 0.0,
-    };
-
-    pub fn is_identity(&self) -> bool {
-        *self == Affine::IDENTITY
-    }
-
-    pub fn apply(&self, x: f64) -> f64 {
-        self.factor * x + self.offset
-    }
-}
-
-/// A connection from a component's output to another's input, by name, as the master runs
-/// it.
-///
-/// Why beside [`contact_system::Connection`]: that one is the paper's system as static data
-/// (`&'static str` names, and whether the connection carries an interface model, which
-/// decides `paper` against `paper_held`); this one is what any system loaded at run time
-/// has (names read from someone's SSP, hence owned; a unit conversion or SSP linear
-/// transformation; the file and line it came from). The paper's connections become these
-/// only through `From`, never by a second table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Connection {
-    /// (component, output).
-    pub from: (String, String),
-    /// (component, input).
-    pub to: (String, String),
-    /// What the value goes through on the way (a unit conversion or an SSP linear
-    /// transformation; the identity for the paper's system).
-    pub conversion: Affine,
-    /// Where the connection is declared (`file line N`), for messages.
-    pub origin: Option<String>,
-}
-
-impl From<&contact_system::Connection> for Connection {
-    /// One of the paper's connections, with no conversion (the FMUs share their units).
-    fn from(c: &contact_system::Connection) -> Connection {
-        Connection::new(c.from, c.to)
-    }
-}
-
-impl Connection {
-    /// A plain connection `from -> to`.
-    pub fn new(from: (&str, &str), to: (&str, &str)) -> Connection {
-        Connection {
-            from: (from.0.to_owned(), from.1.to_owned()),
-            to: (to.0.to_owned(), to.1.to_owned()),
-            conversion: Affine::IDENTITY,
-            origin: None,
-        }
-    }
-
-    /// `from.output -> to.input`, as messages name it.
-    pub fn describe(&self) -> String {
-        format!(
-            "{}{}.{} -> {}.{}",
-            self.origin
-                .as_ref()
-                .map(|o| format!("{o}: "))
-                .unwrap_or_default(),
-            self.from.0,
-            self.from.1,
-            self.to.0,
-            self.to.1
-        )
-    }
-}
+pub use contact_system::{Affine, Connection};
 
 impl SystemSpec {
     /// The paper's system (MODEL.md §6, with the interface models of §11) from the FMUs in
@@ -117,11 +41,11 @@ impl SystemSpec {
                     )
                 })
                 .collect(),
-            connections: CONNECTIONS
-                .iter()
-                .filter(|c| interface_models || !c.interface_model)
-                .map(Connection::from)
-                .collect(),
+            connections: if interface_models {
+                contact_system::connections().cloned().collect()
+            } else {
+                SIGNALS.to_vec()
+            },
         }
     }
 }

@@ -516,11 +516,8 @@ fn a_connection_between_units_converts_and_an_ambiguous_one_is_refused() {
         .map(|c| (c.from.clone(), c.to.clone(), c.conversion))
         .collect();
     assert_eq!(converted.len(), 1, "{converted:?}");
-    assert_eq!(converted[0].0, ("robot".to_owned(), "tip.x".to_owned()));
-    assert_eq!(
-        converted[0].1,
-        ("environment".to_owned(), "tip.x".to_owned())
-    );
+    assert_eq!(converted[0].0, ("robot".into(), "tip.x".into()));
+    assert_eq!(converted[0].1, ("environment".into(), "tip.x".into()));
     assert_eq!(converted[0].2.factor, 0.001);
     assert_eq!(converted[0].2.offset, 0.0);
     // An undeclared unit is named.

@@ -3,7 +3,7 @@
 //! and what a broken SSD is refused for. The FMUs are stand-ins: reading an SSP does not
 //! open its FMUs.
 
-use contact_system::{COMMUNICATION_STEP, COMPONENTS, CONNECTIONS, SCENARIOS, scenario};
+use contact_system::{COMMUNICATION_STEP, COMPONENTS, SCENARIOS, scenario};
 use cosim::ssp::Ssp;
 use fmu_packer::ssp::{DEFAULT_SCENARIO, SSD_FILE, SSD_NAMESPACE, SSP_FILE, write_ssp};
 use std::fs;
@@ -90,15 +90,8 @@ fn round_trip_gives_the_declared_system() {
         .iter()
         .map(|c| (c.from.clone(), c.to.clone(), c.conversion.is_identity()))
         .collect();
-    let expected: Vec<_> = CONNECTIONS
-        .iter()
-        .map(|c| {
-            (
-                (c.from.0.to_owned(), c.from.1.to_owned()),
-                (c.to.0.to_owned(), c.to.1.to_owned()),
-                true,
-            )
-        })
+    let expected: Vec<_> = contact_system::connections()
+        .map(|c| (c.from.clone(), c.to.clone(), true))
         .collect();
     assert_eq!(connections, expected);
     assert_eq!(system.system_bindings.len(), 1);

@@ -19,7 +19,7 @@
 
 use crate::PackError;
 use contact_system::{
-    self as system, COMPONENTS, CONNECTIONS, Component, SCENARIOS, Scenario, Value,
+    self as system, COMPONENTS, Component, SCENARIOS, Scenario, Value, connections,
 };
 use fmi_export::{Causality, VarType, Variable};
 use serde::{Deserialize, Serialize};
@@ -534,9 +534,9 @@ fn find<'v>(
 /// output to an input of the same type, every scenario setting names a parameter of its
 /// value's type, and every value is finite.
 pub fn check_system() -> Result<(), PackError> {
-    for connection in CONNECTIONS {
-        let (from, output) = connection.from;
-        let (to, input) = connection.to;
+    for connection in connections() {
+        let (from, output) = (&*connection.from.0, &*connection.from.1);
+        let (to, input) = (&*connection.to.0, &*connection.to.1);
         let from_declarations = declarations(component(from)?.model_identifier)?;
         let to_declarations = declarations(component(to)?.model_identifier)?;
         let source = find(&from_declarations, from, output)?;
@@ -624,10 +624,9 @@ fn connector_of(variable: &Variable) -> Connector {
 /// some scenario sets, in the FMU's declaration order.
 fn connectors_of(component: &Component) -> Result<Vec<Connector>, PackError> {
     let declarations = declarations(component.model_identifier)?;
-    let inputs: BTreeSet<&str> = CONNECTIONS
-        .iter()
+    let inputs: BTreeSet<&str> = connections()
         .filter(|c| c.to.0 == component.name)
-        .map(|c| c.to.1)
+        .map(|c| &*c.to.1)
         .collect();
     let parameters: BTreeSet<&str> = SCENARIOS
         .iter()
@@ -734,13 +733,12 @@ pub fn system_structure(default_scenario: &str) -> Result<String, PackError> {
             parameter_bindings: None,
         });
     }
-    let connections = CONNECTIONS
-        .iter()
+    let connections = connections()
         .map(|c| SsdConnection {
-            start_element: Some(c.from.0.to_owned()),
-            start_connector: c.from.1.to_owned(),
-            end_element: Some(c.to.0.to_owned()),
-            end_connector: c.to.1.to_owned(),
+            start_element: Some(c.from.0.to_string()),
+            start_connector: c.from.1.to_string(),
+            end_element: Some(c.to.0.to_string()),
+            end_connector: c.to.1.to_string(),
         })
         .collect();
     let ssd = Ssd {
@@ -964,7 +962,7 @@ mod tests {
         // Every connected input is a connector, and no unconnected input is (FMPy needs a
         // connection for each input connector).
         let inputs = kinds.values().filter(|k| **k == Causality::Input).count();
-        assert_eq!(inputs, CONNECTIONS.len());
+        assert_eq!(inputs, connections().count());
         // Every parameter a scenario's set writes is a parameter of its FMU, of its type,
         // and a parameter connector.
         for p in SCENARIOS.iter().flat_map(|s| s.settings()) {

@@ -6,10 +6,12 @@
 //! project's FMUs ([`FMUS`]) and the project's one value type with its text reader
 //! ([`Value`], [`Value::parse`]).
 
+mod connection;
 mod fmus;
 mod scenarios;
 mod value;
 
+pub use connection::{Affine, Connection};
 pub use fmus::{FMUS, FmuEntry, Role, fmu, paper_fmus};
 pub use scenarios::{
     Disturbance, Family, Gains, SCENARIOS, Scenario, Setting, Settings, Tool, ToolKind, Wall,
@@ -42,31 +44,8 @@ pub const COMPONENTS: &[Component] = &[
     },
 ];
 
-/// One connection: an output of one component feeds an input of another.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Connection {
-    pub from: (&'static str, &'static str),
-    pub to: (&'static str, &'static str),
-    /// Whether it carries an interface model (MODEL.md §11) rather than a value of §6:
-    /// a master that leaves these out runs the FMUs with held inputs.
-    pub interface_model: bool,
-}
-
-const fn wire(
-    from: &'static str,
-    output: &'static str,
-    to: &'static str,
-    input: &'static str,
-) -> Connection {
-    Connection {
-        from: (from, output),
-        to: (to, input),
-        interface_model: false,
-    }
-}
-
-/// MODEL.md §6, then the interface models of §11 (same names on both sides).
-pub const CONNECTIONS: &[Connection] = &[
+/// The signals of MODEL.md §6: what every master connects.
+pub static SIGNALS: &[Connection] = &[
     wire("robot", "tip.x", "environment", "tip.x"),
     wire("robot", "tip.y", "environment", "tip.y"),
     wire("robot", "tip.vx", "environment", "tip.vx"),
@@ -81,6 +60,11 @@ pub const CONNECTIONS: &[Connection] = &[
     wire("robot", "sensor.fy", "controller", "force.fy"),
     wire("controller", "tau1", "robot", "tau1"),
     wire("controller", "tau2", "robot", "tau2"),
+];
+
+/// The interface models of MODEL.md §11 (same names on both sides): a master that
+/// leaves these out runs the FMUs with held inputs.
+pub static INTERFACE_MODELS: &[Connection] = &[
     model("environment", "law.valid"),
     model("environment", "law.x"),
     model("environment", "law.c0"),
@@ -110,13 +94,24 @@ pub const CONNECTIONS: &[Connection] = &[
     model("controller", "dtau2.dt"),
 ];
 
+/// Every connection of the paper's system: [`SIGNALS`], then [`INTERFACE_MODELS`].
+pub fn connections() -> impl Iterator<Item = &'static Connection> + Clone {
+    SIGNALS.iter().chain(INTERFACE_MODELS)
+}
+
+const fn wire(
+    from: &'static str,
+    output: &'static str,
+    to: &'static str,
+    input: &'static str,
+) -> Connection {
+    Connection::fixed((from, output), (to, input))
+}
+
 /// An interface model signal of MODEL.md §11 from `from` to the robot input of the same
 /// name.
 const fn model(from: &'static str, signal: &'static str) -> Connection {
-    Connection {
-        interface_model: true,
-        ..wire(from, signal, "robot", signal)
-    }
+    wire(from, signal, "robot", signal)
 }
 
 /// The communication step of every scenario and of a run without one (s). The interface

@@ -117,7 +117,12 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
     let connections: Vec<Connection> = ssp
         .connections
         .iter()
-        .filter(|c| !options.leave_out.contains(&c.to))
+        .filter(|c| {
+            !options
+                .leave_out
+                .iter()
+                .any(|(to, input)| c.is_to(to, input))
+        })
         .cloned()
         .collect();
     // A component replaced with --fmu need not have the connectors the run leaves

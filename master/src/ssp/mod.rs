@@ -495,8 +495,8 @@ fn read_connection(
         )));
     }
     Ok(Connection {
-        from,
-        to,
+        from: (from.0.into(), from.1.into()),
+        to: (to.0.into(), to.1.into()),
         conversion,
         origin: Some(format!("{} line {}", element.file, element.line())),
     })
