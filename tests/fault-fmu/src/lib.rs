@@ -68,19 +68,12 @@ impl Model for Fault {
     }
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
-        let kind = v[FAULT_KIND];
-        if !(0..=3).contains(&kind) {
-            return Err(ModelError(format!(
-                "parameter `fault.kind` = {kind}: must be 0, 1, 2 or 3"
-            )));
-        }
-        let time = v[FAULT_TIME];
-        if !time.is_finite() {
-            return Err(ModelError(format!(
-                "parameter `fault.time` = {time}: must be finite"
-            )));
-        }
-        Ok(Fault { kind, time })
+        // fault.kind's range and fault.time's finiteness are declared, so the layer has
+        // checked them before this is called.
+        Ok(Fault {
+            kind: v[FAULT_KIND],
+            time: v[FAULT_TIME],
+        })
     }
 
     fn start(&mut self, v: &mut Values, _time: f64) {
