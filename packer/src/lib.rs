@@ -165,12 +165,25 @@ pub struct PackOptions {
     pub extra_binaries: Vec<ExtraBinary>,
 }
 
-/// Builds the release shared libraries of `fmus` with their C symbols exported.
+/// The target directory the FMUs' shared libraries are built in: `<target>/fmu-export`, apart
+/// from the workspace's own, because an FMU crate's rlib has no hash in its name, so a build
+/// with `export` in the shared directory would overwrite the rlib other crates (the packer, the
+/// master, their doc-tests) were compiled against.
+pub fn export_target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+        .join("fmu-export")
+}
+
+/// Builds the release shared libraries of `fmus` with their C symbols exported, in
+/// [`export_target_dir`].
 pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
     let mut command = Command::new(cargo);
     command
         .current_dir(workspace_root())
+        .env("CARGO_TARGET_DIR", export_target_dir())
         .args(["build", "--release", "--locked"]);
     let mut features = Vec::new();
     for fmu in fmus {
@@ -188,12 +201,9 @@ pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
     }
 }
 
-/// The release shared library of `fmu` in the target directory.
+/// The release shared library of `fmu`, as [`build_libraries`] leaves it.
 pub fn library_path(fmu: &FmuSpec) -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace_root().join("target"));
-    target
+    export_target_dir()
         .join("release")
         .join(format!("lib{}.so", fmu.model_identifier))
 }
