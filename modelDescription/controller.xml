@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{5f5ab380-e367-c9a4-d3fd-bd3d74a41697}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{374a27f9-ba19-1f8f-eda3-e0f4393b8bb7}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -187,91 +187,103 @@
     <ScalarVariable name="dtau2.dt" valueReference="38" description="Torque model: d tau2 / d t" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="forceRate.filterState" valueReference="39" description="Memory of the low-pass filter of the measured force (forceRate.source = 1)" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="sample.tau1" valueReference="39" description="Sampled controller: joint 1 torque held since the last sample" causality="local" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample.tau2" valueReference="40" description="Sampled controller: joint 2 torque held since the last sample" causality="local" variability="discrete" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample.next" valueReference="41" description="Sampled controller: index k of the next sample instant k * sample.period" causality="local" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="forceRate.filterState" valueReference="42" description="Memory of the low-pass filter of the measured force (forceRate.source = 1)" causality="local" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.kTP" valueReference="40" description="Tangential position gain k_TP" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gain.kTP" valueReference="43" description="Tangential position gain k_TP" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.kTV" valueReference="41" description="Tangential velocity gain k_TV" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gain.kTV" valueReference="44" description="Tangential velocity gain k_TV" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="100"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.kNP" valueReference="42" description="Normal force gain k_NP (fixed set 1e7; published variable set 10)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gain.kNP" valueReference="45" description="Normal force gain k_NP (fixed set 1e7; published variable set 10)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="1e7"/>
     </ScalarVariable>
-    <ScalarVariable name="gain.kNV" valueReference="43" description="Normal force-rate gain k_NV (fixed set 1e3; published variable set 0.01)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gain.kNV" valueReference="46" description="Normal force-rate gain k_NV (fixed set 1e3; published variable set 0.01)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="kEnv" valueReference="44" description="The controller's estimate of the wall stiffness (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kEnv" valueReference="47" description="The controller's estimate of the wall stiffness (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="1000000"/>
     </ScalarVariable>
-    <ScalarVariable name="forceRate.tau" valueReference="45" description="Time constant of the measured-force derivative filter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="forceRate.tau" valueReference="48" description="Time constant of the measured-force derivative filter (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="ref.fN" valueReference="46" description="Desired normal force f_D" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref.fN" valueReference="49" description="Desired normal force f_D" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="wall.x" valueReference="47" description="Wall position x_D, reported as ref.x" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="wall.x" valueReference="50" description="Wall position x_D, reported as ref.x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.y0" valueReference="48" description="Start of the tangential double-S profile" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.y0" valueReference="51" description="Start of the tangential double-S profile" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.y1" valueReference="49" description="End of the tangential double-S profile" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.y1" valueReference="52" description="End of the tangential double-S profile" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.45"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.vmax" valueReference="50" description="Velocity limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.vmax" valueReference="53" description="Velocity limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0" start="0.04"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.amax" valueReference="51" description="Acceleration limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.amax" valueReference="54" description="Acceleration limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.jmax" valueReference="52" description="Jerk limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.jmax" valueReference="55" description="Jerk limit of the profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s3" min="0" start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="traj.tStart" valueReference="53" description="Start time of the profile" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="traj.tStart" valueReference="56" description="Start time of the profile" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="dls.threshold" valueReference="54" description="|det J| below which damped least squares replaces the inverse" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="dls.threshold" valueReference="57" description="|det J| below which damped least squares replaces the inverse" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="dls.lambda" valueReference="55" description="Damping lambda of the damped least-squares inverse (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="dls.lambda" valueReference="58" description="Damping lambda of the damped least-squares inverse (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="model.L1" valueReference="56" description="Controller model: length of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.L1" valueReference="59" description="Controller model: length of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="model.L2" valueReference="57" description="Controller model: length of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.L2" valueReference="60" description="Controller model: length of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="model.m1" valueReference="58" description="Controller model: mass of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.m1" valueReference="61" description="Controller model: mass of link 1 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="model.m2" valueReference="59" description="Controller model: mass of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.m2" valueReference="62" description="Controller model: mass of link 2 (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="model.lc1" valueReference="60" description="Controller model: centre of mass of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.lc1" valueReference="63" description="Controller model: centre of mass of link 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="model.lc2" valueReference="61" description="Controller model: centre of mass of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.lc2" valueReference="64" description="Controller model: centre of mass of link 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.15"/>
     </ScalarVariable>
-    <ScalarVariable name="model.I1" valueReference="62" description="Controller model: inertia of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.I1" valueReference="65" description="Controller model: inertia of link 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.013333333333333336"/>
     </ScalarVariable>
-    <ScalarVariable name="model.I2" valueReference="63" description="Controller model: inertia of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.I2" valueReference="66" description="Controller model: inertia of link 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.00375"/>
     </ScalarVariable>
-    <ScalarVariable name="model.g" valueReference="64" description="Controller model: gravity along -y" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.g" valueReference="67" description="Controller model: gravity along -y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="model.toolMass" valueReference="65" description="Controller model: tool mass, lumped at the wrist" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.toolMass" valueReference="68" description="Controller model: tool mass, lumped at the wrist" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="limits.tau1" valueReference="66" description="Torque limit |tau1| of the command (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sample.period" valueReference="69" description="Sample period of a digital controller: the torques are computed at the instants k * sample.period from the inputs of the communication point and held in between, and torqueModel.valid is false (a held torque has no sensitivities); 0 = continuous. Exact when the communication step divides it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.tau1" valueReference="70" description="Torque limit |tau1| of the command (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="limits.tau2" valueReference="67" description="Torque limit |tau2| of the command (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="limits.tau2" valueReference="71" description="Torque limit |tau2| of the command (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="forceRate.source" valueReference="0" description="Force rate used by the normal law (0 = model: kEnv * xdot (Eq. 20 differentiated), 1 = measured: filtered derivative of force.fx)" causality="parameter" variability="fixed" initial="exact">
@@ -319,45 +331,45 @@
       <Unknown index="37" dependencies="1 2 3 4 5 6"/>
       <Unknown index="38" dependencies="1 2 3 4 5 6"/>
       <Unknown index="39" dependencies="1 2 3 4 5 6"/>
-      <Unknown index="70" dependencies="1 2"/>
-      <Unknown index="71" dependencies=""/>
+      <Unknown index="74" dependencies="1 2"/>
+      <Unknown index="75" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="9" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="10" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="11" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="12" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="13" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="14" dependencies="1 2 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="15" dependencies="1 2 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="16" dependencies="1 2 3 4 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="17" dependencies="1 2 3 4 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="18" dependencies="5 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="19" dependencies="6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="21" dependencies="1 2 3 4 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="70" dependencies="1 2 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="71" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="9" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="10" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="11" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="12" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="13" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="14" dependencies="1 2 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="15" dependencies="1 2 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="16" dependencies="1 2 3 4 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="17" dependencies="1 2 3 4 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="18" dependencies="5 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="19" dependencies="6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="21" dependencies="1 2 3 4 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="74" dependencies="1 2 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
+      <Unknown index="75" dependencies="44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

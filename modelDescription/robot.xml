@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{44ae25a8-8953-4ee5-c387-56b2d2d99fa1}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{84e2593f-f9dd-7715-fbf0-eaa5cfcb61ac}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="robot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -298,16 +298,34 @@
     <ScalarVariable name="limits.tau2" valueReference="76" description="Actuator limit |tau2| (0 = no limit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.maxStep" valueReference="77" description="Longest RK4 substep inside a communication step with every input held (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1e-5"/>
+    <ScalarVariable name="sensor.bias.fx" valueReference="77" description="Force sensor: constant offset added to sensor.fx" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.minDwell" valueReference="78" description="Least time a contact phase is held after a located switch while law.valid (&gt;= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1e-7"/>
+    <ScalarVariable name="sensor.bias.fy" valueReference="78" description="Force sensor: constant offset added to sensor.fy" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="contact.restTime" valueReference="79" description="An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (&gt;= 0; 0 never rests). Longer bounces are located one by one" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.period" valueReference="79" description="Force sensor: sample period of a sampled sensor (used while sensor.noise.std, sensor.filter.tau or sensor.delay is set; the ideal sensor reads continuously) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0001"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.tolerance" valueReference="80" description="Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor.noise.std" valueReference="80" description="Force sensor: standard deviation of the white noise added to each sample of each axis (seeded by sensor.noise.seed; a pure function of the seed and the sample's instant)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.filter.tau" valueReference="81" description="Force sensor: time constant of its first-order low-pass filter (0 = none), exact for the samples joined by straight lines" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor.delay" valueReference="82" description="Force sensor: transport delay, a whole number of sensor.period (0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.maxStep" valueReference="83" description="Longest RK4 substep inside a communication step with every input held (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.minDwell" valueReference="84" description="Least time a contact phase is held after a located switch while law.valid (&gt;= 0): a safeguard against switches accumulating without end (a crossing within it switches when it is over)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1e-7"/>
+    </ScalarVariable>
+    <ScalarVariable name="contact.restTime" valueReference="85" description="An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (&gt;= 0; 0 never rests). Longer bounces are located one by one" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.tolerance" valueReference="86" description="Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1e-10"/>
     </ScalarVariable>
     <ScalarVariable name="tool.kind" valueReference="0" description="End-effector (0 = rigid, 1 = spring, 2 = spring-damper)" causality="parameter" variability="fixed" initial="exact">
@@ -316,16 +334,19 @@
     <ScalarVariable name="sensor.location" valueReference="1" description="Force sensor location (0 = tool tip, 1 = wrist, between flange and passive module)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="event.onsets" valueReference="2" description="Contact onsets located so far (delta rising through 0 inside a step with law.valid)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="sensor.noise.seed" valueReference="2" description="Force sensor: seed of the noise (same seed, same numbers)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="event.onsets" valueReference="3" description="Contact onsets located so far (delta rising through 0 inside a step with law.valid)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="event.liftOffs" valueReference="3" description="Lift-offs located so far (delta falling through 0)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="event.liftOffs" valueReference="4" description="Lift-offs located so far (delta falling through 0)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="solver.mode" valueReference="4" description="The contact phase the steps hold: 0 free, 1 pushing, 2 clipped, 3 resting on the surface (-1 before the first driven step)" causality="local" variability="discrete" initial="calculated">
+    <ScalarVariable name="solver.mode" valueReference="5" description="The contact phase the steps hold: 0 free, 1 pushing, 2 clipped, 3 resting on the surface (-1 before the first driven step)" causality="local" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="solver.steps" valueReference="5" description="Internal Dormand-Prince steps taken so far (0 while every input is held and RK4 substeps are taken)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="solver.steps" valueReference="6" description="Internal Dormand-Prince steps taken so far (0 while every input is held and RK4 substeps are taken)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <ScalarVariable name="applied.saturated" valueReference="0" description="True while an actuator limit clips the commanded torque" causality="output" variability="discrete" initial="calculated">
@@ -354,48 +375,48 @@
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
       <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 90 91"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 90 91"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 97 98"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 97 98"/>
       <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 97 98 99"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 97 98 99"/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="84" dependencies=""/>
-      <Unknown index="85" dependencies=""/>
-      <Unknown index="87" dependencies=""/>
-      <Unknown index="88" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 90 91 92"/>
-      <Unknown index="89" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 97 98 99"/>
+      <Unknown index="96" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="32" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="33" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="34" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="35" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="36" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="37" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="38" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91"/>
-      <Unknown index="41" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="42" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
-      <Unknown index="45" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="46" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="47" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="48" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="49" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="84" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="85" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="87" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="88" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 90 91 92"/>
-      <Unknown index="89" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="31" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="32" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="33" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="34" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="35" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="36" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="37" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="38" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 97 98"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 97 98"/>
+      <Unknown index="41" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="42" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 97 98 99"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 97 98 99"/>
+      <Unknown index="45" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="46" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="47" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="48" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="49" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="91" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="92" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="94" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
+      <Unknown index="95" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 97 98 99"/>
+      <Unknown index="96" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -693,7 +693,17 @@ impl<M: Model> Instance<M> {
             store[vr as usize] = T::from_c(value);
         }
         if reconfigure {
-            match crate::configure_declared::<M>(&self.variables, &self.core.values) {
+            // The reconfigured model carries on from the old one's internal state.
+            let carried = crate::configure_declared::<M>(&self.variables, &self.core.values)
+                .and_then(|mut model| {
+                    if let Some(old) = &self.core.model {
+                        model
+                            .restore_internal_state(&old.internal_state())
+                            .map_err(crate::ModelError)?;
+                    }
+                    Ok(model)
+                });
+            match carried {
                 Ok(model) => self.core.model = Some(model),
                 Err(e) => {
                     let backup = T::store(&self.backup);

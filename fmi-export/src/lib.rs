@@ -130,6 +130,25 @@ pub trait Model: Sized + Clone + Send + 'static {
         log: &mut Log,
     ) -> Result<(), ModelError>;
 
+    /// The model's own state beyond its variables (a sensor's delay line), as numbers: what
+    /// `fmi2SerializeFMUstate` writes besides the values. None by default.
+    fn internal_state(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// Restores what [`internal_state`](Model::internal_state) gave, on a model configured
+    /// from the same values; an error refuses the state and changes nothing.
+    fn restore_internal_state(&mut self, numbers: &[f64]) -> Result<(), String> {
+        if numbers.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} numbers of internal state, and this model keeps none",
+                numbers.len()
+            ))
+        }
+    }
+
     /// The largest communication step the model accepts (a step that would take hours to
     /// compute is refused instead of hanging the importer).
     fn max_step_size(&self) -> f64 {

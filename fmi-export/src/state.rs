@@ -1,14 +1,15 @@
 //! FMU states (`fmi2GetFMUstate` and friends) and their byte serialization.
 //!
 //! A serialized state is `MAGIC`, the GUID, the phase and times, the three value arrays,
-//! the input derivatives and a SHA-256 checksum of all that; deserializing checks every length before reading,
+//! the input derivatives, the model's internal state ([`Model::internal_state`]) and a
+//! SHA-256 checksum of all that; deserializing checks every length before reading,
 //! so a truncated, corrupted or foreign blob is refused rather than read out of bounds.
 
 use crate::Model;
 use crate::instance::{Core, Instance, Phase};
 use sha2::{Digest, Sha256};
 
-const MAGIC: &[u8; 8] = b"RCFMUST2";
+const MAGIC: &[u8; 8] = b"RCFMUST3";
 const CHECKSUM_LEN: usize = 32;
 
 /// A saved FMU state, handed to the importer as an opaque pointer.
@@ -40,9 +41,19 @@ pub(crate) fn serialize<M: Model>(instance: &Instance<M>, core: &Core<M>) -> Vec
     for x in &core.values.input_rates {
         out.extend_from_slice(&x.to_le_bytes());
     }
+    let internal = internal_state(core);
+    out.extend_from_slice(&(internal.len() as u32).to_le_bytes());
+    for x in &internal {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
     let checksum = Sha256::digest(&out);
     out.extend_from_slice(&checksum);
     out
+}
+
+/// The model's internal state (none before initialization ends).
+fn internal_state<M: Model>(core: &Core<M>) -> Vec<f64> {
+    core.model.as_ref().map_or_else(Vec::new, M::internal_state)
 }
 
 pub(crate) fn serialized_size<M: Model>(instance: &Instance<M>, core: &Core<M>) -> usize {
@@ -60,6 +71,8 @@ pub(crate) fn serialized_size<M: Model>(instance: &Instance<M>, core: &Core<M>) 
         + 4
         + core.values.booleans.len()
         + 8 * core.values.input_rates.len()
+        + 4
+        + 8 * internal_state(core).len()
         + CHECKSUM_LEN
 }
 
@@ -173,6 +186,17 @@ pub(crate) fn deserialize<M: Model>(
             return Err("an input derivative in the state is not finite".to_owned());
         }
     }
+    let n_internal = r.u32("internal state length")? as usize;
+    let internal_bytes = r.take(
+        n_internal
+            .checked_mul(8)
+            .ok_or("internal state length overflows")?,
+        "internal state",
+    )?;
+    let internal: Vec<f64> = internal_bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+        .collect();
     if r.at != body.len() {
         return Err(format!(
             "{} unexpected bytes after the values",
@@ -198,6 +222,16 @@ pub(crate) fn deserialize<M: Model>(
         inputs_unchecked: true,
     };
     instance.rebuild_model(&mut core)?;
+    match core.model.as_mut() {
+        Some(model) => model.restore_internal_state(&internal)?,
+        None if !internal.is_empty() => {
+            return Err(format!(
+                "{} numbers of internal state in a state taken before initialization ended",
+                internal.len()
+            ));
+        }
+        None => {}
+    }
     Ok(core)
 }
 

@@ -5,6 +5,7 @@
 use contact_physics::arm::ArmParams;
 use contact_physics::controller::{ControllerParams, ForceRateFilter, ForceRateSource, Gains};
 use contact_physics::double_s::{DoubleS, DoubleSLimits};
+use contact_physics::signal::hold::SampleClock;
 use contact_physics::torque_model::ControllerPoint;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
@@ -97,6 +98,12 @@ fmi_export::declare_variables! {
             .describe("Torque model: d tau2 / d fy").depends_on(ALL_INPUTS).on_demand(),
         DTAU2_DT = Variable::real("dtau2.dt", Output, Continuous, 0.0).unit("N.m/s")
             .describe("Torque model: d tau2 / d t").depends_on(ALL_INPUTS).on_demand(),
+        SAMPLE_TAU1 = Variable::real("sample.tau1", Local, Discrete, 0.0).unit("N.m")
+            .describe("Sampled controller: joint 1 torque held since the last sample"),
+        SAMPLE_TAU2 = Variable::real("sample.tau2", Local, Discrete, 0.0).unit("N.m")
+            .describe("Sampled controller: joint 2 torque held since the last sample"),
+        SAMPLE_NEXT = Variable::real("sample.next", Local, Discrete, 0.0)
+            .describe("Sampled controller: index k of the next sample instant k * sample.period"),
         FILTER_STATE = Variable::real("forceRate.filterState", Local, Continuous, 0.0).unit("N")
             .describe("Memory of the low-pass filter of the measured force (forceRate.source = 1)"),
         GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, 1e3).unit("1/s2").min(0.0)
@@ -142,6 +149,8 @@ fmi_export::declare_variables! {
         MODEL_G = Variable::real("model.g", Parameter, Fixed, 9.81).unit("m/s2").describe("Controller model: gravity along -y"),
         MODEL_TOOL_MASS = Variable::real("model.toolMass", Parameter, Fixed, 0.1).unit("kg").min(0.0)
             .describe("Controller model: tool mass, lumped at the wrist"),
+        SAMPLE_PERIOD = Variable::real("sample.period", Parameter, Fixed, 0.0).unit("s").min(0.0)
+            .describe("Sample period of a digital controller: the torques are computed at the instants k * sample.period from the inputs of the communication point and held in between, and torqueModel.valid is false (a held torque has no sensitivities); 0 = continuous. Exact when the communication step divides it"),
         LIMITS_TAU1 = Variable::real("limits.tau1", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Torque limit |tau1| of the command (0 = no limit)"),
         LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
@@ -166,6 +175,8 @@ fmi_export::declare_variables! {
 pub struct Controller {
     params: ControllerParams,
     reference: DoubleS,
+    /// The sample clock of a digital controller (`sample.period` > 0).
+    clock: Option<SampleClock>,
     /// Whether the last evaluation was singular, so the warning is given once per entry.
     was_singular: bool,
 }
@@ -248,15 +259,20 @@ impl Model for Controller {
         };
         let reference = DoubleS::plan(v[TRAJ_Y0], v[TRAJ_Y1], 0.0, 0.0, limits, v[TRAJ_T_START])
             .map_err(|e| ModelError(format!("infeasible tangential trajectory: {e}")))?;
+        let period = v[SAMPLE_PERIOD];
         Ok(Controller {
             params,
             reference,
+            clock: (period > 0.0).then_some(SampleClock { period }),
             was_singular: false,
         })
     }
 
-    fn start(&mut self, v: &mut Values, _time: f64) {
+    fn start(&mut self, v: &mut Values, time: f64) {
         v[FILTER_STATE] = ForceRateFilter::new(v[FORCE_FX]).state;
+        v[SAMPLE_NEXT] = self.clock.map_or(0.0, |c| c.first_index_from(time) as f64);
+        v[SAMPLE_TAU1] = 0.0;
+        v[SAMPLE_TAU2] = 0.0;
     }
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, log: &mut Log) {
@@ -268,10 +284,18 @@ impl Model for Controller {
                 self.params.dls_threshold, point.q.x, point.q.y, self.params.dls_lambda
             ));
         }
-        v[TORQUE_MODEL_VALID] = true;
         self.was_singular = out.singular;
-        v[TAU1] = out.tau.x;
-        v[TAU2] = out.tau.y;
+        // A digital controller outputs the torque of its last sample (this instant's, if
+        // one is due now, from these inputs).
+        let tau = match self.clock {
+            Some(clock) if !clock.is_due(v[SAMPLE_NEXT], time) => {
+                Vector2::new(v[SAMPLE_TAU1], v[SAMPLE_TAU2])
+            }
+            _ => out.tau,
+        };
+        v[TORQUE_MODEL_VALID] = self.clock.is_none();
+        v[TAU1] = tau.x;
+        v[TAU2] = tau.y;
         v[REF_X] = self.params.wall_x;
         v[REF_Y] = point.reference.position;
         v[REF_VY] = point.reference.velocity;
@@ -316,10 +340,22 @@ impl Model for Controller {
     fn do_step(
         &mut self,
         v: &mut Values,
-        _time: f64,
+        time: f64,
         step: f64,
         _log: &mut Log,
     ) -> Result<(), ModelError> {
+        if let Some(clock) = self.clock {
+            // The samples of [time, time + step) see the inputs held over the step, so the
+            // last of them alone sets the torque held after it.
+            let next = v[SAMPLE_NEXT];
+            if let Some(last) = clock.last_index_before(time + step).filter(|&k| k >= next) {
+                let at = clock.instant(last).max(time);
+                let tau = self.params.control_at(&self.point(v, at)).tau;
+                v[SAMPLE_TAU1] = tau.x;
+                v[SAMPLE_TAU2] = tau.y;
+                v[SAMPLE_NEXT] = last + 1.0;
+            }
+        }
         let mut filter = ForceRateFilter {
             state: v[FILTER_STATE],
         };

@@ -13,6 +13,8 @@ use contact_physics::plant::{
     ToolKind, ToolParams, substep_count,
 };
 use contact_physics::resting::ContactPhase;
+use contact_physics::signal::lag::FirstOrderLag;
+use contact_physics::signal::sensor::{SampledSensor, SensorChain};
 use contact_physics::torque_model::TorqueModel;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
@@ -22,6 +24,9 @@ use nalgebra::Vector2;
 /// Largest number of RK4 substeps one communication step may take: a bigger step is
 /// refused instead of computing for minutes inside the importer.
 const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
+
+/// Largest number of force-sensor samples one communication step may take.
+const MAX_SENSOR_SAMPLES_PER_STEP: f64 = 1e6;
 
 /// What `sensor.fx` reads: the held contact force or the law (friction does not enter).
 const SENSOR_FX_DEPENDS: &[&str] = &[
@@ -226,6 +231,18 @@ fmi_export::declare_variables! {
             .describe("Actuator limit |tau1| (0 = no limit)"),
         LIMITS_TAU2 = Variable::real("limits.tau2", Parameter, Fixed, 0.0).unit("N.m").min(0.0).infinite_allowed()
             .describe("Actuator limit |tau2| (0 = no limit)"),
+        SENSOR_BIAS_FX = Variable::real("sensor.bias.fx", Parameter, Fixed, 0.0).unit("N")
+            .describe("Force sensor: constant offset added to sensor.fx"),
+        SENSOR_BIAS_FY = Variable::real("sensor.bias.fy", Parameter, Fixed, 0.0).unit("N")
+            .describe("Force sensor: constant offset added to sensor.fy"),
+        SENSOR_PERIOD = Variable::real("sensor.period", Parameter, Fixed, 1e-4).unit("s").positive()
+            .describe("Force sensor: sample period of a sampled sensor (used while sensor.noise.std, sensor.filter.tau or sensor.delay is set; the ideal sensor reads continuously)"),
+        SENSOR_NOISE_STD = Variable::real("sensor.noise.std", Parameter, Fixed, 0.0).unit("N").min(0.0)
+            .describe("Force sensor: standard deviation of the white noise added to each sample of each axis (seeded by sensor.noise.seed; a pure function of the seed and the sample's instant)"),
+        SENSOR_FILTER_TAU = Variable::real("sensor.filter.tau", Parameter, Fixed, 0.0).unit("s").min(0.0)
+            .describe("Force sensor: time constant of its first-order low-pass filter (0 = none), exact for the samples joined by straight lines"),
+        SENSOR_DELAY = Variable::real("sensor.delay", Parameter, Fixed, 0.0).unit("s").min(0.0)
+            .describe("Force sensor: transport delay (0 = none); a fraction of sensor.period interpolates linearly between the samples around it"),
         SOLVER_MAX_STEP = Variable::real("solver.maxStep", Parameter, Fixed, 1e-5).unit("s").positive()
             .describe("Longest RK4 substep inside a communication step with every input held"),
         SOLVER_MIN_DWELL = Variable::real("solver.minDwell", Parameter, Fixed, DEFAULT_MIN_DWELL).unit("s").min(0.0)
@@ -240,6 +257,8 @@ fmi_export::declare_variables! {
             .describe("End-effector"),
         SENSOR_LOCATION = Variable::integer("sensor.location", Parameter, Fixed, 0).choice::<SensorLocation>()
             .describe("Force sensor location"),
+        SENSOR_NOISE_SEED = Variable::integer("sensor.noise.seed", Parameter, Fixed, 1).min(0.0)
+            .describe("Force sensor: seed of the noise (same seed, same numbers)"),
         EVENT_ONSETS = Variable::integer("event.onsets", Output, Discrete, 0)
             .describe("Contact onsets located so far (delta rising through 0 inside a step with law.valid)")
             .depends_on_nothing(),
@@ -286,6 +305,9 @@ pub struct Robot {
     /// the tip before and the sensor after setting the contact force, and only the second
     /// read depends on the new input.
     observed: Option<(PlantState, PlantObservation)>,
+    /// The sampled force sensor, when noise, a filter or a delay is set: its state is this
+    /// model's internal state.
+    sensor: Option<SampledSensor>,
 }
 
 impl Robot {
@@ -385,6 +407,7 @@ fn drive_of(v: &Values, time: f64) -> Drive {
         start: time,
         law,
         torque,
+        measured: None,
     }
 }
 
@@ -479,9 +502,26 @@ impl Model for Robot {
             },
             torque_limits: Vector2::new(v[LIMITS_TAU1], v[LIMITS_TAU2]),
             sensor_location: v.choice::<SensorLocation>(SENSOR_LOCATION)?,
+            sensor_bias: Vector2::new(v[SENSOR_BIAS_FX], v[SENSOR_BIAS_FY]),
             rest_time: v[CONTACT_REST_TIME],
         };
         params.validate().map_err(|e| ModelError(e.to_string()))?;
+        let chain = SensorChain {
+            period: v[SENSOR_PERIOD],
+            noise_std: v[SENSOR_NOISE_STD],
+            seed: u64::try_from(v[SENSOR_NOISE_SEED]).unwrap_or(0),
+            filter: FirstOrderLag {
+                time_constant: v[SENSOR_FILTER_TAU],
+            },
+            delay_samples: SensorChain::delay_samples(v[SENSOR_DELAY], v[SENSOR_PERIOD]).map_err(
+                |rule| {
+                    ModelError(format!(
+                        "parameter `sensor.delay` = {}: {rule}",
+                        v[SENSOR_DELAY]
+                    ))
+                },
+            )?,
+        };
         // solver.* and contact.restTime have bounds only, which the layer checked.
         Ok(Robot {
             params,
@@ -489,6 +529,8 @@ impl Model for Robot {
             tolerance: v[SOLVER_TOLERANCE],
             min_dwell: v[SOLVER_MIN_DWELL],
             observed: None,
+            // Started at the start time by `start`.
+            sensor: chain.is_sampled().then(|| SampledSensor::new(chain, 0.0)),
         })
     }
 
@@ -510,6 +552,9 @@ impl Model for Robot {
         v[EVENT_FIRST_ONSET] = time;
         v[EVENT_LAST_ONSET] = time;
         v[EVENT_LAST_LIFT_OFF] = time;
+        if let Some(sensor) = &mut self.sensor {
+            *sensor = SampledSensor::new(*sensor.chain(), time);
+        }
     }
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {
@@ -518,12 +563,24 @@ impl Model for Robot {
         let p = &self.params;
         // With a model valid the measured force and the applied torque are those of the
         // models at this state: no master's lag reaches them.
-        let (sensor, commanded) = if drive.law.is_some() || drive.torque.is_some() {
-            let u = p.driven_inputs(time, &state, &drive, mode_of(v[SOLVER_MODE]));
+        let mode = mode_of(v[SOLVER_MODE]);
+        let (mut sensor, mut commanded) = if drive.law.is_some() || drive.torque.is_some() {
+            let u = p.driven_inputs(time, &state, &drive, mode);
             (u.sensor, u.inputs.tau)
         } else {
             (p.sensor_force(&state, drive.held.contact), drive.held.tau)
         };
+        if let Some(sampled) = &self.sensor {
+            let reading = Vector2::from(sampled.reading(time, sensor.into()));
+            if drive.torque.is_some() {
+                let measured = Drive {
+                    measured: Some(reading),
+                    ..drive
+                };
+                commanded = p.driven_inputs(time, &state, &measured, mode).inputs.tau;
+            }
+            sensor = reading;
+        }
         let observation = match self.observed {
             Some((seen, observation)) if seen == state => observation,
             _ => {
@@ -554,9 +611,117 @@ impl Model for Robot {
         _log: &mut Log,
     ) -> Result<(), ModelError> {
         let drive = drive_of(v, time);
+        if self.sensor.is_some() {
+            return self.sampled_step(v, time, step, drive);
+        }
         if !drive.is_held() {
             return self.driven_step(v, time, step, &drive);
         }
+        self.held_step(v, step, &drive)
+    }
+
+    fn max_step_size(&self) -> f64 {
+        // The bound of the held-input path; the driven one's cost follows the physics,
+        // not the step. A sampled sensor takes each of its samples.
+        let held = self.max_substep * MAX_SUBSTEPS_PER_STEP;
+        match &self.sensor {
+            Some(sensor) => held.min(sensor.chain().period * MAX_SENSOR_SAMPLES_PER_STEP),
+            None => held,
+        }
+    }
+
+    fn equations_html() -> &'static str {
+        include_str!("equations.html")
+    }
+
+    fn internal_state(&self) -> Vec<f64> {
+        self.sensor
+            .as_ref()
+            .map_or_else(Vec::new, SampledSensor::state)
+    }
+
+    fn restore_internal_state(&mut self, numbers: &[f64]) -> Result<(), String> {
+        match &mut self.sensor {
+            Some(sensor) => {
+                let mut restored = sensor.clone();
+                restored.restore(numbers)?;
+                *sensor = restored;
+                Ok(())
+            }
+            None if numbers.is_empty() => Ok(()),
+            None => Err(format!(
+                "{} numbers of sensor state, and this robot's sensor is ideal (not sampled)",
+                numbers.len()
+            )),
+        }
+    }
+}
+
+impl Robot {
+    /// A step with the sensor sampled: the step cut at the sample instants, each sample
+    /// taken from the state and inputs of its instant, the torque model (if any) reading
+    /// the held sample over each piece. Written to `v` only once the whole step is good.
+    fn sampled_step(
+        &mut self,
+        v: &mut Values,
+        time: f64,
+        step: f64,
+        drive: Drive,
+    ) -> Result<(), ModelError> {
+        let Some(mut sensor) = self.sensor.clone() else {
+            return Err(ModelError("internal: no sampled sensor".into()));
+        };
+        let mut values = v.clone();
+        let end = time + step;
+        // A sample closer to the step's end than this is the next step's first.
+        let slack = 1e-9 * sensor.chain().period;
+        let mut t = time;
+        loop {
+            while sensor.is_due(t) {
+                let force = self.true_sensor_force(&values, t, &drive);
+                sensor.take(force.into());
+            }
+            let next = sensor.next_instant();
+            let until = if next < end - slack { next } else { end };
+            if until <= t {
+                return Err(ModelError(format!(
+                    "sensor.period = {} s is too short to count its samples at t = {t} s (the sample instants no longer advance in double precision)",
+                    sensor.chain().period
+                )));
+            }
+            let piece = Drive {
+                measured: drive.torque.is_some().then(|| Vector2::from(sensor.held())),
+                ..drive
+            };
+            if piece.is_held() {
+                self.held_step(&mut values, until - t, &piece)?;
+            } else {
+                self.driven_step(&mut values, t, until - t, &piece)?;
+            }
+            if until == end {
+                break;
+            }
+            t = until;
+        }
+        *v = values;
+        self.sensor = Some(sensor);
+        Ok(())
+    }
+
+    /// What an ideal sensor reads at `time` in the state `v` holds.
+    fn true_sensor_force(&self, v: &Values, time: f64, drive: &Drive) -> Vector2<f64> {
+        let state = state_of(v);
+        if drive.law.is_some() || !drive.is_held() {
+            self.params
+                .driven_inputs(time, &state, drive, mode_of(v[SOLVER_MODE]))
+                .sensor
+        } else {
+            self.params.sensor_force(&state, drive.held.contact)
+        }
+    }
+
+    /// A step with every input held: fixed RK4 substeps.
+    fn held_step(&mut self, v: &mut Values, step: f64, drive: &Drive) -> Result<(), ModelError> {
         let mut state = state_of(v);
         let inputs = drive.held;
         // The outputs read before this step were computed at this very state: their sines
@@ -590,18 +755,6 @@ impl Model for Robot {
         Ok(())
     }
 
-    fn max_step_size(&self) -> f64 {
-        // The bound of the held-input path; the driven one's cost follows the physics,
-        // not the step.
-        self.max_substep * MAX_SUBSTEPS_PER_STEP
-    }
-
-    fn equations_html() -> &'static str {
-        include_str!("equations.html")
-    }
-}
-
-impl Robot {
     /// A step with inputs that are not held: the interface models of MODEL.md §11.3 or
     /// inputs extrapolated with their derivatives, under error control, every contact
     /// onset and lift-off located. The new state is written only once it is complete.

@@ -36,6 +36,9 @@ pub struct Drive {
     pub law: Option<NormalLaw>,
     /// The controller's torque model, replacing `tau<i>` when given.
     pub torque: Option<TorqueModel>,
+    /// The reading the torque model takes instead of the force at the plant's state, when
+    /// the sensor is sampled and holds it over the interval (see `signal::sensor`).
+    pub measured: Option<Vector2<f64>>,
 }
 
 /// The contact onsets and lift-offs an integration located (the robot's `event.*`
@@ -110,7 +113,7 @@ impl Drive {
         };
         let sensor = params.sensor_force(state, force);
         let tau = match &self.torque {
-            Some(model) => model.torque(state.q, state.qd, sensor, t),
+            Some(model) => model.torque(state.q, state.qd, self.measured.unwrap_or(sensor), t),
             None => self.held.tau + self.rates.tau * dt,
         };
         DrivenInputs {
@@ -401,6 +404,7 @@ mod tests {
                 start: 0.0,
                 law: None,
                 torque: None,
+                measured: None,
             };
             assert!(!drive.is_held());
             let mut driven = moving();

@@ -197,6 +197,8 @@ pub struct PlantParams {
     pub torque_limits: Vector2<f64>,
     /// Force sensor location (`sensor.location`).
     pub sensor_location: SensorLocation,
+    /// The sensor's constant offset, added to every reading (`sensor.bias.fx`, `.fy`, N).
+    pub sensor_bias: Vector2<f64>,
     /// An impact whose contact would last less than this comes to rest on the surface
     /// where the free and the contact dynamics both press the tip on (`contact.restTime`,
     /// s; 0 never, see [`crate::resting`]). Only the driven steps with a normal law
@@ -362,12 +364,13 @@ impl PlantParams {
     /// Measured interaction force f (the force the robot applies on the environment)
     /// given the contact force F on the tool, at the configured sensor location.
     pub fn sensor_force(&self, state: &PlantState, contact: Vector2<f64>) -> Vector2<f64> {
-        match (self.sensor_location, self.tool.kind.is_compliant()) {
+        let force = match (self.sensor_location, self.tool.kind.is_compliant()) {
             (SensorLocation::Wrist, true) => {
                 Vector2::new(self.tool.element_force(state.s, state.sd), -contact.y)
             }
             (SensorLocation::Tip, _) | (SensorLocation::Wrist, false) => -contact,
-        }
+        };
+        force + self.sensor_bias
     }
 
     /// Tip position and velocity and the plant's kinetic and potential energy at once (one

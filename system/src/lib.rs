@@ -15,7 +15,7 @@ pub use connection::{Affine, Connection};
 pub use fmus::{FMUS, FmuEntry, Role, fmu, paper_fmus};
 pub use scenarios::{
     Disturbance, Family, Gains, SCENARIOS, Scenario, Setting, Settings, Tool, ToolKind, Wall,
-    scenario,
+    WallPosition, scenario,
 };
 pub use value::{ParseError, Type, Value};
 

@@ -51,6 +51,23 @@ pub enum Wall {
     KelvinVoigt { k: f64, d: f64 },
 }
 
+/// Where the wall is, and where the controller believes it is (its `wall.x`, the desired
+/// normal position): the two differ in a study of a mis-estimated wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallPosition {
+    /// The environment's `wall.x` (m).
+    pub x: f64,
+    /// The controller's `wall.x` (m).
+    pub estimate: f64,
+}
+
+impl WallPosition {
+    /// The controller's error: estimate − actual (m).
+    pub fn error(&self) -> f64 {
+        self.estimate - self.x
+    }
+}
+
 /// The moving wall of the variable family (MODEL.md §3.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disturbance {
@@ -121,14 +138,15 @@ pub struct Scenario {
     pub family: Family,
     pub stop_time: f64,
     pub wall: Wall,
+    pub wall_position: WallPosition,
     /// None: the wall stands still (`disturbance.enabled` false).
     pub disturbance: Option<Disturbance>,
     pub gains: Gains,
     pub tool: Tool,
 }
 
-/// The most settings a scenario has (wall 3, disturbance 6, gains 4, tool 3).
-const MAX_SETTINGS: usize = 16;
+/// The most settings a scenario has (wall 3, its position 2, disturbance 6, gains 4, tool 3).
+const MAX_SETTINGS: usize = 18;
 
 /// A scenario's settings, held in place: readers of a scenario in an allocation-free loop
 /// (benchmarks/tests/no_allocation.rs) get them without touching the heap.
@@ -175,7 +193,7 @@ impl Scenario {
     }
 
     /// The parameter settings the scenario's blocks make, in the order the parameter sets
-    /// (`.ssv`) list them: wall, disturbance, gains, tool.
+    /// (`.ssv`) list them: wall, its position, disturbance, gains, tool.
     pub fn settings(&self) -> Settings {
         let mut s = Settings {
             items: [boolean("", "", false); MAX_SETTINGS],
@@ -188,6 +206,8 @@ impl Scenario {
                 s.push(real("environment", "wall.d", d));
             }
         }
+        s.push(real("environment", "wall.x", self.wall_position.x));
+        s.push(real("controller", "wall.x", self.wall_position.estimate));
         match self.disturbance {
             None => s.push(boolean("environment", "disturbance.enabled", false)),
             Some(d) => {
@@ -223,6 +243,12 @@ impl Scenario {
 /// The Kelvin-Voigt wall of Table III, shared by every scenario.
 const KELVIN_VOIGT: Wall = Wall::KelvinVoigt { k: 1e6, d: 1e2 };
 
+/// The wall of Table III at x = 0.5 m, known to the controller.
+const PAPER_WALL_POSITION: WallPosition = WallPosition {
+    x: 0.5,
+    estimate: 0.5,
+};
+
 /// The moving wall of the variable family.
 const DISTURBANCE: Disturbance = Disturbance {
     a: 10.0,
@@ -254,6 +280,7 @@ const fn fixed(name: &'static str, tool: Tool) -> Scenario {
         family: Family::Fixed,
         stop_time: 2.0,
         wall: KELVIN_VOIGT,
+        wall_position: PAPER_WALL_POSITION,
         disturbance: None,
         gains: FIXED_GAINS,
         tool,
@@ -266,6 +293,7 @@ const fn variable(name: &'static str, family: Family, gains: Gains, tool: Tool) 
         family,
         stop_time: 22.5,
         wall: KELVIN_VOIGT,
+        wall_position: PAPER_WALL_POSITION,
         disturbance: Some(DISTURBANCE),
         gains,
         tool,
@@ -322,9 +350,9 @@ pub fn scenario(name: &str) -> Option<&'static Scenario> {
 mod tests {
     use super::*;
 
-    /// Every scenario's flattened settings, as they were when each scenario listed its
-    /// settings by hand (and as the committed `.ssv` files of dist/robot-contact.ssp hold
-    /// them): building scenarios from blocks changed no value, name or order.
+    /// Every scenario's flattened settings, written out by hand (as the `.ssv` files of
+    /// dist/robot-contact.ssp hold them): the blocks give exactly these names, values and
+    /// order.
     const EXPECTED: &str = include_str!("scenarios.expected");
 
     fn listing() -> String {

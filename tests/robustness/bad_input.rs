@@ -1492,6 +1492,10 @@ fn well_formed_states_with_bad_content() {
         let mut b = good.clone();
         b.values.booleans.clear();
         refuse(&b, "Boolean values:");
+        // Internal state for a model that keeps none (no sampled sensor here).
+        let mut b = good.clone();
+        b.internal = vec![1.0, 2.0];
+        refuse(&b, "2 numbers of");
         // A parameter the model refuses, in a running state (its model is rebuilt).
         let p = fmu.tweakable_parameter().0;
         let mut b = good.clone();
@@ -1519,6 +1523,65 @@ fn well_formed_states_with_bad_content() {
         let s = inst.doStep(t, 1e-3, 1);
         assert!(matches!(s, S::Ok | S::Discard), "{}: {s:?}", fmu.id);
         no_nan_outputs(&inst, &format!("{}: after a step from NaN states", fmu.id));
+    }
+}
+
+/// The robot's sampled sensor keeps its state beside the values: a blob whose sensor state
+/// is malformed is refused, naming it, the instance unchanged.
+#[test]
+fn a_malformed_sensor_state_is_refused() {
+    let fmu = Fmu::open("robot");
+    let inst = fmu.instantiate("sensor blobs");
+    assert_eq!(inst.setupExperiment(None, 0.0, None), S::Ok);
+    assert_eq!(inst.set_real("sensor.delay", 3e-4), S::Ok);
+    assert_eq!(inst.set_real("sensor.noise.std", 0.1), S::Ok);
+    assert_eq!(inst.enterInitializationMode(), S::Ok);
+    assert_eq!(inst.exitInitializationMode(), S::Ok);
+    inst.run(0.0, &fmu_tests::STEPS[..3], 0.0);
+    let good = blob::parse(&inst.state_bytes()).expect("a state");
+    assert!(
+        !good.internal.is_empty(),
+        "the sensor's state is serialized"
+    );
+    let before = inst.state_bytes();
+    let line = 3 + 2 * 4;
+    for (internal, needle) in [
+        (vec![], "is empty"),
+        (
+            [vec![-1.0], good.internal[1..].to_vec()].concat(),
+            "no valid sample index",
+        ),
+        (
+            good.internal[..good.internal.len() - 1].to_vec(),
+            "odd number",
+        ),
+        (
+            [good.internal.clone(), vec![0.0; 2]].concat(),
+            "more samples",
+        ),
+        (
+            good.internal
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| if k == line - 1 { f64::NAN } else { x })
+                .collect(),
+            "non-finite",
+        ),
+    ] {
+        let mut b = good.clone();
+        b.internal = internal;
+        let mut state = std::ptr::null_mut();
+        assert_refused(
+            inst.deSerializeFMUstate(&b.encode(), &mut state),
+            &inst.log,
+            &[
+                "serialized state refused",
+                "force sensor's saved state",
+                needle,
+            ],
+        );
+        assert!(state.is_null());
+        assert_eq!(inst.state_bytes(), before, "{needle}");
     }
 }
 

@@ -1,56 +1,48 @@
-//! A sampled controller: its output computed at the instants `k · period` and held in
-//! between, as a digital controller's zero-order hold does.
+//! The sample clock of a digital controller: its output computed at the instants
+//! `k · period` and held in between, as a zero-order hold does.
+//!
+//! The clock itself keeps nothing: the index of the next sample and the held value live in
+//! the FMU's values, so they are saved, restored and serialized with them.
 
-use super::grid_index;
+use super::{GRID_SLACK, grid_index};
 
-/// A zero-order hold of period `period` (s; 0: continuous, computed at every call).
+/// A sample clock of period `period` (s, > 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ZeroOrderHold<T> {
+pub struct SampleClock {
     pub period: f64,
-    /// The grid interval of the last sample and the value held since.
-    last: Option<(u64, T)>,
 }
 
-impl<T: Copy> ZeroOrderHold<T> {
-    pub fn new(period: f64) -> Self {
-        ZeroOrderHold { period, last: None }
+impl SampleClock {
+    /// The instant of sample `k` (an index kept as a Real, exact below 2^53).
+    pub fn instant(&self, k: f64) -> f64 {
+        k * self.period
     }
 
-    /// The value at `time`: `compute()` when a sample instant has been reached since the
-    /// last sample (or always, when continuous), else the held one.
-    pub fn at(&mut self, time: f64, compute: impl FnOnce() -> T) -> T {
-        if self.period == 0.0 {
-            let value = compute();
-            self.last = Some((0, value));
-            return value;
-        }
+    /// How close to an instant a time counts as on it.
+    pub fn slack(&self) -> f64 {
+        GRID_SLACK * self.period
+    }
+
+    /// The index of the first sample at or after `time`.
+    pub fn first_index_from(&self, time: f64) -> u64 {
         let k = grid_index(time, self.period);
-        match self.last {
-            Some((held_k, value)) if held_k == k => value,
-            _ => {
-                let value = compute();
-                self.last = Some((k, value));
-                value
-            }
+        if self.instant(k as f64) < time - self.slack() {
+            k + 1
+        } else {
+            k
         }
     }
 
-    /// Whether the value at `time` would be a new sample.
-    pub fn is_due(&self, time: f64) -> bool {
-        self.period == 0.0
-            || self
-                .last
-                .is_none_or(|(k, _)| k != grid_index(time, self.period))
+    /// The index of the last sample before `end` (an instant within the slack of `end`
+    /// belongs to the next step), if any is at or after 0.
+    pub fn last_index_before(&self, end: f64) -> Option<f64> {
+        let k = (end / self.period - GRID_SLACK).ceil() - 1.0;
+        (k >= 0.0).then_some(k)
     }
 
-    /// The sample kept (what an FMU state must keep): its grid interval and value.
-    pub fn held(&self) -> Option<(u64, T)> {
-        self.last
-    }
-
-    /// Restores a kept sample.
-    pub fn restore(&mut self, held: Option<(u64, T)>) {
-        self.last = held;
+    /// Whether sample `next` is due at `time` (on or past its instant).
+    pub fn is_due(&self, next: f64, time: f64) -> bool {
+        self.instant(next) <= time + self.slack()
     }
 }
 
@@ -59,48 +51,25 @@ mod tests {
     use super::*;
 
     #[test]
-    fn held_between_samples_and_new_at_each_whatever_the_call_grid() {
-        for step in [1e-4, 2.5e-4, 1e-3] {
-            let mut hold = ZeroOrderHold::new(2e-3);
-            let mut calls = 0;
-            let mut t = 0.0;
-            while t < 2e-2 - 1e-12 {
-                let v = hold.at(t, || {
-                    calls += 1;
-                    t
-                });
-                // The value is the input at the first call in the current interval, which
-                // is its instant since every call grid here divides the period.
-                let instant = (t / 2e-3 + 1e-9).floor() * 2e-3;
-                assert!((v - instant).abs() < 1e-12, "step {step} t {t}: held {v}");
-                t += step;
-            }
-            assert_eq!(calls, 10, "step {step}");
-        }
-    }
-
-    #[test]
-    fn continuous_computes_every_time() {
-        let mut hold = ZeroOrderHold::new(0.0);
-        let mut calls = 0;
-        for n in 0..5 {
-            hold.at(n as f64 * 1e-3, || {
-                calls += 1;
-            });
-        }
-        assert_eq!(calls, 5);
-        assert!(hold.is_due(1.0));
-    }
-
-    #[test]
-    fn restore_of_a_kept_sample_holds_it_again() {
-        let mut hold = ZeroOrderHold::new(1e-2);
-        hold.at(0.0, || 5.0);
-        let kept = hold.held();
-        hold.at(0.015, || 7.0);
-        hold.restore(kept);
-        assert!(!hold.is_due(0.009));
-        assert_eq!(hold.at(0.009, || 9.0), 5.0);
-        assert!(hold.is_due(0.01));
+    fn instants_and_due_samples() {
+        let clock = SampleClock { period: 2e-3 };
+        assert_eq!(clock.first_index_from(0.0), 0);
+        assert_eq!(clock.first_index_from(1e-3), 1);
+        assert_eq!(clock.first_index_from(4e-3), 2);
+        // A time a rounding short of an instant is on it.
+        let t: f64 = (0..10).map(|_| 6e-4).sum();
+        assert!(t < 6e-3);
+        assert_eq!(clock.first_index_from(t), 3);
+        assert!(clock.is_due(3.0, t));
+        assert!(!clock.is_due(4.0, t));
+        assert_eq!(clock.instant(3.0), 6e-3);
+        assert_eq!(clock.last_index_before(5e-3), Some(2.0));
+        assert_eq!(
+            clock.last_index_before(t),
+            Some(2.0),
+            "6 ms is the next step's"
+        );
+        assert_eq!(clock.last_index_before(6.1e-3), Some(3.0));
+        assert_eq!(clock.last_index_before(0.0), None);
     }
 }

@@ -5,10 +5,10 @@
 //! change with the step a master picks, and each keeps its state in plain values that an
 //! FMU can save, restore and serialize.
 
-pub mod delay;
 pub mod hold;
 pub mod lag;
 pub mod noise;
+pub mod sensor;
 
 /// How far below a grid instant a time may fall and still count as on it: masters compute
 /// communication points as `n · h` or by accumulation, so a point meant to land on a grid

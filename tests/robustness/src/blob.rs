@@ -3,7 +3,8 @@
 //! `MAGIC`, the GUID (u32 length and bytes), the phase byte, time, start time and last
 //! successful time (f64), a stop-time flag and value, the Real, Integer and Boolean values
 //! (each a u32 count and the values), the input derivatives (one f64 per Real, no count),
-//! and a SHA-256 of all that. Everything little-endian.
+//! the model's internal state (a u32 count and f64s) and a SHA-256 of all that. Everything
+//! little-endian.
 //!
 //! The tests use it to compare instances by their complete state, to read the life-cycle
 //! state and the time an instance is in, and to craft blobs that are well formed (their
@@ -12,7 +13,7 @@
 use fmi_export::Values;
 use sha2::{Digest, Sha256};
 
-pub const MAGIC: &[u8; 8] = b"RCFMUST2";
+pub const MAGIC: &[u8; 8] = b"RCFMUST3";
 const CHECKSUM_LEN: usize = 32;
 
 /// The phase bytes of `fmi_export::Phase`, in declaration order.
@@ -52,6 +53,8 @@ pub struct Blob {
     /// The stop time as stored (0 when there is none).
     pub stop: f64,
     pub values: Values,
+    /// The model's own state beyond its values (the robot's sampled sensor).
+    pub internal: Vec<f64>,
 }
 
 impl Blob {
@@ -82,6 +85,10 @@ impl Blob {
         out.extend_from_slice(&(self.values.booleans.len() as u32).to_le_bytes());
         out.extend(self.values.booleans.iter().map(|&b| u8::from(b)));
         for x in &self.values.input_rates {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        out.extend_from_slice(&(self.internal.len() as u32).to_le_bytes());
+        for x in &self.internal {
             out.extend_from_slice(&x.to_le_bytes());
         }
         seal(out)
@@ -168,6 +175,8 @@ pub fn parse(bytes: &[u8]) -> Option<Blob> {
     let input_rates = (0..reals.len())
         .map(|_| r.f64())
         .collect::<Option<Vec<_>>>()?;
+    let n = r.u32()? as usize;
+    let internal = (0..n).map(|_| r.f64()).collect::<Option<Vec<_>>>()?;
     if r.at != body.len() {
         return None;
     }
@@ -185,5 +194,6 @@ pub fn parse(bytes: &[u8]) -> Option<Blob> {
             booleans,
             input_rates,
         },
+        internal,
     })
 }
