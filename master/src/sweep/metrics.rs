@@ -55,6 +55,28 @@ impl Metric {
         }
     }
 
+    /// What it is, in words (for reports).
+    pub fn label(self) -> &'static str {
+        match self {
+            Metric::ForceErrorStd => "normal force-error std after first contact",
+            Metric::PeakImpactForce => "peak impact force",
+            Metric::MaxPenetration => "largest penetration",
+            Metric::SettleTime => "time to settle within ±1 N of f_D",
+            Metric::PositionErrorStd => "tangential position-error std after first contact",
+            Metric::VelocityErrorStd => "tangential velocity-error std after first contact",
+        }
+    }
+
+    /// Its unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::ForceErrorStd | Metric::PeakImpactForce => "N",
+            Metric::MaxPenetration | Metric::PositionErrorStd => "m",
+            Metric::SettleTime => "s",
+            Metric::VelocityErrorStd => "m/s",
+        }
+    }
+
     pub fn from_name(name: &str) -> Option<Metric> {
         Metric::ALL.into_iter().find(|m| m.name() == name)
     }

@@ -7,5 +7,5 @@ pub mod run;
 pub mod spec;
 pub mod table;
 
-pub use run::{SweepOptions, SweepSummary, run_sweep};
+pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
 pub use spec::Sweep;

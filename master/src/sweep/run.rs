@@ -202,15 +202,25 @@ fn check_factor(sweep: &Sweep, system: &System, factor: &Factor) -> Result<(), M
         Levels::List(levels) => (levels.clone(), false),
         Levels::Range { low, high, .. } => (vec![Level::Number(*low), Level::Number(*high)], true),
     };
-    check_parameter(
-        sweep,
-        system,
-        "factor",
-        &factor.component,
-        &factor.variable,
-        &levels,
-        range,
-    )
+    for target in &factor.targets {
+        // A factor of several parameters names itself and the one refused.
+        let what = if factor.is_plain() {
+            "factor".to_owned()
+        } else {
+            format!("factor '{}' sets", factor.name)
+        };
+        let values: Vec<Level> = levels.iter().map(|&l| target.map.value(l)).collect();
+        check_parameter(
+            sweep,
+            system,
+            &what,
+            &target.component,
+            &target.variable,
+            &values,
+            range,
+        )?;
+    }
+    Ok(())
 }
 
 /// The assignments of one run: the base's, then the run's levels and seed.
@@ -220,12 +230,14 @@ fn assignments(
     run: &Run,
 ) -> Result<Vec<Assignment>, MasterError> {
     let mut all = base.to_vec();
-    for (factor, level) in sweep.factors.iter().zip(&run.levels) {
-        all.push(Assignment::parse(&format!(
-            "{}={}",
-            factor.name(),
-            level.text()
-        ))?);
+    for (factor, &level) in sweep.factors.iter().zip(&run.levels) {
+        for target in &factor.targets {
+            all.push(Assignment::parse(&format!(
+                "{}={}",
+                target.name(),
+                target.map.value(level).text()
+            ))?);
+        }
     }
     if let (Some(r), Some(seed)) = (&sweep.repeats, run.seed) {
         all.push(Assignment::parse(&format!(
@@ -314,12 +326,15 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
     }
 }
 
-/// Runs `sweep` (or the share `options.runs`) into `options.out`.
-pub fn run_sweep(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, MasterError> {
-    let started = Instant::now();
-    let r = resolve(sweep, &options.fmu_dir)?;
-    // Loaded once up front: a wrong name or level is refused before any run.
-    let first = load_system(&r)?;
+/// Checks `sweep` against the FMUs it would run (`fmu_dir` for a scenario's): its system
+/// loads, every parameter it sets is declared and takes its levels, every metric's
+/// outputs exist. Runs nothing.
+pub fn check_sweep(sweep: &Sweep, fmu_dir: &Path) -> Result<(), MasterError> {
+    let r = resolve(sweep, fmu_dir)?;
+    check_loaded(sweep, &load_system(&r)?)
+}
+
+fn check_loaded(sweep: &Sweep, first: &LoadedSsp) -> Result<(), MasterError> {
     for factor in &sweep.factors {
         check_factor(sweep, &first.system, factor)?;
     }
@@ -346,6 +361,16 @@ pub fn run_sweep(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, 
             }
         }
     }
+    Ok(())
+}
+
+/// Runs `sweep` (or the share `options.runs`) into `options.out`.
+pub fn run_sweep(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, MasterError> {
+    let started = Instant::now();
+    let r = resolve(sweep, &options.fmu_dir)?;
+    // Loaded once up front: a wrong name or level is refused before any run.
+    let first = load_system(&r)?;
+    check_loaded(sweep, &first)?;
     let all = design::runs(sweep);
     let share = match &options.runs {
         Some(range) if range.start >= range.end || range.end > all.len() => {
@@ -402,7 +427,7 @@ pub fn run_sweep(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, 
                                 Outcome::Failed { .. } => c.2 += 1,
                             }
                         }
-                        table.lock().expect("no panic holds it").push(&row)?;
+                        table.lock().expect("no panic holds it").push(sweep, &row)?;
                         bar.inc(1);
                     }
                 })

@@ -107,17 +107,88 @@ pub enum Levels {
     },
 }
 
-/// One factor: a parameter `component.variable` and the levels it takes.
+/// How a parameter's value follows its factor's level.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Map {
+    /// The value is the level (a sweep file's factor).
+    Level,
+    /// `base × level` (a ratio, e.g. K̂_env / K_env).
+    Times(f64),
+    /// `base × (1 + level)` (a relative error, e.g. +0.2 for +20 %).
+    RelativeTo(f64),
+    /// `base + level` (an absolute error, e.g. of a position).
+    Plus(f64),
+}
+
+impl Map {
+    /// The parameter's value at `level`.
+    pub fn value(self, level: Level) -> Level {
+        match (self, level) {
+            (Map::Level, l) | (_, l @ Level::Boolean(_)) => l,
+            (Map::Times(base), Level::Number(x)) => Level::Number(base * x),
+            (Map::RelativeTo(base), Level::Number(x)) => Level::Number(base * (1.0 + x)),
+            (Map::Plus(base), Level::Number(x)) => Level::Number(base + x),
+        }
+    }
+}
+
+/// A parameter a factor sets.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Factor {
+pub struct Target {
     pub component: String,
     pub variable: String,
+    pub map: Map,
+}
+
+impl Target {
+    pub fn name(&self) -> String {
+        format!("{}.{}", self.component, self.variable)
+    }
+}
+
+/// One factor: the levels it takes and the parameters each level sets. A sweep file's
+/// factor is one parameter `component.variable` set to the level; a factor built in code
+/// (`cosim robustness`) may set several, each its own function of the level (a mass
+/// error scales every mass and inertia of the controller's model together).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Factor {
+    /// The table's column of the level: the parameter's name for a sweep file's factor.
+    pub name: String,
     pub levels: Levels,
+    pub targets: Vec<Target>,
 }
 
 impl Factor {
+    /// A factor that sets the one parameter `component.variable` to its level.
+    pub fn parameter(component: &str, variable: &str, levels: Levels) -> Factor {
+        Factor {
+            name: format!("{component}.{variable}"),
+            levels,
+            targets: vec![Target {
+                component: component.to_owned(),
+                variable: variable.to_owned(),
+                map: Map::Level,
+            }],
+        }
+    }
+
     pub fn name(&self) -> String {
-        format!("{}.{}", self.component, self.variable)
+        self.name.clone()
+    }
+
+    /// Whether the level is the one parameter's value (then the table has one column for
+    /// the factor; otherwise a column for the level and one per parameter set).
+    pub fn is_plain(&self) -> bool {
+        matches!(&self.targets[..], [t] if t.map == Map::Level && t.name() == self.name)
+    }
+
+    /// The table's columns of the factor.
+    pub fn columns(&self) -> Vec<String> {
+        let mut c = vec![self.name.clone()];
+        if !self.is_plain() {
+            c.extend(self.targets.iter().map(Target::name));
+        }
+        c
     }
 }
 
@@ -278,11 +349,7 @@ impl Sweep {
                     )));
                 }
             };
-            factors.push(Factor {
-                component,
-                variable,
-                levels,
-            });
+            factors.push(Factor::parameter(&component, &variable, levels));
         }
         if factors.is_empty() {
             return Err(bad(
@@ -314,10 +381,11 @@ impl Sweep {
                 if r.seeds.is_empty() {
                     return Err(bad("'repeats.seeds' is empty".into()));
                 }
-                if factors
-                    .iter()
-                    .any(|f| f.component == component && f.variable == variable)
-                {
+                if factors.iter().any(|f| {
+                    f.targets
+                        .iter()
+                        .any(|t| t.component == component && t.variable == variable)
+                }) {
                     return Err(bad(format!(
                         "'{}' is both a factor and the repeats' seed",
                         r.parameter

@@ -41,7 +41,7 @@ pub fn header(sweep: &Sweep) -> Vec<String> {
     if let Some(r) = &sweep.repeats {
         h.push(format!("{}.{}", r.component, r.variable));
     }
-    h.extend(sweep.factors.iter().map(|f| f.name()));
+    h.extend(sweep.factors.iter().flat_map(|f| f.columns()));
     h.extend(sweep.metrics.iter().map(|m| m.name().to_owned()));
     h.extend(["status", "diverged_at", "reason", "wall_seconds"].map(String::from));
     h
@@ -52,15 +52,21 @@ fn number(x: f64) -> String {
 }
 
 /// The fields of a row, in the header's order.
-pub fn fields(row: &Row) -> Vec<String> {
+pub fn fields(sweep: &Sweep, row: &Row) -> Vec<String> {
     let mut f = vec![row.run.index.to_string(), row.run.point.to_string()];
     if let Some(seed) = row.run.seed {
         f.push(seed.to_string());
     }
-    f.extend(row.run.levels.iter().map(|l| match l {
-        Level::Number(x) => number(*x),
+    let text = |l: Level| match l {
+        Level::Number(x) => number(x),
         Level::Boolean(b) => b.to_string(),
-    }));
+    };
+    for (factor, &level) in sweep.factors.iter().zip(&row.run.levels) {
+        f.push(text(level));
+        if !factor.is_plain() {
+            f.extend(factor.targets.iter().map(|t| text(t.map.value(level))));
+        }
+    }
     f.extend(row.metrics.iter().map(|&m| number(m)));
     let (status, at, reason) = match &row.outcome {
         Outcome::Completed => ("completed", String::new(), String::new()),
@@ -138,12 +144,15 @@ impl TableFile {
                 };
                 // Same columns is not same sweep: the run's point, seed and levels must be
                 // the ones the sweep file gives it now.
-                let identity = fields(&Row {
-                    run: run.clone(),
-                    metrics: Vec::new(),
-                    outcome: Outcome::Completed,
-                    wall_seconds: 0.0,
-                });
+                let identity = fields(
+                    sweep,
+                    &Row {
+                        run: run.clone(),
+                        metrics: Vec::new(),
+                        outcome: Outcome::Completed,
+                        wall_seconds: 0.0,
+                    },
+                );
                 let n = identity.len() - 4;
                 if record
                     .iter()
@@ -200,8 +209,8 @@ impl TableFile {
     }
 
     /// Appends a row and flushes it to the disk.
-    pub fn push(&mut self, row: &Row) -> Result<(), MasterError> {
-        let fields = fields(row);
+    pub fn push(&mut self, sweep: &Sweep, row: &Row) -> Result<(), MasterError> {
+        let fields = fields(sweep, row);
         let path = self.path.display().to_string();
         self.out
             .write_record(&fields)
