@@ -32,6 +32,7 @@ mod figures;
 mod markdown;
 pub(crate) mod metrics;
 mod paper;
+pub mod robustness;
 pub(crate) mod stats;
 mod step_study;
 mod svg;

@@ -1,0 +1,162 @@
+//! The report from a made-up study whose answer is known.
+
+use super::*;
+
+fn factor(key: &str, log: bool) -> Factor {
+    Factor {
+        key: key.into(),
+        title: format!("Factor {key}"),
+        axis: key.into(),
+        display: Display::Ratio,
+        log,
+        sets: vec![format!("c.{key} = level")],
+        neutral: 1.0,
+    }
+}
+
+/// The rigid tool's force error grows with the level and it diverges at the top level;
+/// the spring-damper's is half of it and never diverges; the spring's is the rigid's.
+fn study() -> Study {
+    let metric = |name: &str| Metric {
+        name: name.into(),
+        label: name.replace('_', " "),
+        unit: "N".into(),
+    };
+    let levels = [0.1, 1.0, 10.0];
+    let sweep = |tool: usize| Sweep {
+        environment: 0,
+        tool,
+        factors: vec![0],
+        table: format!("a-{tool}.csv"),
+        runs: levels
+            .iter()
+            .enumerate()
+            .map(|(i, &l)| {
+                let diverged = tool == 0 && i == 2;
+                let scale = if tool == 2 { 0.5 } else { 1.0 };
+                Run {
+                    point: i,
+                    levels: vec![l],
+                    metrics: if diverged {
+                        vec![f64::NAN; 3]
+                    } else {
+                        vec![scale * (1.0 + l), 10.0, 0.01]
+                    },
+                    status: if diverged {
+                        Status::Diverged(1.5)
+                    } else {
+                        Status::Completed
+                    },
+                }
+            })
+            .collect(),
+    };
+    let cube = |tool: usize| Sweep {
+        environment: 0,
+        tool,
+        factors: vec![0, 1],
+        table: format!("lhs-{tool}.csv"),
+        runs: (0..6)
+            .map(|i| Run {
+                point: i,
+                levels: vec![0.1 * 10f64.powi(i as i32 % 3), i as f64],
+                metrics: vec![if tool == 2 { 1.0 } else { 2.0 }, 10.0, 0.01],
+                status: if tool == 0 && i == 5 {
+                    Status::Diverged(1.0)
+                } else {
+                    Status::Completed
+                },
+            })
+            .collect(),
+    };
+    Study {
+        factors: vec![factor("kenv", true), factor("mass", false)],
+        metrics: vec![
+            metric("force_error_std"),
+            metric("peak_impact_force"),
+            metric("position_error_std"),
+        ],
+        environments: vec![Environment {
+            key: "fixed".into(),
+            title: "fixed wall".into(),
+            scenarios: TOOLS.map(|t| format!("fixed-{t}")),
+            stop: 2.0,
+            scenario_stop: 2.0,
+        }],
+        baselines: (0..3)
+            .map(|tool| Baseline {
+                environment: 0,
+                tool,
+                metrics: vec![if tool == 2 { 1.0 } else { 2.0 }, 10.0, 0.01],
+                status: Status::Completed,
+                needs: vec![("robot.applied.tau1".into(), 3.0)],
+            })
+            .collect(),
+        sweeps: (0..3).map(sweep).collect(),
+        hypercube: (0..3).map(cube).collect(),
+        step: 1e-3,
+        points: 6,
+        seed: 16,
+        noise_seeds: vec![],
+        command: "cosim robustness --quick".into(),
+        quick: true,
+        wall_seconds: 1.0,
+    }
+}
+
+#[test]
+fn the_text_states_what_the_numbers_show() {
+    let dir = tempfile::tempdir().unwrap();
+    let written = write(dir.path(), &study()).unwrap();
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(report.contains("### Factor kenv"), "{report}");
+    // Only the factor that was run one at a time has a paragraph.
+    assert!(!report.contains("### Factor mass"), "{report}");
+    assert!(
+        report.contains("rigid: 1 of 3 runs diverged, at ×10"),
+        "{report}"
+    );
+    assert!(
+        report.contains("spring-damper: none of 3 runs diverged"),
+        "{report}"
+    );
+    // force error: spring-damper ×0.5 at both levels where rigid completed; spring ×1.
+    assert!(
+        report.contains("spring-damper ×0.5–×0.5 of rigid over the 2 levels where both have a value: the passive DOF helps at every level"),
+        "{report}"
+    );
+    assert!(
+        report.contains("spring ×1–×1 of rigid over the 2 levels where both have a value: it does not matter at any level"),
+        "{report}"
+    );
+    // rigid's force error 2.0 at ×1 against its baseline 2.0; the spring-damper's 1 at ×1 too.
+    assert!(report.contains("rigid ×1 at ×1"), "{report}");
+    assert!(
+        report.contains("spring-damper completes 1 of the points where rigid diverges"),
+        "{report}"
+    );
+    assert!(report.contains("1 of 6 (17 %)"), "{report}");
+    // One metric figure per factor run and one stability map (kenv × mass).
+    let names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.contains(&"kenv-fixed.svg".to_owned()), "{names:?}");
+    assert!(
+        names.contains(&"map-kenv-mass-fixed.svg".to_owned()),
+        "{names:?}"
+    );
+    assert!(report.contains("](figures/kenv-fixed.svg)"));
+    let map = std::fs::read_to_string(dir.path().join("figures/map-kenv-mass-fixed.svg")).unwrap();
+    assert!(map.contains("rigid: 1 of 6 diverged") && map.contains("#d62728"));
+}
+
+#[test]
+fn levels_are_written_in_their_units() {
+    assert_eq!(Display::Percent.show(0.2), "+20 %");
+    assert_eq!(Display::Percent.show(-0.5), "-50 %");
+    assert_eq!(Display::Ratio.show(0.1), "×0.1");
+    assert_eq!(Display::Millimetre.show(-0.005), "-5 mm");
+    assert_eq!(Display::Millisecond.show(0.0025), "2.5 ms");
+    assert_eq!(Display::Newton.show(0.0), "0 N");
+}
