@@ -576,3 +576,42 @@ pub fn sweep(
     );
     Ok(ExitCode::SUCCESS)
 }
+
+/// `robustness`: the robustness study into `out` (its tables, figures and report.md).
+/// Without `points`, the hypercube has its default points (`--quick`: its few).
+pub fn robustness(
+    o: &Options,
+    out: PathBuf,
+    points: Option<usize>,
+    quick: bool,
+    factors: Option<&str>,
+) -> Result<ExitCode, MasterError> {
+    use crate::robustness::{RobustnessOptions, factors as table, plan, run_robustness};
+    fmus_ready(o)?;
+    let factors = match factors {
+        Some(list) => table::select(list)?,
+        None => table::FACTORS.iter().collect(),
+    };
+    let points = points.unwrap_or(if quick {
+        plan::QUICK_POINTS
+    } else {
+        plan::DEFAULT_POINTS
+    });
+    let summary = run_robustness(&RobustnessOptions {
+        out,
+        jobs: o.jobs,
+        points,
+        quick,
+        factors,
+        fmu_dir: o.fmu_dir.clone(),
+        quiet: o.quiet,
+    })?;
+    eprintln!(
+        "{} sweeps, {} runs in {:.1} s -> {}",
+        summary.sweeps,
+        summary.runs,
+        summary.wall.as_secs_f64(),
+        summary.report.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -13,6 +13,7 @@ pub mod order;
 pub mod paper;
 pub mod progress;
 pub mod reference;
+pub mod robustness;
 pub mod run;
 pub mod ssp;
 pub mod step_control;

@@ -163,6 +163,35 @@ enum Command {
         #[command(flatten)]
         quiet: Quiet,
     },
+    /// The robustness study: each imperfection (controller mass error, K̂_env/K_env,
+    /// wall-position error, force-sensor noise and delay, sample period, torque limit)
+    /// alone for the three tools on the fixed and the disturbed wall, then all together in
+    /// a Latin hypercube; a table per sweep, figures and report.md in --out. Tables already
+    /// there are resumed
+    Robustness {
+        /// The directory of the tables, report.md and figures/
+        #[arg(long, value_name = "DIR", default_value = "results/robustness")]
+        out: PathBuf,
+        /// Runs at once (default: the cores)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+        /// Points of the Latin hypercube over all factors, each run for the three tools
+        /// (default: 1000; 4 with --quick)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+        points: Option<u32>,
+        /// A small version (the fixed wall, two levels per factor, 1.6 s runs, 4 hypercube
+        /// points unless --points is given), for the test suite
+        #[arg(long)]
+        quick: bool,
+        /// Only these factors, comma-separated (default: all): mass, kenv, wall, noise,
+        /// delay, period, torque-limit
+        #[arg(long, value_name = "A,B,...")]
+        factors: Option<String>,
+        #[command(flatten)]
+        fmus: FmuDir,
+        #[command(flatten)]
+        quiet: Quiet,
+    },
     /// The report from the CSVs of a `paper` run
     Report {
         #[command(flatten)]
@@ -582,6 +611,28 @@ fn main() -> ExitCode {
                 runs,
                 count,
                 restart,
+            )
+        }
+        Command::Robustness {
+            out,
+            jobs,
+            points,
+            quick,
+            factors,
+            fmus,
+            quiet,
+        } => {
+            let o = o.fmus(fmus);
+            commands::robustness(
+                &Options {
+                    jobs: jobs.map_or(o.jobs, usize::from),
+                    quiet: quiet.quiet,
+                    ..o
+                },
+                out,
+                points.map(|p| p as usize),
+                quick,
+                factors.as_deref(),
             )
         }
         Command::Report {
