@@ -585,6 +585,7 @@ pub fn robustness(
     points: Option<usize>,
     quick: bool,
     factors: Option<&str>,
+    restart: bool,
 ) -> Result<ExitCode, MasterError> {
     use crate::robustness::{RobustnessOptions, factors as table, plan, run_robustness};
     fmus_ready(o)?;
@@ -604,6 +605,7 @@ pub fn robustness(
         quick,
         factors,
         fmu_dir: o.fmu_dir.clone(),
+        restart,
         quiet: o.quiet,
     })?;
     eprintln!(

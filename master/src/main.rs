@@ -187,6 +187,9 @@ enum Command {
         /// delay, period, torque-limit
         #[arg(long, value_name = "A,B,...")]
         factors: Option<String>,
+        /// Replace the tables in --out instead of resuming them
+        #[arg(long)]
+        restart: bool,
         #[command(flatten)]
         fmus: FmuDir,
         #[command(flatten)]
@@ -619,6 +622,7 @@ fn main() -> ExitCode {
             points,
             quick,
             factors,
+            restart,
             fmus,
             quiet,
         } => {
@@ -633,6 +637,7 @@ fn main() -> ExitCode {
                 points.map(|p| p as usize),
                 quick,
                 factors.as_deref(),
+                restart,
             )
         }
         Command::Report {

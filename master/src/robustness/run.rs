@@ -30,6 +30,8 @@ pub struct RobustnessOptions {
     pub factors: Vec<&'static FactorDef>,
     /// The packaged FMUs and the paper's SSP.
     pub fmu_dir: PathBuf,
+    /// Replace the tables in `out` instead of resuming them.
+    pub restart: bool,
     pub quiet: bool,
 }
 
@@ -237,7 +239,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
                 out: p.table.clone(),
                 jobs: o.jobs,
                 runs: None,
-                restart: false,
+                restart: o.restart,
                 quiet: o.quiet,
                 fmu_dir: o.fmu_dir.clone(),
             },
