@@ -39,7 +39,10 @@ impl Display {
             }
         };
         match self {
-            Display::Percent => format!("{:+} %", (level * 100.0).round() as i64),
+            Display::Percent => match (level * 100.0).round() as i64 {
+                0 => "0 %".to_owned(),
+                p => format!("{p:+} %"),
+            },
             Display::Ratio => format!("×{}", trim(format!("{level:.3}"))),
             Display::Millimetre => format!("{} mm", trim(format!("{:.2}", level * 1e3))),
             Display::Millisecond => format!("{} ms", trim(format!("{:.2}", level * 1e3))),

@@ -155,6 +155,7 @@ fn the_text_states_what_the_numbers_show() {
 fn levels_are_written_in_their_units() {
     assert_eq!(Display::Percent.show(0.2), "+20 %");
     assert_eq!(Display::Percent.show(-0.5), "-50 %");
+    assert_eq!(Display::Percent.show(0.0), "0 %");
     assert_eq!(Display::Ratio.show(0.1), "×0.1");
     assert_eq!(Display::Millimetre.show(-0.005), "-5 mm");
     assert_eq!(Display::Millisecond.show(0.0025), "2.5 ms");

@@ -49,10 +49,10 @@ fn level_list(study: &Study, factor: usize, levels: &[f64]) -> String {
             .collect::<Vec<_>>()
             .join(", "),
         l => format!(
-            "{} … {} ({} levels)",
+            "{} levels between {} and {}",
+            l.len(),
             show(study, factor, l[0]),
-            show(study, factor, l[l.len() - 1]),
-            l.len()
+            show(study, factor, l[l.len() - 1])
         ),
     }
 }
@@ -514,8 +514,7 @@ pub fn report(study: &Study, figures: &[(String, String)]) -> String {
     let _ = writeln!(
         out,
         "- The tables (one per sweep, `cosim sweep`'s format) are beside this file. \
-         Reproduce with `{}` (a table already there is resumed: delete the directory to \
-         run again from scratch).\n",
+         Reproduce with `{}` (a table already there is resumed; `--restart` runs it again from scratch).\n",
         study.command
     );
     let _ = writeln!(out, "## Baselines\n");
