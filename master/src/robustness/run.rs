@@ -128,7 +128,11 @@ fn sets(def: &FactorDef) -> Vec<String> {
 }
 
 /// Reads a sweep's table back as the report's runs.
-fn read_table(planned: &Planned, metrics: &[Metric]) -> Result<Vec<report::Run>, MasterError> {
+/// Also gives the sum of the runs' wall times.
+fn read_table(
+    planned: &Planned,
+    metrics: &[Metric],
+) -> Result<(Vec<report::Run>, f64), MasterError> {
     let path = &planned.table;
     let io = |e: csv::Error| MasterError(format!("{}: {e}", path.display()));
     let mut reader = csv::Reader::from_path(path).map_err(io)?;
@@ -156,10 +160,13 @@ fn read_table(planned: &Planned, metrics: &[Metric]) -> Result<Vec<report::Run>,
         .map(|m| column(m.name()))
         .collect::<Result<_, _>>()?;
     let (status, at) = (column("status")?, column("diverged_at")?);
+    let wall = column("wall_seconds")?;
+    let mut seconds = 0.0;
     let mut runs = Vec::new();
     for record in reader.records() {
         let record = record.map_err(io)?;
         let number = |j: usize| record[j].parse::<f64>().unwrap_or(f64::NAN);
+        seconds += number(wall);
         runs.push(report::Run {
             point: record[point].parse().unwrap_or(0),
             levels: levels.iter().map(|&j| number(j)).collect(),
@@ -171,7 +178,7 @@ fn read_table(planned: &Planned, metrics: &[Metric]) -> Result<Vec<report::Run>,
             },
         });
     }
-    Ok(runs)
+    Ok((runs, seconds))
 }
 
 /// Runs the study into `o.out` and writes its report.
@@ -259,7 +266,10 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
     let metrics = Metric::ALL.to_vec();
     let mut sweeps = Vec::new();
     let mut hypercube = Vec::new();
+    let mut run_seconds = 0.0;
     for p in &planned {
+        let (runs, seconds) = read_table(p, &metrics)?;
+        run_seconds += seconds;
         let sweep = report::Sweep {
             environment: p.environment,
             tool: p.tool,
@@ -269,7 +279,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
-            runs: read_table(p, &metrics)?,
+            runs,
         };
         if p.sweep.design == crate::sweep::spec::DesignKind::LatinHypercube {
             hypercube.push(sweep);
@@ -335,6 +345,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
             .unwrap_or_default(),
         command: command(o),
         quick: o.quick,
+        run_seconds,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
     report::write(&o.out, &study).map_err(|e| MasterError(format!("{}: {e}", o.out.display())))?;

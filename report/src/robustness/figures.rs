@@ -1,6 +1,7 @@
 //! The study's figures: for each factor and environment, each metric and the diverged
 //! fraction against the factor, one line per tool; for pairs of factors of the Latin
-//! hypercube, a stability map per tool (every point a cross, diverged ones in red).
+//! hypercube, a stability map per tool (a completed run a grey dash, a diverged one a
+//! red cross). A metric whose values span orders of magnitude is drawn in log10.
 
 use super::summary::levels;
 use super::{FIGURE_METRICS, Status, Study, TOOLS};
@@ -47,6 +48,31 @@ pub const MAP_PAIRS: [(&str, &str); 4] = [
 
 /// Half the size of a map's cross, as a fraction of each axis's range.
 const CROSS: f64 = 0.008;
+
+/// A metric panel whose positive values span more than this ratio is drawn in log10.
+pub const LOG_SPAN: f64 = 100.0;
+
+/// `panel` in log10 of its values if they are positive and span more than [`LOG_SPAN`].
+fn log_if_wide(mut panel: Panel) -> Panel {
+    let values = || {
+        panel
+            .lines
+            .iter()
+            .flat_map(|l| l.y.iter().copied())
+            .filter(|y| y.is_finite())
+    };
+    let lo = values().fold(f64::INFINITY, f64::min);
+    let hi = values().fold(f64::NEG_INFINITY, f64::max);
+    if lo > 0.0 && hi / lo > LOG_SPAN {
+        for line in &mut panel.lines {
+            for y in &mut line.y {
+                *y = y.log10();
+            }
+        }
+        panel.y_label = format!("log10 of {}", panel.y_label);
+    }
+    panel
+}
 
 /// A level on a factor's axis.
 pub fn axis(study: &Study, factor: usize, level: f64) -> f64 {
@@ -112,10 +138,10 @@ pub fn all(study: &Study) -> Vec<(String, String, Figure)> {
                     continue;
                 };
                 let metric = &study.metrics[m];
-                panels.push(panel_of(
+                panels.push(log_if_wide(panel_of(
                     format!("{} ({})", metric.label, metric.unit),
                     &|l| l.medians[m],
-                ));
+                )));
             }
             panels.push(panel_of("diverged fraction".into(), &|l| {
                 l.diverged_fraction()
@@ -179,9 +205,15 @@ pub fn all(study: &Study) -> Vec<(String, String, Figure)> {
                             y: Vec::new(),
                         };
                         for (r, (&x, &y)) in s.runs.iter().zip(xs.iter().zip(&ys)) {
-                            if keep(r.status) {
-                                line.x.extend([x - dx, x + dx, f64::NAN, x, x, f64::NAN]);
-                                line.y.extend([y, y, f64::NAN, y - dy, y + dy, f64::NAN]);
+                            if !keep(r.status) {
+                                continue;
+                            }
+                            line.x.extend([x - dx, x + dx, f64::NAN]);
+                            line.y.extend([y, y, f64::NAN]);
+                            // A completed run is a dash, the others a cross.
+                            if r.status != Status::Completed {
+                                line.x.extend([x, x, f64::NAN]);
+                                line.y.extend([y - dy, y + dy, f64::NAN]);
                             }
                         }
                         line

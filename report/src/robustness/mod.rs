@@ -162,7 +162,10 @@ pub struct Study {
     /// The command that reproduces the study.
     pub command: String,
     pub quick: bool,
-    /// Wall time of the runs (s).
+    /// The sweep runs' own wall times, summed (s): what the tables say, whichever start
+    /// of the command ran them.
+    pub run_seconds: f64,
+    /// Wall time of the command that writes the report (s).
     pub wall_seconds: f64,
 }
 

@@ -100,6 +100,7 @@ fn study() -> Study {
         noise_seeds: vec![],
         command: "cosim robustness --quick".into(),
         quick: true,
+        run_seconds: 3.0,
         wall_seconds: 1.0,
     }
 }
@@ -122,11 +123,11 @@ fn the_text_states_what_the_numbers_show() {
     );
     // force error: spring-damper ×0.5 at both levels where rigid completed; spring ×1.
     assert!(
-        report.contains("spring-damper ×0.5–×0.5 of rigid over the 2 levels where both have a value: the passive DOF helps at every level"),
+        report.contains("spring-damper ×0.5 of rigid over the 2 levels where both have a value: the passive DOF helps at every level"),
         "{report}"
     );
     assert!(
-        report.contains("spring ×1–×1 of rigid over the 2 levels where both have a value: it does not matter at any level"),
+        report.contains("spring ×1 of rigid over the 2 levels where both have a value: it does not matter at any level"),
         "{report}"
     );
     // rigid's force error 2.0 at ×1 against its baseline 2.0; the spring-damper's 1 at ×1 too.
@@ -135,7 +136,13 @@ fn the_text_states_what_the_numbers_show() {
         report.contains("spring-damper completes 1 of the points where rigid diverges"),
         "{report}"
     );
-    assert!(report.contains("1 of 6 (17 %)"), "{report}");
+    assert!(report.contains("| rigid | 0 | 1 of 6 (17 %) |"), "{report}");
+    assert!(
+        report.contains("the sweep runs took 3 s together"),
+        "{report}"
+    );
+    // The factor changes the rigid tool's force error: not "does not matter".
+    assert!(!report.contains("the factor does not matter"), "{report}");
     // One metric figure per factor run and one stability map (kenv × mass).
     let names: Vec<String> = written
         .iter()
@@ -160,4 +167,25 @@ fn levels_are_written_in_their_units() {
     assert_eq!(Display::Millimetre.show(-0.005), "-5 mm");
     assert_eq!(Display::Millisecond.show(0.0025), "2.5 ms");
     assert_eq!(Display::Newton.show(0.0), "0 N");
+}
+
+#[test]
+fn a_factor_that_moves_nothing_is_said_not_to_matter() {
+    let mut s = study();
+    for sweep in &mut s.sweeps {
+        let base = s.baselines[sweep.tool].metrics.clone();
+        for run in &mut sweep.runs {
+            run.status = Status::Completed;
+            // Within the band of the baseline, but not equal to it.
+            run.metrics = base.iter().map(|b| b * 1.05).collect();
+        }
+    }
+    let report = text::report(&s, &[]);
+    assert!(
+        report.contains("over this range the factor does not matter"),
+        "{report}"
+    );
+    // One level 20 % off is enough to say nothing of the kind.
+    s.sweeps[1].runs[0].metrics[0] *= 1.2 / 1.05;
+    assert!(!text::report(&s, &[]).contains("the factor does not matter"));
 }

@@ -158,11 +158,13 @@ fn comparison(
         }
         format!("the passive DOF {}", parts.join(", "))
     };
-    format!(
-        "{name} ×{}–×{} of rigid over the {n} levels where both have a value: {verdict}",
-        num(lo),
-        num(hi)
-    )
+    let range = if num(lo) == num(hi) {
+        format!("×{}", num(lo))
+    } else {
+        format!("×{}–×{}", num(lo), num(hi))
+    };
+    let levels = if n == 1 { "level" } else { "levels" };
+    format!("{name} {range} of rigid over the {n} {levels} where both have a value: {verdict}")
 }
 
 /// How far each tool's median moves over the factor's range, against its baseline.
@@ -208,6 +210,30 @@ fn sensitivity(
     )
 }
 
+/// Whether every level of every tool has every metric's median within [`SAME_BAND`] of
+/// the tool's baseline (both NaN counts as the same: no contact either way) and no run
+/// diverged or failed.
+fn no_effect(study: &Study, environment: usize, per_tool: &[(usize, Vec<Level>)]) -> bool {
+    per_tool.iter().all(|(tool, levels)| {
+        let Some(base) = study
+            .baselines
+            .iter()
+            .find(|b| b.environment == environment && b.tool == *tool)
+        else {
+            return false;
+        };
+        levels.iter().all(|l| {
+            l.diverged == 0
+                && l.failed == 0
+                && l.medians.iter().zip(&base.metrics).all(|(&m, &b)| {
+                    (m.is_nan() && b.is_nan())
+                        || (m == b)
+                        || (b != 0.0 && ((m / b) - 1.0).abs() <= SAME_BAND)
+                })
+        })
+    })
+}
+
 fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String, String)]) {
     let factor = &study.factors[f];
     let _ = writeln!(out, "### {}\n", factor.title);
@@ -242,6 +268,15 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
             .map(|(s, (_, l))| divergence(study, f, s, l))
             .collect();
         let _ = writeln!(out, "Divergence: {}.", d.join("; "));
+        if no_effect(study, e, &per_tool) {
+            let _ = writeln!(
+                out,
+                "No level moves any tool's median of any metric by more than {:.0} % from its \
+                 baseline run, and no run diverges: over this range the factor does not \
+                 matter.",
+                SAME_BAND * 100.0
+            );
+        }
         let rigid = per_tool.iter().find(|(t, _)| *t == 0);
         for name in FIGURE_METRICS {
             let Some(m) = study.metrics.iter().position(|x| x.name == name) else {
@@ -306,19 +341,32 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
         // Divergence by third of each factor's range (in its own scale).
         let _ = writeln!(
             out,
-            "Diverged runs, in all and by third of each factor's range (low / middle / high):\n"
+            "Runs that completed without touching the wall; runs that diverged, in all and \
+             by third of each factor's range (low / middle / high):\n"
         );
-        let _ = write!(out, "| tool | all |");
+        let peak = study
+            .metrics
+            .iter()
+            .position(|m| m.name == "peak_impact_force");
+        let _ = write!(out, "| tool | completed without contact | diverged |");
         for &f in factors {
             let _ = write!(out, " {} |", study.factors[f].title);
         }
         let _ = writeln!(out);
-        let _ = writeln!(out, "|---|---|{}", "---|".repeat(factors.len()));
+        let _ = writeln!(out, "|---|---|---|{}", "---|".repeat(factors.len()));
         for s in &sweeps {
             let d = status_count(&s.runs, |x| matches!(x, Status::Diverged(_)));
+            let untouched = s
+                .runs
+                .iter()
+                .filter(|r| {
+                    r.status == Status::Completed
+                        && peak.is_some_and(|p| r.metrics.get(p).is_some_and(|&x| x <= 0.0))
+                })
+                .count();
             let _ = write!(
                 out,
-                "| {} | {d} of {} ({:.0} %) |",
+                "| {} | {untouched} | {d} of {} ({:.0} %) |",
                 TOOLS[s.tool],
                 s.runs.len(),
                 100.0 * d as f64 / s.runs.len().max(1) as f64
@@ -490,9 +538,11 @@ pub fn report(study: &Study, figures: &[(String, String)]) -> String {
         .sum();
     let _ = writeln!(
         out,
-        "- {total} sweep runs and {} baseline runs, {} s of wall time.",
+        "- {total} sweep runs and {} baseline runs; the sweep runs took {} s together (each \
+         run's own wall time, from the tables), the command that wrote this report {} s.",
         study.baselines.len(),
-        num((study.wall_seconds * 10.0).round() / 10.0)
+        num(study.run_seconds),
+        num(study.wall_seconds)
     );
     let _ = writeln!(
         out,
