@@ -698,7 +698,7 @@ impl<M: Model> Instance<M> {
                 .and_then(|mut model| {
                     if let Some(old) = &self.core.model {
                         model
-                            .restore_internal_state(&old.internal_state())
+                            .restore_internal_state(&old.internal_state(), self.core.time)
                             .map_err(crate::ModelError)?;
                     }
                     Ok(model)

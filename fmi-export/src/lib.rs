@@ -136,9 +136,9 @@ pub trait Model: Sized + Clone + Send + 'static {
         Vec::new()
     }
 
-    /// Restores what [`internal_state`](Model::internal_state) gave, on a model configured
-    /// from the same values; an error refuses the state and changes nothing.
-    fn restore_internal_state(&mut self, numbers: &[f64]) -> Result<(), String> {
+    /// Restores what [`internal_state`](Model::internal_state) gave at `time`, on a model
+    /// configured from the same values; an error refuses the state and changes nothing.
+    fn restore_internal_state(&mut self, numbers: &[f64], _time: f64) -> Result<(), String> {
         if numbers.is_empty() {
             Ok(())
         } else {

@@ -223,7 +223,7 @@ pub(crate) fn deserialize<M: Model>(
     };
     instance.rebuild_model(&mut core)?;
     match core.model.as_mut() {
-        Some(model) => model.restore_internal_state(&internal)?,
+        Some(model) => model.restore_internal_state(&internal, time)?,
         None if !internal.is_empty() => {
             return Err(format!(
                 "{} numbers of internal state in a state taken before initialization ended",

@@ -267,6 +267,8 @@ fmi_export::declare_variables! {
             .depends_on_nothing(),
         SOLVER_MODE = Variable::integer("solver.mode", Local, Discrete, -1)
             .describe("The contact phase the steps hold: 0 free, 1 pushing, 2 clipped, 3 resting on the surface (-1 before the first driven step)"),
+        SOLVER_MAX_STEPS_PER_CALL = Variable::integer("solver.maxSteps", Parameter, Fixed, 100_000).min(1.0)
+            .describe("The most Dormand-Prince steps one communication step may take; more discard the step (a diverging run then fails in a fraction of a second instead of minutes)"),
         SOLVER_STEPS = Variable::integer("solver.steps", Output, Discrete, 0)
             .describe("Internal Dormand-Prince steps taken so far (0 while every input is held and RK4 substeps are taken)")
             .depends_on_nothing(),
@@ -301,6 +303,8 @@ pub struct Robot {
     max_substep: f64,
     tolerance: f64,
     min_dwell: f64,
+    /// The most Dormand–Prince steps one communication step may take (`solver.maxSteps`).
+    max_steps: u64,
     /// The state-only outputs of the last state they were computed for: a master reads
     /// the tip before and the sensor after setting the contact force, and only the second
     /// read depends on the new input.
@@ -528,6 +532,7 @@ impl Model for Robot {
             max_substep: v[SOLVER_MAX_STEP],
             tolerance: v[SOLVER_TOLERANCE],
             min_dwell: v[SOLVER_MIN_DWELL],
+            max_steps: u64::try_from(v[SOLVER_MAX_STEPS_PER_CALL]).unwrap_or(1),
             observed: None,
             // Started at the start time by `start`.
             sensor: chain.is_sampled().then(|| SampledSensor::new(chain, 0.0)),
@@ -640,10 +645,10 @@ impl Model for Robot {
             .map_or_else(Vec::new, SampledSensor::state)
     }
 
-    fn restore_internal_state(&mut self, numbers: &[f64]) -> Result<(), String> {
+    fn restore_internal_state(&mut self, numbers: &[f64], time: f64) -> Result<(), String> {
         match &mut self.sensor {
             Some(sensor) => {
-                let mut restored = sensor.clone();
+                let mut restored = SampledSensor::new(*sensor.chain(), time);
                 restored.restore(numbers)?;
                 *sensor = restored;
                 Ok(())
@@ -711,7 +716,7 @@ impl Robot {
     /// What an ideal sensor reads at `time` in the state `v` holds.
     fn true_sensor_force(&self, v: &Values, time: f64, drive: &Drive) -> Vector2<f64> {
         let state = state_of(v);
-        if drive.law.is_some() || !drive.is_held() {
+        if !drive.is_held() {
             self.params
                 .driven_inputs(time, &state, drive, mode_of(v[SOLVER_MODE]))
                 .sensor
@@ -790,6 +795,7 @@ impl Robot {
                     tolerance: self.tolerance,
                     max_step: f64::INFINITY,
                     min_dwell: self.min_dwell,
+                    max_steps: self.max_steps,
                 },
                 &mut memory,
                 &mut counters,
@@ -797,8 +803,9 @@ impl Robot {
             )
             .map_err(|e| {
                 ModelError(format!(
-                    "{e} (solver.tolerance = {}; the inputs were tau = ({}, {}) N.m, contact = ({}, {}) N, law.valid = {}, torqueModel.valid = {})",
+                    "{e} (solver.tolerance = {}, solver.maxSteps = {}; the inputs were tau = ({}, {}) N.m, contact = ({}, {}) N, law.valid = {}, torqueModel.valid = {})",
                     self.tolerance,
+                    self.max_steps,
                     drive.held.tau.x,
                     drive.held.tau.y,
                     drive.held.contact.x,

@@ -54,6 +54,7 @@ fn main() {
             tolerance: parts.get(1).map_or(1e-12, |x| x.parse().unwrap()),
             max_step: f64::INFINITY,
             min_dwell: parts.get(2).map_or(1e-6, |x| x.parse().unwrap()),
+            max_steps: contact_physics::dopri5::MAX_STEPS,
         };
         let step = if located { 1e-3 } else { h };
         let n = if located {

@@ -20,6 +20,7 @@ pub const SETTINGS: Settings = Settings {
     tolerance: 1e-12,
     max_step: f64::INFINITY,
     min_dwell: 0.0,
+    max_steps: contact_physics::dopri5::MAX_STEPS,
 };
 
 /// Spacing of the reference's samples (s): the statistics' grid.

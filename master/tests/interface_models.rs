@@ -212,6 +212,7 @@ fn the_reference_is_converged() {
     let looser = contact_physics::dopri5::Settings {
         tolerance: 100.0 * cosim::reference::SETTINGS.tolerance,
         min_dwell: 1e-7,
+        max_steps: contact_physics::dopri5::MAX_STEPS,
         ..cosim::reference::SETTINGS
     };
     for name in ["fixed-spring-damper", "variable-spring"] {

@@ -1,5 +1,5 @@
-//! `cosim robustness` on the packaged FMUs: `--quick` over the factors whose parameters the
-//! FMUs declare writes a table per sweep, the figures and report.md with a paragraph per
+//! `cosim robustness` on the packaged FMUs: `--quick` over every factor writes a table per
+//! sweep, the figures and report.md with a paragraph per
 //! factor run; the levels become the parameter values of each scenario; a factor the FMUs
 //! do not declare is refused by name before any run.
 
@@ -15,8 +15,10 @@ use cosim::sweep::spec::{Level, Levels, Scale};
 use std::path::Path;
 use std::process::Command;
 
-/// The factors whose parameters the FMUs of this tree declare.
-const EXISTING: &str = "mass,kenv,wall,torque-limit";
+/// Every factor's key, in the table's order.
+fn all_keys() -> Vec<&'static str> {
+    factors::FACTORS.iter().map(|f| f.key).collect()
+}
 
 /// A table's header and rows, split on commas (no field of these tables holds one).
 fn table(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -40,14 +42,7 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("robustness");
     let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .args([
-            "robustness",
-            "--quick",
-            "--quiet",
-            "--factors",
-            EXISTING,
-            "--out",
-        ])
+        .args(["robustness", "--quick", "--quiet", "--out"])
         .arg(&out)
         .arg("--fmu-dir")
         .arg(fmu_dir())
@@ -57,13 +52,19 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     assert!(run.status.success(), "{stderr}");
     let scenarios = ["fixed-rigid", "fixed-spring", "fixed-spring-damper"];
     let mut runs = 0;
-    for key in EXISTING.split(',') {
+    for key in all_keys() {
         let def = factors::factor(key).unwrap();
+        // A noise level is repeated over the noise seeds.
+        let repeats = def.seeds.map_or(1, |(_, seeds)| seeds.len());
         for scenario in scenarios {
             let (header, rows) = table(&out.join(format!("{key}-{scenario}.csv")));
-            assert_eq!(header[2], def.column, "{key}");
-            assert_eq!(rows.len(), def.quick.len(), "{key}-{scenario}");
-            for (row, level) in rows.iter().zip(def.quick) {
+            assert!(header.contains(&def.column.to_owned()), "{key}: {header:?}");
+            assert_eq!(rows.len(), def.quick.len() * repeats, "{key}-{scenario}");
+            let levels = def
+                .quick
+                .iter()
+                .flat_map(|l| std::iter::repeat_n(l, repeats));
+            for (row, level) in rows.iter().zip(levels) {
                 assert_eq!(field(&header, row, def.column), *level);
                 let status = &row[header.iter().position(|h| h == "status").unwrap()];
                 assert!(status == "completed" || status == "diverged", "{row:?}");
@@ -88,7 +89,7 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     for scenario in scenarios {
         let (h, rows) = table(&out.join(format!("lhs-{scenario}.csv")));
         assert_eq!(rows.len(), QUICK_POINTS);
-        for key in EXISTING.split(',') {
+        for key in all_keys() {
             assert!(
                 h.contains(&factors::factor(key).unwrap().column.to_owned()),
                 "{h:?}"
@@ -103,13 +104,18 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     }
     assert_eq!(points[0], points[1]);
     assert_eq!(points[0], points[2]);
-    assert!(runs <= 40, "{runs} runs in --quick");
+    assert!(runs <= 70, "{runs} runs in --quick");
     // The figures: each factor against each metric, and the stability maps.
     for name in [
         "mass-fixed.svg",
         "kenv-fixed.svg",
         "wall-fixed.svg",
         "torque-limit-fixed.svg",
+        "noise-fixed.svg",
+        "delay-fixed.svg",
+        "period-fixed.svg",
+        "map-kenv-delay-fixed.svg",
+        "map-kenv-period-fixed.svg",
         "map-kenv-mass-fixed.svg",
         "map-kenv-wall-fixed.svg",
     ] {
@@ -121,8 +127,8 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let sections: Vec<&str> = report.split("\n### ").skip(1).collect();
-    assert_eq!(sections.len(), 4, "{report}");
-    for (section, key) in sections.iter().zip(EXISTING.split(',')) {
+    assert_eq!(sections.len(), factors::FACTORS.len(), "{report}");
+    for (section, key) in sections.iter().zip(all_keys()) {
         let def = factors::factor(key).unwrap();
         assert!(section.starts_with(def.title), "{section}");
         assert!(section.contains("Divergence: rigid:"), "{section}");
@@ -135,14 +141,10 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
             "{section}"
         );
     }
-    assert!(
-        !report.contains("Force-sensor noise"),
-        "a factor not run has no paragraph"
-    );
     assert!(report.contains("## All factors together (Latin hypercube)"));
     assert!(
-        report.contains(&format!("--factors {EXISTING}")),
-        "the command is stated"
+        report.contains("cosim robustness --out") && !report.contains("--factors"),
+        "the command is stated, every factor run"
     );
     assert!(report.contains("1.6 s per run, shortened from the scenarios' 2 s"));
 }

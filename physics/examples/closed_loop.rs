@@ -60,6 +60,7 @@ fn main() {
                             tolerance: 1e-12,
                             max_step: f64::INFINITY,
                             min_dwell: 1e-6,
+                            max_steps: contact_physics::dopri5::MAX_STEPS,
                         },
                     )
                     .unwrap(),

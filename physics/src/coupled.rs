@@ -369,6 +369,7 @@ mod tests {
             tolerance: 1e-10,
             max_step: f64::INFINITY,
             min_dwell: 1e-6,
+            max_steps: crate::dopri5::MAX_STEPS,
         }
     }
 

@@ -55,6 +55,9 @@ pub struct Settings {
     /// the located switches would come ever closer (Zeno); the dwell makes them chatter
     /// on this time scale instead. 0 locates every switch as it comes.
     pub min_dwell: f64,
+    /// The most internal steps one call may take ([`MAX_STEPS`] for a bound that only
+    /// stops a runaway; a model fails a diverging step sooner with a smaller one).
+    pub max_steps: u64,
 }
 
 /// What one integration hands to the next, so that consecutive calls continue one step
@@ -100,8 +103,8 @@ pub enum Failure {
     /// The error control asked for a step too small to advance the time (stiffness the
     /// explicit method cannot follow, or a non-finite right-hand side).
     StepTooSmall { time: f64, step: f64 },
-    /// More steps than [`MAX_STEPS`] in one call.
-    TooManySteps { time: f64 },
+    /// More steps than [`Settings::max_steps`] in one call.
+    TooManySteps { time: f64, steps: u64 },
 }
 
 impl std::fmt::Display for Failure {
@@ -111,14 +114,14 @@ impl std::fmt::Display for Failure {
                 f,
                 "the error control needed a step of {step:e} s at t = {time}, too small to advance (a non-finite or too stiff right-hand side)"
             ),
-            Failure::TooManySteps { time } => {
-                write!(f, "more than {MAX_STEPS} internal steps before t = {time}")
+            Failure::TooManySteps { time, steps } => {
+                write!(f, "more than {steps} internal steps before t = {time}")
             }
         }
     }
 }
 
-/// Internal steps one call may take.
+/// Internal steps one call may take unless its settings say fewer.
 pub const MAX_STEPS: u64 = 50_000_000;
 
 const C2: f64 = 1.0 / 5.0;
@@ -227,8 +230,11 @@ pub fn integrate<S: Switched<N>, const N: usize>(
             break Ok(());
         }
         taken += 1;
-        if taken > MAX_STEPS {
-            break Err(Failure::TooManySteps { time: t });
+        if taken > settings.max_steps {
+            break Err(Failure::TooManySteps {
+                time: t,
+                steps: settings.max_steps,
+            });
         }
         // A switch a dwell held back takes place as soon as the dwell is over.
         if t >= hold_until {
@@ -448,6 +454,7 @@ mod tests {
             tolerance,
             max_step: f64::INFINITY,
             min_dwell: 0.0,
+            max_steps: MAX_STEPS,
         }
     }
 
@@ -656,6 +663,7 @@ mod tests {
         // for the Filippov share α = 1 / (1 + 4) = 0.2 of the time, at the boundary.
         let settings = Settings {
             min_dwell: 1e-4,
+            max_steps: MAX_STEPS,
             ..settings(1e-10)
         };
         let mut x = Vector2::new(-1e-4, 0.0);

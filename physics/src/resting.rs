@@ -220,6 +220,7 @@ mod tests {
                 tolerance: 1e-10,
                 max_step: f64::INFINITY,
                 min_dwell: 0.0,
+                max_steps: crate::dopri5::MAX_STEPS,
             },
             &mut memory,
             &mut c,

@@ -163,6 +163,7 @@ impl Monolithic {
                 tolerance: p.tolerance,
                 max_step: f64::INFINITY,
                 min_dwell: p.min_dwell,
+                max_steps: crate::dopri5::MAX_STEPS,
             },
             &mut self.memory,
             &mut self.counters,

@@ -1546,7 +1546,10 @@ fn a_malformed_sensor_state_is_refused() {
     let before = inst.state_bytes();
     let line = 3 + 2 * 4;
     for (internal, needle) in [
-        (vec![], "is empty"),
+        (
+            good.internal[..3].to_vec(),
+            "lacks its last input or its first sample",
+        ),
         (
             [vec![-1.0], good.internal[1..].to_vec()].concat(),
             "no valid sample index",

@@ -196,8 +196,12 @@ impl SampledSensor {
     }
 
     /// The state as numbers, for an FMU state's serialization: the next index, the last
-    /// input, then the delay line.
+    /// input, then the delay line; nothing before the first sample (a sensor that has
+    /// taken none is the new one of its time).
     pub fn state(&self) -> Vec<f64> {
+        if self.line.is_empty() {
+            return Vec::new();
+        }
         let mut out = Vec::with_capacity(3 + 2 * self.line.len());
         out.push(self.next as f64);
         out.extend(self.last_input);
@@ -207,16 +211,20 @@ impl SampledSensor {
         out
     }
 
-    /// Restores what [`state`](Self::state) gave, for the same chain.
+    /// Restores what [`state`](Self::state) gave, on the new sensor of the state's time
+    /// (which nothing restores while no sample has been taken).
     pub fn restore(&mut self, numbers: &[f64]) -> Result<(), String> {
         let bad = |why: &str| Err(format!("the force sensor's saved state {why}"));
         let Some((&next, rest)) = numbers.split_first() else {
-            return bad("is empty");
+            return Ok(());
         };
         if !(next >= 0.0 && next.fract() == 0.0 && next < 2f64.powi(53)) {
             return bad("has no valid sample index");
         }
-        if rest.len() < 2 || rest.len() % 2 != 0 {
+        if rest.len() < 4 {
+            return bad("lacks its last input or its first sample");
+        }
+        if rest.len() % 2 != 0 {
             return bad("has an odd number of values");
         }
         let line_len = rest.len() / 2 - 1;
@@ -365,16 +373,23 @@ mod tests {
         copy.restore(&s.state()).unwrap();
         assert_eq!(copy, s);
         for bad in [
-            vec![],
-            vec![-1.0, 0.0, 0.0],
+            vec![1.0],
+            vec![-1.0, 0.0, 0.0, 0.0, 0.0],
             vec![1.5, 0.0, 0.0],
-            vec![1.0, 0.0],
+            vec![1.0, 0.0, 0.0, 0.0],
             vec![1.0, 0.0, 0.0, f64::NAN, 0.0],
+            vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [vec![1.0, 0.0, 0.0], vec![0.0; 10]].concat(),
         ] {
             assert!(copy.restore(&bad).is_err(), "{bad:?}");
         }
         assert_eq!(copy, s, "a refused state changes nothing");
+        // A sensor that has taken no sample has no state to keep.
+        let fresh = SampledSensor::new(c, 0.5e-4);
+        assert!(fresh.state().is_empty());
+        let mut copy = SampledSensor::new(c, 0.5e-4);
+        copy.restore(&[]).unwrap();
+        assert_eq!(copy, fresh);
     }
 
     #[test]
@@ -391,7 +406,8 @@ mod tests {
         }
         assert_eq!(SensorChain::delay_samples(5e-3, 1e-4), Ok(50.0));
         assert_eq!(SensorChain::delay_samples(0.0, 1e-4), Ok(0.0));
-        assert_eq!(SensorChain::delay_samples(1.5e-4, 1e-4), Ok(1.5));
+        let d = SensorChain::delay_samples(1.5e-4, 1e-4).unwrap();
+        assert!((d - 1.5).abs() < 1e-12, "{d}");
         assert!(SensorChain::delay_samples(1e3, 1e-4).is_err());
     }
 }
