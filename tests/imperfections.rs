@@ -63,25 +63,21 @@ fn bias_is_added_to_the_ideal_sensor() {
     assert_eq!(i.real("sensor.fy"), -3.25);
 }
 
+/// A delay of whole samples is exact; a fraction of one interpolates linearly between the
+/// samples around it, which on a ramp is exact too.
 #[test]
-fn the_delay_is_exact_to_a_sample() {
+fn the_delay_is_exact_to_a_sample_and_interpolates_a_fraction() {
     let fmu = Fmu::open("robot");
-    let i = robot(&fmu, &[("sensor.delay", 5e-4)], &[]);
     let ramp = |t: f64| 1000.0 * t;
-    for (t, x) in readings(&i, 1e-4, 3e-3, ramp) {
-        let expected = ramp((t - 5e-4).max(0.0));
-        assert!((x - expected).abs() < 1e-9, "t = {t}: {x} vs {expected}");
-    }
-}
-
-#[test]
-fn a_fractional_delay_interpolates_between_samples() {
-    let fmu = Fmu::open("robot");
-    let i = robot(&fmu, &[("sensor.delay", 2.5e-4)], &[]);
-    let ramp = |t: f64| 1000.0 * t;
-    for (t, x) in readings(&i, 1e-4, 3e-3, ramp) {
-        let expected = ramp((t - 2.5e-4).max(0.0));
-        assert!((x - expected).abs() < 1e-9, "t = {t}: {x} vs {expected}");
+    for delay in [5e-4, 2.5e-4] {
+        let i = robot(&fmu, &[("sensor.delay", delay)], &[]);
+        for (t, x) in readings(&i, 1e-4, 3e-3, ramp) {
+            let expected = ramp((t - delay).max(0.0));
+            assert!(
+                (x - expected).abs() < 1e-9,
+                "delay {delay}, t = {t}: {x} vs {expected}"
+            );
+        }
     }
 }
 

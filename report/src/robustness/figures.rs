@@ -107,11 +107,7 @@ pub fn all(study: &Study) -> Vec<(String, String, Figure)> {
     let mut out = Vec::new();
     for (f, factor) in study.factors.iter().enumerate() {
         for (e, environment) in study.environments.iter().enumerate() {
-            let sweeps: Vec<_> = study
-                .sweeps
-                .iter()
-                .filter(|s| s.factors == [f] && s.environment == e)
-                .collect();
+            let sweeps = study.one_factor_sweeps(f, e);
             if sweeps.is_empty() {
                 continue;
             }

@@ -169,6 +169,16 @@ pub struct Study {
     pub wall_seconds: f64,
 }
 
+impl Study {
+    /// The one-factor sweeps of factor `f` in environment `e` (one per tool).
+    pub fn one_factor_sweeps(&self, f: usize, e: usize) -> Vec<&Sweep> {
+        self.sweeps
+            .iter()
+            .filter(|s| s.factors == [f] && s.environment == e)
+            .collect()
+    }
+}
+
 /// The metrics every factor's figure shows (by [`Metric::name`]), then the diverged
 /// fraction.
 pub const FIGURE_METRICS: [&str; 3] =

@@ -239,11 +239,7 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
     let _ = writeln!(out, "### {}\n", factor.title);
     let _ = writeln!(out, "Each level sets {}.\n", factor.sets.join("; "));
     for (e, environment) in study.environments.iter().enumerate() {
-        let mut sweeps: Vec<&Sweep> = study
-            .sweeps
-            .iter()
-            .filter(|s| s.factors == [f] && s.environment == e)
-            .collect();
+        let mut sweeps = study.one_factor_sweeps(f, e);
         if sweeps.is_empty() {
             continue;
         }
