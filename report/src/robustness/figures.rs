@@ -161,11 +161,7 @@ pub fn all(study: &Study) -> Vec<(String, String, Figure)> {
             continue;
         };
         for (e, environment) in study.environments.iter().enumerate() {
-            let sweeps: Vec<_> = study
-                .hypercube
-                .iter()
-                .filter(|s| s.environment == e)
-                .collect();
+            let sweeps = study.hypercube_sweeps(e);
             if sweeps.is_empty() {
                 continue;
             }

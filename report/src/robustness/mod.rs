@@ -177,6 +177,14 @@ impl Study {
             .filter(|s| s.factors == [f] && s.environment == e)
             .collect()
     }
+
+    /// The Latin-hypercube sweeps in environment `e` (one per tool).
+    pub fn hypercube_sweeps(&self, e: usize) -> Vec<&Sweep> {
+        self.hypercube
+            .iter()
+            .filter(|s| s.environment == e)
+            .collect()
+    }
 }
 
 /// The metrics every factor's figure shows (by [`Metric::name`]), then the diverged

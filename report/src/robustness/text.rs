@@ -312,11 +312,7 @@ fn capitalize(s: &str) -> String {
 
 fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String)]) {
     for (e, environment) in study.environments.iter().enumerate() {
-        let mut sweeps: Vec<&Sweep> = study
-            .hypercube
-            .iter()
-            .filter(|s| s.environment == e)
-            .collect();
+        let mut sweeps = study.hypercube_sweeps(e);
         if sweeps.is_empty() {
             continue;
         }
