@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{19598103-4f6f-7d0a-ec9f-ab9b384460e8}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{dc83859a-a88a-a240-a7e6-08f61a1069e5}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="robot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -193,10 +193,10 @@
     <ScalarVariable name="passive.sd" valueReference="41" description="Compression rate of the passive element" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="applied.tau1" valueReference="42" description="Torque applied at joint 1 after the actuator limit (from the torque model at this FMU's own state while torqueModel.valid)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="applied.tau1" valueReference="42" description="Torque applied at joint 1 after the actuator limit and lag (from the torque model at this FMU's own state while torqueModel.valid and there is no lag)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="applied.tau2" valueReference="43" description="Torque applied at joint 2 after the actuator limit" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="applied.tau2" valueReference="43" description="Torque applied at joint 2 after the actuator limit and lag" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="energy.kinetic" valueReference="44" description="Kinetic energy of arm and tool" causality="output" variability="continuous" initial="calculated">
@@ -328,6 +328,15 @@
     <ScalarVariable name="solver.tolerance" valueReference="86" description="Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1e-10"/>
     </ScalarVariable>
+    <ScalarVariable name="actuator.lag" valueReference="87" description="Time constant T of the actuators' first-order torque lag (0 = none): the applied torque follows T d(applied.tau)/dt = limited command - applied.tau, starting settled on the first step's command; 0 or &gt;= solver.maxStep" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.tau1" valueReference="88" description="The lagging actuator's state: the torque it applies at joint 1 (while actuator.lag &gt; 0 and actuator.started)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.tau2" valueReference="89" description="The lagging actuator's state at joint 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
     <ScalarVariable name="tool.kind" valueReference="0" description="End-effector (0 = rigid, 1 = spring, 2 = spring-damper)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
@@ -367,6 +376,9 @@
     <ScalarVariable name="torqueModel.valid" valueReference="4" description="Torque model valid (from controller.torqueModel.valid): the torques come from tau&lt;i&gt;.c0 and dtau&lt;i&gt;.* inside the steps; false holds tau1, tau2" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
+    <ScalarVariable name="actuator.started" valueReference="5" description="Whether the lagging actuator's state was set (on the first step's command; false before the first step)" causality="local" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -378,48 +390,48 @@
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
       <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 98 99"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 98 99"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 101 102"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 101 102"/>
       <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 98 99 100"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 98 99 100"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 101 102 103"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 101 102 103"/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="91" dependencies=""/>
-      <Unknown index="92" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
       <Unknown index="95" dependencies=""/>
-      <Unknown index="96" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 98 99 100"/>
-      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 101 102 103"/>
+      <Unknown index="100" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="32" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="33" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="34" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="35" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="36" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="37" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="38" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="39" dependencies="3 7 8 9 10 11 12 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94 98 99"/>
-      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94 98 99"/>
-      <Unknown index="41" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="42" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94 98 99 100"/>
-      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94 98 99 100"/>
-      <Unknown index="45" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="46" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="47" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="48" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="49" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="91" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="92" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="95" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
-      <Unknown index="96" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94 98 99 100"/>
-      <Unknown index="97" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 94"/>
+      <Unknown index="31" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="32" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="33" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="34" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="35" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="36" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="37" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="38" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="39" dependencies="3 7 8 9 10 11 12 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97 101 102"/>
+      <Unknown index="40" dependencies="4 7 8 9 10 11 12 13 14 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97 101 102"/>
+      <Unknown index="41" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="42" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="43" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97 101 102 103"/>
+      <Unknown index="44" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97 101 102 103"/>
+      <Unknown index="45" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="46" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="47" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="48" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="49" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="94" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="95" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="98" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
+      <Unknown index="99" dependencies="1 2 3 4 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97 101 102 103"/>
+      <Unknown index="100" dependencies="53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 91 92 93 97"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,7 +1,8 @@
 //! The imperfections of a real rig (issue 16), through the packaged FMUs: the robot's force
 //! sensor (bias, seeded noise, low-pass filter, transport delay, all on the sensor's own
 //! sample grid) and the controller's sampling, each against its definition; their states
-//! through save, restore and serialization; their bad values refused.
+//! through save, restore and serialization; their bad values refused; and the actuators'
+//! first-order torque lag.
 
 use fmu_tests::{Fmu, Instance, assert_refused, fmi2FMUstate, fmi2Status};
 
@@ -358,4 +359,136 @@ fn a_negative_sample_period_is_refused() {
         &i.log,
         &["`sample.period` = -0.001", ">= 0"],
     );
+}
+
+/// The closed form of the actuator lag: from `from` towards `to` over `elapsed` s.
+fn lagged(from: f64, to: f64, elapsed: f64, time_constant: f64) -> f64 {
+    to + (from - to) * (-elapsed / time_constant).exp()
+}
+
+#[test]
+fn the_actuator_lag_starts_settled_and_has_its_step_response() {
+    let fmu = Fmu::open("robot");
+    let lag = 5e-3;
+    // Once with the commanded torques held (RK4 substeps), once from a torque model that
+    // commands the same constants (error-controlled steps).
+    for model in [false, true] {
+        let i = robot(&fmu, &[("actuator.lag", lag), ("limits.tau1", 3.0)], &[]);
+        let command = |tau1: f64, tau2: f64| {
+            if model {
+                assert_eq!(i.set_boolean("torqueModel.valid", true), fmi2Status::Ok);
+                assert_eq!(i.set_real("tau1.c0", tau1), fmi2Status::Ok);
+                assert_eq!(i.set_real("tau2.c0", tau2), fmi2Status::Ok);
+            } else {
+                assert_eq!(i.set_real("tau1", tau1), fmi2Status::Ok);
+                assert_eq!(i.set_real("tau2", tau2), fmi2Status::Ok);
+            }
+        };
+        let tolerance = if model { 1e-8 } else { 1e-11 };
+        command(2.0, 1.0);
+        assert_eq!(i.real("applied.tau1"), 2.0, "settled before the first step");
+        assert_eq!(
+            i.doStep(0.0, 1e-3, 1),
+            fmi2Status::Ok,
+            "{:#?}",
+            i.log.peek()
+        );
+        assert_eq!(i.real("applied.tau1"), 2.0, "settled on the first command");
+        assert_eq!(i.real("applied.tau2"), 1.0);
+        // A step of the command, the first joint's beyond its limit.
+        command(10.0, -1.0);
+        assert_eq!(
+            i.real("applied.tau1"),
+            2.0,
+            "the lag's state, not the command"
+        );
+        assert!(i.boolean("applied.saturated"));
+        for k in 1..=20 {
+            // After the step from t, the command has acted for t.
+            let t = k as f64 * 1e-3;
+            assert_eq!(i.doStep(t, 1e-3, 1), fmi2Status::Ok, "{:#?}", i.log.peek());
+            let (a1, a2) = (i.real("applied.tau1"), i.real("applied.tau2"));
+            let (e1, e2) = (lagged(2.0, 3.0, t, lag), lagged(1.0, -1.0, t, lag));
+            assert!(
+                (a1 - e1).abs() < tolerance && (a2 - e2).abs() < tolerance,
+                "model {model}, t = {t}: ({a1}, {a2}) against ({e1}, {e2})"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_actuator_state_survives_save_restore_and_serialization() {
+    let fmu = Fmu::open("robot");
+    let params = [("actuator.lag", 2e-3)];
+    let a = robot(&fmu, &params, &[]);
+    assert_eq!(a.set_real("tau1", 1.0), fmi2Status::Ok);
+    assert_eq!(a.doStep(0.0, 1e-3, 1), fmi2Status::Ok);
+    assert_eq!(a.set_real("tau1", 4.0), fmi2Status::Ok);
+    assert_eq!(a.doStep(1e-3, 1e-3, 1), fmi2Status::Ok);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(a.getFMUstate(&mut state), fmi2Status::Ok);
+    let blob = a.serialize(state);
+    let continued = |i: &Instance<'_>| -> Vec<f64> {
+        (2..8)
+            .map(|k| {
+                assert_eq!(i.set_real("tau1", 4.0), fmi2Status::Ok);
+                assert_eq!(i.doStep(k as f64 * 1e-3, 1e-3, 1), fmi2Status::Ok);
+                i.real("applied.tau1")
+            })
+            .collect()
+    };
+    let first = continued(&a);
+    assert!(
+        first.windows(2).all(|w| w[0] < w[1] && w[1] < 4.0),
+        "{first:?}"
+    );
+    assert_eq!(a.setFMUstate(state), fmi2Status::Ok);
+    assert_eq!(continued(&a), first, "restored in memory");
+    assert_eq!(a.freeFMUstate(&mut state), fmi2Status::Ok);
+    let b = robot(&fmu, &params, &[]);
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(b.deSerializeFMUstate(&blob, &mut restored), fmi2Status::Ok);
+    assert_eq!(b.setFMUstate(restored), fmi2Status::Ok);
+    assert_eq!(continued(&b), first, "restored from its serialization");
+    assert_eq!(b.freeFMUstate(&mut restored), fmi2Status::Ok);
+}
+
+/// Real parameters set before initialization.
+type Settings = &'static [(&'static str, f64)];
+
+#[test]
+fn bad_actuator_lags_are_refused_at_exit_initialization() {
+    let fmu = Fmu::open("robot");
+    let cases: &[(Settings, &[&str])] = &[
+        (
+            &[("actuator.lag", -1e-3)],
+            &["`actuator.lag` = -0.001", ">= 0"],
+        ),
+        (
+            &[("actuator.lag", f64::INFINITY)],
+            &["`actuator.lag` = inf"],
+        ),
+        (
+            &[("actuator.lag", 1e-6)],
+            &[
+                "`actuator.lag` = 0.000001 s",
+                ">= solver.maxStep = 0.00001 s",
+            ],
+        ),
+        (
+            &[("actuator.lag", 1e-4), ("solver.maxStep", 1e-3)],
+            &["`actuator.lag` = 0.0001 s", ">= solver.maxStep = 0.001 s"],
+        ),
+    ];
+    for &(params, needles) in cases {
+        let i = fmu.instantiate("bad lag");
+        assert_eq!(i.setupExperiment(None, 0.0, None), fmi2Status::Ok);
+        for &(name, value) in params {
+            assert_eq!(i.set_real(name, value), fmi2Status::Ok);
+        }
+        assert_eq!(i.enterInitializationMode(), fmi2Status::Ok);
+        let _ = i.log.take();
+        assert_refused(i.exitInitializationMode(), &i.log, needles);
+    }
 }

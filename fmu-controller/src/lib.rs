@@ -192,6 +192,11 @@ impl Controller {
         &self.reference
     }
 
+    /// Whether the controller is digital (`sample.period` > 0).
+    pub fn is_sampled(&self) -> bool {
+        self.clock.is_some()
+    }
+
     /// What the law sees at `time`: the inputs, the reference and the filter memory.
     fn point(&self, v: &Values, time: f64) -> ControllerPoint {
         ControllerPoint {

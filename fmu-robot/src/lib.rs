@@ -164,10 +164,10 @@ fmi_export::declare_variables! {
         PASSIVE_SD = Variable::real("passive.sd", Output, Continuous, 0.0).unit("m/s")
             .describe("Compression rate of the passive element").depends_on_nothing(),
         APPLIED_TAU1 = Variable::real("applied.tau1", Output, Continuous, 0.0).unit("N.m")
-            .describe("Torque applied at joint 1 after the actuator limit (from the torque model at this FMU's own state while torqueModel.valid)")
+            .describe("Torque applied at joint 1 after the actuator limit and lag (from the torque model at this FMU's own state while torqueModel.valid and there is no lag)")
             .depends_on(APPLIED_DEPENDS),
         APPLIED_TAU2 = Variable::real("applied.tau2", Output, Continuous, 0.0).unit("N.m")
-            .describe("Torque applied at joint 2 after the actuator limit")
+            .describe("Torque applied at joint 2 after the actuator limit and lag")
             .depends_on(APPLIED_DEPENDS),
         ENERGY_KINETIC = Variable::real("energy.kinetic", Output, Continuous, 0.0).unit("J")
             .describe("Kinetic energy of arm and tool").depends_on_nothing(),
@@ -251,6 +251,12 @@ fmi_export::declare_variables! {
             .describe("An impact whose contact would last less than this comes to rest on the surface where the free and the contact dynamics both press the tip on (the contact-gated disturbance against the force loop): the Filippov sliding contact, whose measured force is the mix of the two (>= 0; 0 never rests). Longer bounces are located one by one"),
         SOLVER_TOLERANCE = Variable::real("solver.tolerance", Parameter, Fixed, DEFAULT_TOLERANCE).positive()
             .describe("Error tolerance of the Dormand-Prince 5(4) steps taken while an interface model is valid or an input derivative is set: the local error of each state is held below tolerance * (1 + |state|)"),
+        ACTUATOR_LAG = Variable::real("actuator.lag", Parameter, Fixed, 0.0).unit("s").min(0.0)
+            .describe("Time constant T of the actuators' first-order torque lag (0 = none): the applied torque follows T d(applied.tau)/dt = limited command - applied.tau, starting settled on the first step's command; 0 or >= solver.maxStep"),
+        ACTUATOR_TAU1 = Variable::real("actuator.tau1", Local, Continuous, 0.0).unit("N.m")
+            .describe("The lagging actuator's state: the torque it applies at joint 1 (while actuator.lag > 0 and actuator.started)"),
+        ACTUATOR_TAU2 = Variable::real("actuator.tau2", Local, Continuous, 0.0).unit("N.m")
+            .describe("The lagging actuator's state at joint 2"),
     }
     integer {
         TOOL_KIND = Variable::integer("tool.kind", Parameter, Fixed, 0).choice::<ToolKind>()
@@ -286,6 +292,8 @@ fmi_export::declare_variables! {
             .describe("Normal-law model: the disturbance acts only while delta > 0"),
         TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Input, Discrete, false)
             .describe("Torque model valid (from controller.torqueModel.valid): the torques come from tau<i>.c0 and dtau<i>.* inside the steps; false holds tau1, tau2"),
+        ACTUATOR_STARTED = Variable::boolean("actuator.started", Local, Discrete, false)
+            .describe("Whether the lagging actuator's state was set (on the first step's command; false before the first step)"),
     }
 }
 
@@ -335,6 +343,11 @@ impl Robot {
         self.min_dwell
     }
 
+    /// Whether the force sensor is sampled (noise, a filter or a delay set).
+    pub fn has_sampled_sensor(&self) -> bool {
+        self.sensor.is_some()
+    }
+
     /// The initial state the parameters give (MODEL.md §2.4).
     pub fn initial_state(v: &Values) -> PlantState {
         PlantState {
@@ -342,6 +355,7 @@ impl Robot {
             qd: Vector2::new(v[INIT_QD1], v[INIT_QD2]),
             s: 0.0,
             sd: 0.0,
+            tau: Vector2::zeros(),
         }
     }
 }
@@ -352,7 +366,20 @@ fn state_of(v: &Values) -> PlantState {
         qd: Vector2::new(v[QD1], v[QD2]),
         s: v[PASSIVE_S],
         sd: v[PASSIVE_SD],
+        tau: Vector2::new(v[ACTUATOR_TAU1], v[ACTUATOR_TAU2]),
     }
+}
+
+/// Writes the plant state a step reached.
+fn write_state(v: &mut Values, state: &PlantState) {
+    v[Q1] = state.q.x;
+    v[Q2] = state.q.y;
+    v[QD1] = state.qd.x;
+    v[QD2] = state.qd.y;
+    v[PASSIVE_S] = state.s;
+    v[PASSIVE_SD] = state.sd;
+    v[ACTUATOR_TAU1] = state.tau.x;
+    v[ACTUATOR_TAU2] = state.tau.y;
 }
 
 fn inputs_of(v: &Values) -> PlantInputs {
@@ -505,11 +532,18 @@ impl Model for Robot {
                 v_eps: v[FRICTION_V_EPS],
             },
             torque_limits: Vector2::new(v[LIMITS_TAU1], v[LIMITS_TAU2]),
+            actuator_lag: v[ACTUATOR_LAG],
             sensor_location: v.choice::<SensorLocation>(SENSOR_LOCATION)?,
             sensor_bias: Vector2::new(v[SENSOR_BIAS_FX], v[SENSOR_BIAS_FY]),
             rest_time: v[CONTACT_REST_TIME],
         };
         params.validate().map_err(|e| ModelError(e.to_string()))?;
+        if params.has_actuator_lag() && params.actuator_lag < v[SOLVER_MAX_STEP] {
+            return Err(ModelError(format!(
+                "parameter `actuator.lag` = {} s: must be 0 (no lag) or >= solver.maxStep = {} s, the longest RK4 substep, for the substeps to follow the lag stably",
+                v[ACTUATOR_LAG], v[SOLVER_MAX_STEP]
+            )));
+        }
         let chain = SensorChain {
             period: v[SENSOR_PERIOD],
             noise_std: v[SENSOR_NOISE_STD],
@@ -546,6 +580,9 @@ impl Model for Robot {
         v[QD2] = v[INIT_QD2];
         v[PASSIVE_S] = 0.0;
         v[PASSIVE_SD] = 0.0;
+        v[ACTUATOR_TAU1] = 0.0;
+        v[ACTUATOR_TAU2] = 0.0;
+        v[ACTUATOR_STARTED] = false;
         v[SOLVER_STEP] = 0.0;
         v[SOLVER_ERROR] = 0.0;
         v[SOLVER_HOLD_UNTIL] = time;
@@ -564,28 +601,8 @@ impl Model for Robot {
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {
         let state = state_of(v);
-        let drive = drive_of(v, time);
-        let p = &self.params;
-        // With a model valid the measured force and the applied torque are those of the
-        // models at this state: no master's lag reaches them.
-        let mode = mode_of(v[SOLVER_MODE]);
-        let (mut sensor, mut commanded) = if drive.law.is_some() || drive.torque.is_some() {
-            let u = p.driven_inputs(time, &state, &drive, mode);
-            (u.sensor, u.inputs.tau)
-        } else {
-            (p.sensor_force(&state, drive.held.contact), drive.held.tau)
-        };
-        if let Some(sampled) = &self.sensor {
-            let reading = Vector2::from(sampled.reading(time, sensor.into()));
-            if drive.torque.is_some() {
-                let measured = Drive {
-                    measured: Some(reading),
-                    ..drive
-                };
-                commanded = p.driven_inputs(time, &state, &measured, mode).inputs.tau;
-            }
-            sensor = reading;
-        }
+        let (sensor, commanded) = self.sensor_and_command(v, time);
+        let p = self.params;
         let observation = match self.observed {
             Some((seen, observation)) if seen == state => observation,
             _ => {
@@ -594,7 +611,12 @@ impl Model for Robot {
                 observation
             }
         };
-        let applied = p.applied_torque(commanded);
+        let limited = p.applied_torque(commanded);
+        let applied = if p.has_actuator_lag() && v[ACTUATOR_STARTED] {
+            state.tau
+        } else {
+            limited
+        };
         v[TIP_X] = observation.tip.x;
         v[TIP_Y] = observation.tip.y;
         v[TIP_VX] = observation.tip_velocity.x;
@@ -603,7 +625,7 @@ impl Model for Robot {
         v[SENSOR_FY] = sensor.y;
         v[APPLIED_TAU1] = applied.x;
         v[APPLIED_TAU2] = applied.y;
-        v[SATURATED] = applied != commanded;
+        v[SATURATED] = limited != commanded;
         v[ENERGY_KINETIC] = observation.kinetic_energy;
         v[ENERGY_POTENTIAL] = observation.potential_energy;
     }
@@ -615,14 +637,20 @@ impl Model for Robot {
         step: f64,
         _log: &mut Log,
     ) -> Result<(), ModelError> {
-        let drive = drive_of(v, time);
-        if self.sensor.is_some() {
-            return self.sampled_step(v, time, step, drive);
+        if self.params.has_actuator_lag() && !v[ACTUATOR_STARTED] {
+            // The actuators start settled on the first command; set on a copy, so that a
+            // step that fails leaves the state as it was.
+            let mut values = v.clone();
+            let (_, commanded) = self.sensor_and_command(&values, time);
+            let settled = self.params.applied_torque(commanded);
+            values[ACTUATOR_TAU1] = settled.x;
+            values[ACTUATOR_TAU2] = settled.y;
+            values[ACTUATOR_STARTED] = true;
+            self.step_from(&mut values, time, step)?;
+            *v = values;
+            return Ok(());
         }
-        if !drive.is_held() {
-            return self.driven_step(v, time, step, &drive);
-        }
-        self.held_step(v, step, &drive)
+        self.step_from(v, time, step)
     }
 
     fn max_step_size(&self) -> f64 {
@@ -663,6 +691,46 @@ impl Model for Robot {
 }
 
 impl Robot {
+    /// The measured force and the commanded torque at the communication point at `time`.
+    /// With a model valid they are the models' at this state, so no master's lag reaches
+    /// them; a sampled sensor reads its held sample, which the torque model then reads.
+    fn sensor_and_command(&self, v: &Values, time: f64) -> (Vector2<f64>, Vector2<f64>) {
+        let state = state_of(v);
+        let drive = drive_of(v, time);
+        let p = &self.params;
+        let mode = mode_of(v[SOLVER_MODE]);
+        let (mut sensor, mut commanded) = if drive.law.is_some() || drive.torque.is_some() {
+            let u = p.driven_inputs(time, &state, &drive, mode);
+            (u.sensor, u.inputs.tau)
+        } else {
+            (p.sensor_force(&state, drive.held.contact), drive.held.tau)
+        };
+        if let Some(sampled) = &self.sensor {
+            let reading = Vector2::from(sampled.reading(time, sensor.into()));
+            if drive.torque.is_some() {
+                let measured = Drive {
+                    measured: Some(reading),
+                    ..drive
+                };
+                commanded = p.driven_inputs(time, &state, &measured, mode).inputs.tau;
+            }
+            sensor = reading;
+        }
+        (sensor, commanded)
+    }
+
+    /// One communication step from the values `v` hold, by the path its inputs take.
+    fn step_from(&mut self, v: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
+        let drive = drive_of(v, time);
+        if self.sensor.is_some() {
+            return self.sampled_step(v, time, step, drive);
+        }
+        if !drive.is_held() {
+            return self.driven_step(v, time, step, &drive);
+        }
+        self.held_step(v, step, &drive)
+    }
+
     /// A step with the sensor sampled: the step cut at the sample instants, each sample
     /// taken from the state and inputs of its instant, the torque model (if any) reading
     /// the held sample over each piece. Written to `v` only once the whole step is good.
@@ -751,12 +819,7 @@ impl Robot {
                 inputs.contact.y
             )));
         }
-        v[Q1] = state.q.x;
-        v[Q2] = state.q.y;
-        v[QD1] = state.qd.x;
-        v[QD2] = state.qd.y;
-        v[PASSIVE_S] = state.s;
-        v[PASSIVE_SD] = state.sd;
+        write_state(v, &state);
         Ok(())
     }
 
@@ -824,12 +887,7 @@ impl Robot {
                 drive.torque.is_some()
             )));
         }
-        v[Q1] = state.q.x;
-        v[Q2] = state.q.y;
-        v[QD1] = state.qd.x;
-        v[QD2] = state.qd.y;
-        v[PASSIVE_S] = state.s;
-        v[PASSIVE_SD] = state.sd;
+        write_state(v, &state);
         v[SOLVER_STEP] = memory.step;
         v[SOLVER_MODE] = memory.mode.map_or(-1, mode_code);
         v[EVENT_IN_CONTACT] =

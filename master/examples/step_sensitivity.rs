@@ -42,6 +42,7 @@ fn displaced(s: &PlantState, rate: &PlantState, h: f64) -> PlantState {
         qd: s.qd + rate.qd * h,
         s: s.s + rate.s * h,
         sd: s.sd + rate.sd * h,
+        tau: s.tau + rate.tau * h,
     }
 }
 
@@ -68,6 +69,8 @@ fn step(p: &SystemParams, coupling: Coupling, t: f64, state: &mut PlantState, h:
             qd: qdd,
             s: if compliant { s.sd } else { 0.0 },
             sd: if compliant { sdd } else { 0.0 },
+            // The scenarios studied here have no actuator lag.
+            tau: Vector2::zeros(),
         }
     };
     let k1 = rate(t, state);

@@ -53,6 +53,17 @@ pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
             assignments,
         )?)
         .map_err(err)?;
+    // The one-ODE loop is continuous: what samples a signal is the FMUs' alone.
+    if robot.has_sampled_sensor() {
+        return Err(MasterError(
+            "the reference loop does not model a sampled force sensor (robot.sensor.noise.std, sensor.filter.tau or sensor.delay set): run the FMUs instead".into(),
+        ));
+    }
+    if controller.is_sampled() {
+        return Err(MasterError(
+            "the reference loop does not model a digital controller (controller.sample.period > 0): run the FMUs instead".into(),
+        ));
+    }
     let params = SystemParams {
         plant: *robot.params(),
         controller: *controller.params(),
@@ -88,5 +99,24 @@ mod tests {
         );
         assert_eq!(set("environment.disturbance.enabled=1"), None);
         assert_eq!(set("robot.tool.k=2e4"), None);
+    }
+
+    /// What the loop does not model is refused, never ignored; the actuator lag it models.
+    #[test]
+    fn sampled_signals_are_refused_and_the_actuator_lag_is_modelled() {
+        let set = |text: &str| system(&[Assignment::parse(text).unwrap()]);
+        for (text, names) in [
+            ("robot.sensor.noise.std=0.1", "sampled force sensor"),
+            ("robot.sensor.delay=1e-3", "sampled force sensor"),
+            ("controller.sample.period=1e-3", "digital controller"),
+        ] {
+            let e = set(text).err().map(|e| e.0).unwrap_or_default();
+            assert!(e.contains(names), "{text}: {e}");
+        }
+        let lagged = set("robot.actuator.lag=5e-3").unwrap();
+        assert!(lagged.params.plant.has_actuator_lag());
+        // It starts settled on the first command.
+        let tau = lagged.signals().control.tau;
+        assert_eq!(lagged.state.tau, lagged.params.plant.applied_torque(tau));
     }
 }

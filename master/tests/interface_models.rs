@@ -84,6 +84,42 @@ fn the_fixed_scenarios_at_1_ms_give_the_converged_answer() {
     assert!(failing.is_empty(), "{failing:#?}");
 }
 
+/// The actuators' torque lag is a state of the plant inside its error-controlled steps, so
+/// at 1 ms the co-simulation still gives the converged answer of the loop with the lag.
+#[test]
+fn with_an_actuator_lag_the_fixed_scenarios_at_1_ms_give_the_converged_answer() {
+    let lag = [Assignment::parse("robot.actuator.lag=2e-3").unwrap()];
+    let mut failing = Vec::new();
+    for s in SCENARIOS.iter().filter(|s| s.family == Family::Fixed) {
+        let ours = cosim_run(s, &lag, true, COMMUNICATION_STEP, s.stop_time);
+        let unlagged = cosim_run(s, &[], true, COMMUNICATION_STEP, s.stop_time);
+        let column = "robot.applied.tau1";
+        let (a, b) = (
+            ours.column(column).unwrap(),
+            unlagged.column(column).unwrap(),
+        );
+        let moved = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            moved > 1e-3,
+            "{}: the lag changed applied.tau1 by only {moved}",
+            s.name
+        );
+        let comparisons = convergence::compare(
+            reference(s, &lag),
+            ours,
+            s.tool_kind(),
+            convergence::EVENT_BETWEEN_MASTERS,
+        )
+        .unwrap();
+        failing.extend(report(&format!("{} with the lag", s.name), &comparisons));
+    }
+    assert!(failing.is_empty(), "{failing:#?}");
+}
+
 #[test]
 fn the_variable_scenarios_at_1_ms_give_the_converged_means_and_spreads() {
     let mut failing = Vec::new();

@@ -141,8 +141,9 @@ impl Drive {
     }
 }
 
-/// (q1, q2, s, qd1, qd2, sd).
-type Flat = SVector<f64, 6>;
+/// (q1, q2, s, qd1, qd2, sd, τa1, τa2): the applied torques are states only with an
+/// actuator lag, and keep their value (a zero rate) otherwise.
+type Flat = SVector<f64, 8>;
 
 fn unflat(x: &Flat) -> PlantState {
     PlantState {
@@ -150,11 +151,12 @@ fn unflat(x: &Flat) -> PlantState {
         s: x[2],
         qd: Vector2::new(x[3], x[4]),
         sd: x[5],
+        tau: Vector2::new(x[6], x[7]),
     }
 }
 
 fn flat(s: &PlantState) -> Flat {
-    Flat::from([s.q.x, s.q.y, s.s, s.qd.x, s.qd.y, s.sd])
+    Flat::from([s.q.x, s.q.y, s.s, s.qd.x, s.qd.y, s.sd, s.tau.x, s.tau.y])
 }
 
 /// The plant and its drive as a system with contact modes.
@@ -233,21 +235,24 @@ impl DrivenPlant<'_> {
         let (qdd, sdd) = p.accelerations_from(&m.arm, state, &u.inputs);
         let j = m.arm.jacobian;
         let wrist_ax = j[(0, 0)] * qdd.x + j[(0, 1)] * qdd.y + m.arm.jacobian_dot_qd.x;
+        let lag = p.actuator_rate(state, u.inputs.tau);
         if p.tool.kind.is_compliant() {
             (
-                Flat::from([state.qd.x, state.qd.y, state.sd, qdd.x, qdd.y, sdd]),
+                Flat::from([
+                    state.qd.x, state.qd.y, state.sd, qdd.x, qdd.y, sdd, lag.x, lag.y,
+                ]),
                 wrist_ax - sdd,
             )
         } else {
             (
-                Flat::from([state.qd.x, state.qd.y, 0.0, qdd.x, qdd.y, 0.0]),
+                Flat::from([state.qd.x, state.qd.y, 0.0, qdd.x, qdd.y, 0.0, lag.x, lag.y]),
                 wrist_ax,
             )
         }
     }
 }
 
-impl ContactDynamics<6> for DrivenPlant<'_> {
+impl ContactDynamics<8> for DrivenPlant<'_> {
     #[inline]
     fn law_guards(&self, _t: f64, x: &Flat) -> Guards {
         if self.drive.law.is_none() {
@@ -379,6 +384,7 @@ mod tests {
             qd: Vector2::new(0.4, -0.3),
             s: 0.002,
             sd: 0.05,
+            tau: Vector2::zeros(),
         }
     }
 
@@ -439,6 +445,48 @@ mod tests {
                 .max((driven.qd - fine.qd).abs().max());
             assert!(diff < 1e-9, "{kind:?}: {diff}");
             assert!(c.steps < 100, "{kind:?}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn a_lagging_actuator_follows_the_torque_model_inside_driven_steps() {
+        // A torque model that commands a constant (c0 only): the lag's state follows its
+        // closed form to the error control's tolerance, over several communication steps.
+        let p = PlantParams {
+            actuator_lag: 2e-3,
+            ..PlantParams::default()
+        };
+        let model = TorqueModel {
+            c0: Vector2::new(3.0, -0.5),
+            ..TorqueModel::default()
+        };
+        let mut state = moving();
+        let (mut memory, mut c) = (Memory::default(), Counters::default());
+        for k in 0..10 {
+            let t0 = k as f64 * 1e-3;
+            let drive = Drive {
+                start: t0,
+                torque: Some(model),
+                ..Drive::default()
+            };
+            p.advance_driven(
+                &mut state,
+                t0,
+                1e-3,
+                &drive,
+                &settings(),
+                &mut memory,
+                &mut c,
+                |_| {},
+            )
+            .unwrap();
+            let settled = 1.0 - (-(t0 + 1e-3) / p.actuator_lag).exp();
+            let expected = model.c0 * settled;
+            assert!(
+                (state.tau - expected).abs().max() < 1e-8,
+                "{k}: {:?} against {expected:?}",
+                state.tau
+            );
         }
     }
 

@@ -195,6 +195,9 @@ pub struct PlantParams {
     pub friction: FrictionParams,
     /// Actuator limits |τi| <= τmax,i (`limits.tau1`, `limits.tau2`); 0 = no limit.
     pub torque_limits: Vector2<f64>,
+    /// Time constant T of the actuators' first-order torque lag (`actuator.lag`, s; 0 =
+    /// none): the applied torque τa is then a state, T τ̇a = sat(τc) − τa.
+    pub actuator_lag: f64,
     /// Force sensor location (`sensor.location`).
     pub sensor_location: SensorLocation,
     /// The sensor's constant offset, added to every reading (`sensor.bias.fx`, `.fy`, N).
@@ -218,6 +221,9 @@ pub struct PlantState {
     pub s: f64,
     /// Compression rate ṡ (m/s).
     pub sd: f64,
+    /// The torque the actuators apply, τa (N·m): a state while the actuator lag is set,
+    /// unused (and left as it is) otherwise.
+    pub tau: Vector2<f64>,
 }
 
 impl PlantState {
@@ -236,6 +242,7 @@ impl PlantState {
             qd: self.qd + rate.qd * h,
             s: self.s + rate.s * h,
             sd: self.sd + rate.sd * h,
+            tau: self.tau + rate.tau * h,
         }
     }
 }
@@ -281,9 +288,36 @@ impl PlantParams {
         Ok(())
     }
 
-    /// Torque the actuators deliver: the command clipped where a limit is set.
+    /// Torque the actuators deliver in steady state: the command clipped where a limit is
+    /// set.
     pub fn applied_torque(&self, tau: Vector2<f64>) -> Vector2<f64> {
         clip_torque(tau, self.torque_limits)
+    }
+
+    /// Whether the applied torque lags the command (`actuator.lag` > 0) and so is a state.
+    pub fn has_actuator_lag(&self) -> bool {
+        self.actuator_lag > 0.0
+    }
+
+    /// The torque acting on the joints at `state` under the command `tau`: the lag's
+    /// state, or the clipped command when there is no lag.
+    #[inline]
+    pub fn acting_torque(&self, state: &PlantState, tau: Vector2<f64>) -> Vector2<f64> {
+        if self.has_actuator_lag() {
+            state.tau
+        } else {
+            self.applied_torque(tau)
+        }
+    }
+
+    /// τ̇a = (sat(τc) − τa) / T, zero without a lag.
+    #[inline]
+    pub fn actuator_rate(&self, state: &PlantState, tau: Vector2<f64>) -> Vector2<f64> {
+        if self.has_actuator_lag() {
+            (self.applied_torque(tau) - state.tau) / self.actuator_lag
+        } else {
+            Vector2::zeros()
+        }
     }
 
     /// Joint accelerations q̈ and passive acceleration s̈ from the coupled equations of
@@ -316,7 +350,7 @@ impl PlantParams {
         let mt = self.tool.mass;
         let jy_t = Vector2::new(j[(1, 0)], j[(1, 1)]);
         // Every joint-space term except the inertia and the s̈ coupling.
-        let rhs_q = self.applied_torque(inputs.tau) + jt * inputs.contact
+        let rhs_q = self.acting_torque(state, inputs.tau) + jt * inputs.contact
             - dyn_.coriolis_qd
             - mt * (jt * dyn_.jacobian_dot_qd)
             - dyn_.gravity
@@ -429,6 +463,7 @@ impl PlantParams {
                 0.0
             },
             sd: sdd,
+            tau: self.actuator_rate(state, inputs.tau),
         }
     }
 
@@ -464,6 +499,9 @@ impl PlantParams {
         } else {
             state.s = 0.0;
             state.sd = 0.0;
+        }
+        if self.has_actuator_lag() {
+            state.tau += (k1.tau + 2.0 * (k2.tau + k3.tau) + k4.tau) * sixth;
         }
     }
 
@@ -545,6 +583,7 @@ mod tests {
                 qd: Vector2::new(-0.4, 0.7),
                 s: 0.004,
                 sd: -0.02,
+                tau: Vector2::zeros(),
             };
             let o = p.observe(&state);
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (1.0 + b.abs());
@@ -574,6 +613,7 @@ mod tests {
             qd: Vector2::new(0.5, -0.8),
             s: 0.01,
             sd: 0.2,
+            tau: Vector2::zeros(),
         }
     }
 
@@ -638,6 +678,7 @@ mod tests {
                     qd: Vector2::zeros(),
                     s: state.sd,
                     sd: 0.0,
+                    tau: Vector2::zeros(),
                 },
                 eps,
             );
@@ -647,6 +688,7 @@ mod tests {
                     qd: Vector2::zeros(),
                     s: state.sd,
                     sd: 0.0,
+                    tau: Vector2::zeros(),
                 },
                 -eps,
             );
@@ -791,6 +833,7 @@ mod tests {
             qd: Vector2::new(v.x, v.y),
             s: x.z,
             sd: v.z,
+            tau: Vector2::zeros(),
         };
         let x0 = Vector3::new(state.q.x, state.q.y, state.s);
         let v0 = Vector3::new(state.qd.x, state.qd.y, state.sd);
@@ -844,6 +887,7 @@ mod tests {
                 qd: Vector2::new(qd1, qd2),
                 s,
                 sd,
+                tau: Vector2::zeros(),
             })
     }
 
@@ -914,6 +958,7 @@ mod tests {
             qd,
             s: 0.0,
             sd: 0.0,
+            tau: Vector2::zeros(),
         };
         let kinetic = |q: Vector2<f64>, v: Vector2<f64>| p.kinetic_energy(&pack(q, v));
         let potential = |q: Vector2<f64>| p.potential_energy(&pack(q, Vector2::zeros()));
@@ -1057,6 +1102,70 @@ mod tests {
                 assert_eq!(plain, cached, "{kind:?}, h = {h}");
             }
         }
+    }
+
+    #[test]
+    fn the_actuator_lag_follows_its_step_response_to_the_clipped_command() {
+        // T τ̇a = sat(τc) − τa from τa = 0 under a held command: τa(t) = sat(τc)(1 − e^(−t/T)),
+        // whatever the arm does meanwhile.
+        let mut p = params(ToolKind::SpringDamper);
+        p.actuator_lag = 5e-3;
+        p.torque_limits = Vector2::new(1.5, 0.0);
+        let inputs = PlantInputs {
+            tau: Vector2::new(4.0, -1.0),
+            ..PlantInputs::default()
+        };
+        let mut state = moving_state();
+        state.tau = Vector2::zeros();
+        for k in 1..=20 {
+            p.advance(&mut state, &inputs, 1e-3, 1e-5);
+            let settled = 1.0 - (-(k as f64) * 1e-3 / p.actuator_lag).exp();
+            assert!(
+                (state.tau.x - 1.5 * settled).abs() < 1e-12,
+                "{k}: {:?}",
+                state.tau
+            );
+            assert!(
+                (state.tau.y + settled).abs() < 1e-12,
+                "{k}: {:?}",
+                state.tau
+            );
+        }
+    }
+
+    #[test]
+    fn the_lag_state_is_the_torque_that_acts_on_the_joints() {
+        let lagged = PlantParams {
+            actuator_lag: 1e-3,
+            ..params(ToolKind::Spring)
+        };
+        let plain = params(ToolKind::Spring);
+        let mut state = moving_state();
+        state.tau = Vector2::new(0.7, -0.2);
+        let commanded = PlantInputs {
+            tau: Vector2::new(9.0, 9.0),
+            contact: Vector2::new(-1.0, 0.2),
+            ..PlantInputs::default()
+        };
+        let acting = PlantInputs {
+            tau: state.tau,
+            ..commanded
+        };
+        assert_eq!(
+            lagged.accelerations(&state, &commanded),
+            plain.accelerations(&state, &acting)
+        );
+        // Without a lag the state's torque is ignored and the command acts.
+        assert_eq!(
+            plain.accelerations(&state, &commanded),
+            plain.accelerations(
+                &PlantState {
+                    tau: Vector2::zeros(),
+                    ..state
+                },
+                &commanded
+            )
+        );
     }
 
     #[test]

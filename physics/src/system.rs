@@ -81,6 +81,10 @@ impl Monolithic {
         };
         let fx = system.signals().sensor.x;
         system.filter = ForceRateFilter::new(fx);
+        // A lagging actuator starts settled on the first command, as the robot FMU's does.
+        if params.plant.has_actuator_lag() {
+            system.state.tau = params.plant.applied_torque(system.signals().control.tau);
+        }
         system
     }
 
@@ -204,24 +208,36 @@ impl Monolithic {
     }
 }
 
-/// The loop's state as numbers: (q1, q2, s, qd1, qd2, sd) and the filter memory.
+/// The loop's state as numbers: (q1, q2, s, qd1, qd2, sd, τa1, τa2) and the filter memory.
 #[derive(Clone, Copy)]
-struct Flat([f64; 6], f64);
+struct Flat([f64; 8], f64);
+
+/// The number of the loop's states.
+const LOOP_STATES: usize = 9;
+
+type LoopVector = SVector<f64, LOOP_STATES>;
 
 impl Flat {
-    fn vector(&self) -> SVector<f64, 7> {
+    fn vector(&self) -> LoopVector {
         let s = &self.0;
-        SVector::<f64, 7>::from([s[0], s[1], s[2], s[3], s[4], s[5], self.1])
+        LoopVector::from([s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], self.1])
     }
 
-    fn from_vector(x: &SVector<f64, 7>) -> Self {
-        Flat([x[0], x[1], x[2], x[3], x[4], x[5]], x[6])
+    fn from_vector(x: &LoopVector) -> Self {
+        Flat([x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]], x[8])
     }
 
     fn of(state: &PlantState, filter: f64) -> Self {
         Flat(
             [
-                state.q.x, state.q.y, state.s, state.qd.x, state.qd.y, state.sd,
+                state.q.x,
+                state.q.y,
+                state.s,
+                state.qd.x,
+                state.qd.y,
+                state.sd,
+                state.tau.x,
+                state.tau.y,
             ],
             filter,
         )
@@ -233,18 +249,20 @@ impl Flat {
             s: self.0[2],
             qd: Vector2::new(self.0[3], self.0[4]),
             sd: self.0[5],
+            tau: Vector2::new(self.0[6], self.0[7]),
         }
     }
 }
 
-/// The whole loop as one system with contact modes: (q1, q2, s, qd1, qd2, sd, filter).
+/// The whole loop as one system with contact modes: (q1, q2, s, qd1, qd2, sd, τa1, τa2,
+/// filter).
 struct Loop<'a> {
     params: &'a SystemParams,
     min_bounce: f64,
 }
 
-impl ContactDynamics<7> for Loop<'_> {
-    fn law_guards(&self, _t: f64, x: &SVector<f64, 7>) -> Guards {
+impl ContactDynamics<LOOP_STATES> for Loop<'_> {
+    fn law_guards(&self, _t: f64, x: &LoopVector) -> Guards {
         let state = Flat::from_vector(x).state();
         let p = &self.params.plant;
         let tip = p.tip_position(&state);
@@ -252,7 +270,7 @@ impl ContactDynamics<7> for Loop<'_> {
         self.params.environment.guards(tip.x, velocity.x)
     }
 
-    fn field(&self, t: f64, x: &SVector<f64, 7>, mode: ContactMode) -> (SVector<f64, 7>, f64) {
+    fn field(&self, t: f64, x: &LoopVector, mode: ContactMode) -> (LoopVector, f64) {
         let p = self.params;
         let flat = Flat::from_vector(x);
         let state = flat.state();
@@ -275,13 +293,24 @@ impl ContactDynamics<7> for Loop<'_> {
         } else {
             (0.0, 0.0)
         };
+        let lag = p.plant.actuator_rate(&state, inputs.tau);
         (
-            SVector::<f64, 7>::from([state.qd.x, state.qd.y, sd, qdd.x, qdd.y, sdd, filter_rate]),
+            LoopVector::from([
+                state.qd.x,
+                state.qd.y,
+                sd,
+                qdd.x,
+                qdd.y,
+                sdd,
+                lag.x,
+                lag.y,
+                filter_rate,
+            ]),
             wrist_ax - sdd,
         )
     }
 
-    fn penetration_rate(&self, x: &SVector<f64, 7>) -> f64 {
+    fn penetration_rate(&self, x: &LoopVector) -> f64 {
         let state = Flat::from_vector(x).state();
         self.params.plant.tip_velocity(&state).x
     }
