@@ -4,6 +4,7 @@
 //! paragraph per factor generated from the numbers. Like the paper's report, it runs
 //! nothing.
 
+mod claim;
 mod figures;
 mod summary;
 mod text;

@@ -189,3 +189,45 @@ fn a_factor_that_moves_nothing_is_said_not_to_matter() {
     s.sweeps[1].runs[0].metrics[0] *= 1.2 / 1.05;
     assert!(!text::report(&s, &[]).contains("the factor does not matter"));
 }
+
+#[test]
+fn the_claim_section_gives_each_tools_verdict_and_the_tally() {
+    let report = text::report(&study(), &[]);
+    let section = report
+        .split("## The paper's claim against these runs")
+        .nth(1)
+        .and_then(|s| s.split("## One factor at a time").next())
+        .unwrap_or_else(|| panic!("no claim section: {report}"));
+    // kenv on the fixed wall: 3 levels, rigid diverges at one; the spring is ×1 of rigid
+    // at the two common levels (no difference), the spring-damper ×0.5 (helps).
+    assert!(
+        section.contains(
+            "| Factor kenv | fixed wall | 3 | 1 | no difference (×1; lower at 0, higher at 0 of 2) | 0 | helps (×0.5; lower at 2, higher at 0 of 2) | 0 |"
+        ),
+        "{section}"
+    );
+    assert!(
+        section.contains("- Spring-damper, over the 1 one-factor sweeps where the factor changes a run: the force-error std is lower than rigid's at every level in Factor kenv (fixed wall); higher at every level in none; mixed in none. It diverges at fewer levels than rigid in 1 of them and at more in 0."),
+        "{section}"
+    );
+    // The hypercube: the spring-damper's force error 1 against rigid's 2 at every point.
+    assert!(
+        section.contains("spring-damper: force-error std ×0.5, position error std ×1 (median paired ratios to rigid), 0 of 6 points diverged against rigid's 1"),
+        "{section}"
+    );
+    // A factor that changes no run gets no verdict.
+    let mut s = study();
+    for sweep in &mut s.sweeps {
+        let base = s.baselines[sweep.tool].metrics.clone();
+        for run in &mut sweep.runs {
+            run.status = Status::Completed;
+            run.metrics = base.clone();
+        }
+    }
+    let report = text::report(&s, &[]);
+    assert!(report.contains("the factor changes no run"), "{report}");
+    assert!(
+        report.contains("over the 0 one-factor sweeps where the factor changes a run"),
+        "{report}"
+    );
+}

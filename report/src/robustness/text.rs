@@ -213,7 +213,11 @@ fn sensitivity(
 /// Whether every level of every tool has every metric's median within [`SAME_BAND`] of
 /// the tool's baseline (both NaN counts as the same: no contact either way) and no run
 /// diverged or failed.
-fn no_effect(study: &Study, environment: usize, per_tool: &[(usize, Vec<Level>)]) -> bool {
+pub(super) fn no_effect(
+    study: &Study,
+    environment: usize,
+    per_tool: &[(usize, Vec<Level>)],
+) -> bool {
     per_tool.iter().all(|(tool, levels)| {
         let Some(base) = study
             .baselines
@@ -302,7 +306,7 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
     }
 }
 
-fn capitalize(s: &str) -> String {
+pub(super) fn capitalize(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
         Some(first) => first.to_uppercase().chain(c).collect(),
@@ -596,6 +600,7 @@ pub fn report(study: &Study, figures: &[(String, String)]) -> String {
         let _ = writeln!(out, " {} |", needs.join(", "));
     }
     let _ = writeln!(out);
+    super::claim::claim_section(&mut out, study);
     let _ = writeln!(out, "## One factor at a time\n");
     let _ = writeln!(
         out,
