@@ -86,15 +86,72 @@ fn diverging(levels: &[Level]) -> usize {
     levels.iter().filter(|l| l.diverged > 0).count()
 }
 
+/// The largest median of `metric` over the levels where the rigid tool has one too, as a
+/// multiple of the tool's own baseline run's (NaN if either is missing): how far the
+/// imperfection degrades the tool itself, whatever its baseline against the other tools',
+/// over the same levels for every tool.
+fn growth(
+    study: &Study,
+    environment: usize,
+    tool: usize,
+    metric: usize,
+    levels: &[Level],
+    rigid: &[Level],
+) -> f64 {
+    let base = study
+        .baselines
+        .iter()
+        .find(|b| b.environment == environment && b.tool == tool)
+        .map_or(f64::NAN, |b| b.metrics[metric]);
+    let worst = levels
+        .iter()
+        .zip(rigid)
+        .filter(|(_, r)| r.medians[metric].is_finite())
+        .map(|(l, _)| l.medians[metric])
+        .filter(|x| x.is_finite())
+        .fold(f64::NAN, f64::max);
+    if base.is_finite() && base > 0.0 {
+        worst / base
+    } else {
+        f64::NAN
+    }
+}
+
+fn times(x: f64) -> String {
+    if x.is_finite() {
+        format!("×{}", num(x))
+    } else {
+        "–".to_owned()
+    }
+}
+
+/// One tool in one one-factor sweep.
+#[derive(Clone, Copy, Debug)]
+struct ToolResult {
+    tool: usize,
+    /// Against the rigid tool (none for the rigid tool itself).
+    verdict: Verdict,
+    diverging: usize,
+    growth: f64,
+}
+
 /// One row of the verdict table: a factor in an environment.
 struct Row {
     factor: usize,
     environment: usize,
     no_effect: bool,
-    rigid_diverging: usize,
     levels: usize,
-    /// Per compliant tool: its tool index, force verdict and diverging levels.
-    tools: Vec<(usize, Verdict, usize)>,
+    rigid: ToolResult,
+    compliant: Vec<ToolResult>,
+}
+
+impl Row {
+    fn name(&self, study: &Study) -> String {
+        format!(
+            "{} ({})",
+            study.factors[self.factor].title, study.environments[self.environment].title
+        )
+    }
 }
 
 fn rows(study: &Study, force: usize) -> Vec<Row> {
@@ -110,21 +167,35 @@ fn rows(study: &Study, force: usize) -> Vec<Row> {
             let Some((_, rigid)) = per_tool.iter().find(|(t, _)| *t == 0) else {
                 continue;
             };
+            let result = |tool: usize, l: &[Level]| ToolResult {
+                tool,
+                verdict: Verdict::of(force, rigid, l),
+                diverging: diverging(l),
+                growth: growth(study, e, tool, force, l, rigid),
+            };
             rows.push(Row {
                 factor: f,
                 environment: e,
                 no_effect: no_effect(study, e, &per_tool),
-                rigid_diverging: diverging(rigid),
                 levels: rigid.len(),
-                tools: per_tool
+                rigid: result(0, rigid),
+                compliant: per_tool
                     .iter()
                     .filter(|(t, _)| *t != 0)
-                    .map(|(t, l)| (*t, Verdict::of(force, rigid, l), diverging(l)))
+                    .map(|(t, l)| result(*t, l))
                     .collect(),
             });
         }
     }
     rows
+}
+
+fn list(v: Vec<String>) -> String {
+    if v.is_empty() {
+        "none".to_owned()
+    } else {
+        v.join(", ")
+    }
 }
 
 /// The section "The paper's claim against these runs".
@@ -135,7 +206,7 @@ pub fn claim_section(out: &mut String, study: &Study) {
     let rows = rows(study, force);
     let compliant: Vec<usize> = rows
         .first()
-        .map(|r| r.tools.iter().map(|t| t.0).collect())
+        .map(|r| r.compliant.iter().map(|t| t.tool).collect())
         .unwrap_or_default();
     let _ = writeln!(out, "## The paper's claim against these runs\n");
     let _ = writeln!(
@@ -143,20 +214,23 @@ pub fn claim_section(out: &mut String, study: &Study) {
         "The paper claims that the passive compliant DOF makes the interaction more robust. \
          Read against these runs: under an imperfection a compliant tool should keep the \
          normal force-error std after first contact below the rigid tool's (it \"helps\" \
-         where its median is more than {:.0} % lower at the same level), and its runs should \
-         diverge at no more levels than the rigid tool's.\n",
-        SAME_BAND * 100.0
+         where its median is more than {band:.0} % lower at the same level); the \
+         imperfection should degrade it less than the rigid tool (its \"growth\", the \
+         largest median over the levels against its own baseline run, more than {band:.0} % \
+         below the rigid tool's: the baselines differ by themselves, as Table XIII shows); \
+         and its runs should diverge at no more levels than the rigid tool's.\n",
+        band = SAME_BAND * 100.0
     );
     if !rows.is_empty() {
         let _ = write!(
             out,
-            "| factor | environment | levels | rigid: diverging levels |"
+            "| factor | environment | levels | rigid: growth, diverging levels |"
         );
         for &t in &compliant {
+            let name = TOOLS[t];
             let _ = write!(
                 out,
-                " {}: force-error std against rigid | {}: diverging levels |",
-                TOOLS[t], TOOLS[t]
+                " {name}: force-error std against rigid | {name}: growth, diverging levels |"
             );
         }
         let _ = writeln!(out);
@@ -168,72 +242,82 @@ pub fn claim_section(out: &mut String, study: &Study) {
         for r in &rows {
             let _ = write!(
                 out,
-                "| {} | {} | {} | {} |",
+                "| {} | {} | {} | {}, {} |",
                 study.factors[r.factor].title,
                 study.environments[r.environment].title,
                 r.levels,
-                r.rigid_diverging
+                times(r.rigid.growth),
+                r.rigid.diverging
             );
-            for (_, verdict, diverging) in &r.tools {
+            for c in &r.compliant {
                 let cell = if r.no_effect {
                     "the factor changes no run".to_owned()
                 } else {
-                    verdict.cell()
+                    c.verdict.cell()
                 };
-                let _ = write!(out, " {cell} | {diverging} |");
+                let _ = write!(out, " {cell} | {}, {} |", times(c.growth), c.diverging);
             }
             let _ = writeln!(out);
         }
         let _ = writeln!(out);
         for &t in &compliant {
-            let verdicts: Vec<(&Row, Verdict, usize)> = rows
+            let results: Vec<(&Row, ToolResult)> = rows
                 .iter()
                 .filter(|r| !r.no_effect)
-                .filter_map(|r| {
-                    r.tools
-                        .iter()
-                        .find(|x| x.0 == t)
-                        .map(|&(_, v, d)| (r, v, d))
-                })
+                .filter_map(|r| r.compliant.iter().find(|c| c.tool == t).map(|&c| (r, c)))
                 .collect();
             let named = |word: &str| -> Vec<String> {
-                verdicts
+                results
                     .iter()
-                    .filter(|(_, v, _)| v.word() == word)
-                    .map(|(r, _, _)| {
+                    .filter(|(_, c)| c.verdict.word() == word)
+                    .map(|(r, _)| r.name(study))
+                    .collect()
+            };
+            let degraded = |less: bool| -> Vec<String> {
+                results
+                    .iter()
+                    .filter(|(r, c)| {
+                        let (g, rigid) = (c.growth, r.rigid.growth);
+                        g.is_finite()
+                            && rigid.is_finite()
+                            && if less {
+                                g < rigid * (1.0 - SAME_BAND)
+                            } else {
+                                g > rigid * (1.0 + SAME_BAND)
+                            }
+                    })
+                    .map(|(r, c)| {
                         format!(
-                            "{} ({})",
-                            study.factors[r.factor].title, study.environments[r.environment].title
+                            "{}: ×{} against ×{}",
+                            r.name(study),
+                            num(c.growth),
+                            num(r.rigid.growth)
                         )
                     })
                     .collect()
             };
-            let list = |v: Vec<String>| {
-                if v.is_empty() {
-                    "none".to_owned()
-                } else {
-                    v.join(", ")
-                }
-            };
-            let fewer = verdicts
+            let fewer = results
                 .iter()
-                .filter(|(r, _, d)| *d < r.rigid_diverging)
+                .filter(|(r, c)| c.diverging < r.rigid.diverging)
                 .count();
-            let more = verdicts
+            let more = results
                 .iter()
-                .filter(|(r, _, d)| *d > r.rigid_diverging)
+                .filter(|(r, c)| c.diverging > r.rigid.diverging)
                 .count();
             let _ = writeln!(
                 out,
                 "- {}, over the {} one-factor sweeps where the factor changes a run: the \
                  force-error std is lower than rigid's at every level in {}; higher at every \
-                 level in {}; mixed in {}. It diverges at fewer levels than rigid in {} of them \
-                 and at more in {}.",
+                 level in {}; mixed in {}. The imperfection degrades it less than rigid in {}; \
+                 more in {}. It diverges at fewer levels than rigid in {} of them and at more \
+                 in {}.",
                 capitalize(TOOLS[t]),
-                verdicts.len(),
+                results.len(),
                 list(named("helps")),
                 list(named("hurts")),
                 list(named("mixed")),
+                list(degraded(true)),
+                list(degraded(false)),
                 fewer,
                 more
             );

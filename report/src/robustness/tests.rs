@@ -202,18 +202,31 @@ fn the_claim_section_gives_each_tools_verdict_and_the_tally() {
     // at the two common levels (no difference), the spring-damper ×0.5 (helps).
     assert!(
         section.contains(
-            "| Factor kenv | fixed wall | 3 | 1 | no difference (×1; lower at 0, higher at 0 of 2) | 0 | helps (×0.5; lower at 2, higher at 0 of 2) | 0 |"
+            "| Factor kenv | fixed wall | 3 | ×1, 1 | no difference (×1; lower at 0, higher at 0 of 2) | ×1, 0 | helps (×0.5; lower at 2, higher at 0 of 2) | ×1, 0 |"
         ),
         "{section}"
     );
     assert!(
-        section.contains("- Spring-damper, over the 1 one-factor sweeps where the factor changes a run: the force-error std is lower than rigid's at every level in Factor kenv (fixed wall); higher at every level in none; mixed in none. It diverges at fewer levels than rigid in 1 of them and at more in 0."),
+        section.contains("- Spring-damper, over the 1 one-factor sweeps where the factor changes a run: the force-error std is lower than rigid's at every level in Factor kenv (fixed wall); higher at every level in none; mixed in none. The imperfection degrades it less than rigid in none; more in none. It diverges at fewer levels than rigid in 1 of them and at more in 0."),
         "{section}"
     );
     // The hypercube: the spring-damper's force error 1 against rigid's 2 at every point.
     assert!(
         section.contains("spring-damper: force-error std ×0.5, position error std ×1 (median paired ratios to rigid), 0 of 6 points diverged against rigid's 1"),
         "{section}"
+    );
+    // The spring's force error four times as high at every level: it grows ×4 against its
+    // baseline over the levels where rigid completes, rigid ×1.
+    let mut s = study();
+    for run in &mut s.sweeps[1].runs {
+        run.metrics[0] *= 4.0;
+    }
+    let report = text::report(&s, &[]);
+    assert!(
+        report.contains(
+            "degrades it less than rigid in none; more in Factor kenv (fixed wall): ×4 against ×1."
+        ),
+        "{report}"
     );
     // A factor that changes no run gets no verdict.
     let mut s = study();
