@@ -183,7 +183,7 @@ fn a_factor_the_fmus_do_not_declare_is_named_before_any_sweep_runs() {
     .unwrap_err()
     .0;
     assert!(
-        e.contains("factor 'no_such' sets 'robot.sensor.noSuchParameter'")
+        e.contains("factor 'no_such': set 'robot.sensor.noSuchParameter'")
             && e.contains("the robot FMU has no variable 'sensor.noSuchParameter'")
             && e.contains("--factors"),
         "{e}"

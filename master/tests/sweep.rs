@@ -1,6 +1,7 @@
 //! `cosim sweep` on the packaged FMUs: the table a sweep writes, the same whatever the
-//! number of workers; a failing and a diverging point as rows with their reasons; an
-//! interrupted sweep resumed; names and levels the FMUs do not declare refused up front.
+//! number of workers; a factor of several parameters, each a map of the level; a failing
+//! and a diverging point as rows with their reasons; an interrupted sweep resumed; names
+//! and levels (or mapped values) the FMUs do not declare refused up front.
 
 mod common;
 
@@ -74,6 +75,71 @@ fn a_grid_sweep_gives_one_row_per_run_whatever_the_workers() {
     // The matched model (m2 = 0.5, kEnv = 1e6: run 3) against the plant run alone: the
     // sweep sets what it says.
     assert!(table[4].starts_with("3,3,0.5,1000000.0,"), "{}", table[4]);
+}
+
+#[test]
+fn a_factor_of_several_parameters_sets_each_its_map_of_the_level() {
+    let dir = tempfile::tempdir().unwrap();
+    // The controller's model of link 2 (0.5 kg in the scenario) and its estimate of the
+    // wall stiffness at -50 % and +50 %: of the scenario's value and of a given base.
+    let mapped = sweep_file(
+        dir.path(),
+        r#"
+        scenario = "fixed-spring-damper"
+        stop = 1.5
+        [[factor]]
+        name = "m2.error"
+        levels = [-0.5, 0.5]
+        [[factor.set]]
+        parameter = "controller.model.m2"
+        map = "relative"
+        [[factor.set]]
+        parameter = "controller.kEnv"
+        map = "relative"
+        base = 1e6
+        "#,
+    );
+    let out = dir.path().join("mapped.csv");
+    run_sweep(&mapped, &options(out.clone(), 2)).unwrap();
+    let table = rows(&out);
+    assert!(
+        table[0].starts_with("run,point,m2.error,controller.model.m2,controller.kEnv,"),
+        "{}",
+        table[0]
+    );
+    assert!(
+        table[1].starts_with("0,0,-0.5,0.25,500000.0,"),
+        "{}",
+        table[1]
+    );
+    assert!(
+        table[2].starts_with("1,1,0.5,0.75,1500000.0,"),
+        "{}",
+        table[2]
+    );
+    // The same runs as the one-parameter factors at those values.
+    let plain = sweep_file(
+        dir.path(),
+        r#"
+        scenario = "fixed-spring-damper"
+        stop = 1.5
+        [[factor]]
+        name = "controller.model.m2"
+        levels = [0.25, 0.75]
+        [[factor]]
+        name = "controller.kEnv"
+        levels = [5e5, 1.5e6]
+        "#,
+    );
+    let out = dir.path().join("plain.csv");
+    run_sweep(&plain, &options(out.clone(), 2)).unwrap();
+    // Past the factors' columns: 3 of the mapped factor, 2 of the plain ones.
+    let metrics =
+        |row: &str, skip: usize| row.split(',').skip(2 + skip).collect::<Vec<_>>().join(",");
+    let other = rows(&out);
+    assert!(other[1].contains(",completed,"), "{}", other[1]);
+    assert_eq!(metrics(&table[1], 3), metrics(&other[1], 2));
+    assert_eq!(metrics(&table[2], 3), metrics(&other[4], 2));
 }
 
 #[test]
@@ -187,5 +253,23 @@ fn unknown_names_and_levels_outside_the_declared_bounds_are_refused_before_any_r
     refused(
         "scenario = \"no-such\"\n[[factor]]\nname = \"controller.kEnv\"\nlevels = [1]",
         "no scenario 'no-such'",
+    );
+    // A factor's set: its parameter declared, and its mapped values within the bounds.
+    let set = format!("{base}name = \"mass.error\"\nlevels = [-0.5, -1.5]\n[[factor.set]]\n");
+    refused(
+        &format!("{set}parameter = \"controller.model.m3\"\nmap = \"relative\""),
+        "factor 'mass.error': set 'controller.model.m3': the controller FMU has no variable \
+         'model.m3'",
+    );
+    refused(
+        &format!("{set}parameter = \"controller.model.m2\"\nmap = \"relative\""),
+        "factor 'mass.error': set 'controller.model.m2': value -0.25 (of level -1.5) is \
+         below its declared min 0",
+    );
+    refused(
+        &format!("{set}parameter = \"controller.kEnv\"\nmap = \"times\"\nbase = 1e6")
+            .replace("mass.error", "controller.gain.kNP"),
+        "factor 'controller.gain.kNP': 'name' is a variable of the system and the factor \
+         has 'set'",
     );
 }

@@ -6,8 +6,7 @@ use crate::MasterError;
 use crate::csv::Table;
 use crate::ssp::load::LoadedSsp;
 use crate::sweep::spec::{Factor, Level, Levels, Map, Target};
-use contact_system::Value;
-use fmi_rs::model_description::fmi2::VariableType;
+use crate::sweep::values;
 use std::collections::BTreeMap;
 
 /// The values a scenario runs with, by `component.variable`: its parameter set over the
@@ -21,44 +20,12 @@ pub struct Bases {
     pub needs: BTreeMap<String, f64>,
 }
 
-fn number(v: &Value) -> f64 {
-    match *v {
-        Value::Real(x) => x,
-        Value::Integer(i) => f64::from(i),
-        Value::Boolean(b) => f64::from(u8::from(b)),
-    }
-}
-
 impl Bases {
-    /// The start value of every numeric variable of the loaded FMUs, then the scenario's
-    /// assignments over them (what the FMUs are initialized with).
+    /// The values `loaded` runs with ([`values::of_loaded`]), no needs yet.
     pub fn of_loaded(scenario: &str, loaded: &LoadedSsp) -> Bases {
-        let mut values = BTreeMap::new();
-        for fmu in &loaded.system.fmus {
-            for v in &fmu.model_description.modelVariables {
-                let start = match &v.variableType {
-                    VariableType::Real { start, .. } | VariableType::Integer { start, .. } => {
-                        start.as_deref().and_then(|s| s.trim().parse::<f64>().ok())
-                    }
-                    _ => None,
-                };
-                if let Some(x) = start {
-                    values.insert(format!("{}.{}", fmu.name, v.name), x);
-                }
-            }
-        }
-        for a in &loaded.assignments {
-            let x = match &a.value {
-                crate::system::ParamValue::Typed(v) => Some(number(v)),
-                crate::system::ParamValue::Text(t) => t.parse::<f64>().ok(),
-            };
-            if let Some(x) = x {
-                values.insert(format!("{}.{}", a.component, a.variable), x);
-            }
-        }
         Bases {
             scenario: scenario.to_owned(),
-            values,
+            values: values::of_loaded(loaded),
             needs: BTreeMap::new(),
         }
     }
@@ -217,7 +184,10 @@ mod tests {
         let scenario = contact_system::scenario("fixed-spring-damper").unwrap();
         for a in crate::system::Assignment::of_scenario(scenario) {
             if let crate::system::ParamValue::Typed(v) = a.value {
-                values.insert(format!("{}.{}", a.component, a.variable), number(&v));
+                values.insert(
+                    format!("{}.{}", a.component, a.variable),
+                    values::number(&v),
+                );
             }
         }
         Bases {

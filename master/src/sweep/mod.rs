@@ -6,6 +6,7 @@ pub mod metrics;
 pub mod run;
 pub mod spec;
 pub mod table;
+pub mod values;
 
 pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
 pub use spec::Sweep;

@@ -4,12 +4,13 @@
 use super::design::{self, Run};
 use super::spec::{Base, Factor, Level, Levels, Sweep};
 use super::table::{Outcome, Row, TableFile};
+use super::values;
 use crate::MasterError;
 use crate::csv::Table;
 use crate::run::{RunOptions, System};
 use crate::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
 use crate::system::Assignment;
-use fmi_rs::model_description::fmi2::{Causality, VariableType};
+use fmi_rs::model_description::fmi2::{Causality, ScalarVariable, VariableType};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -111,17 +112,15 @@ fn load_system(r: &Resolved) -> Result<LoadedSsp, MasterError> {
     )
 }
 
-/// Checks a parameter the sweep sets against its FMU's declaration: it exists, is a
-/// parameter, and every level has its type and lies within its declared bounds.
-fn check_parameter(
+/// The declaration of a parameter the sweep sets: the component and the variable exist,
+/// and it is a parameter. `what` names the factor (or the repeats) in a refusal.
+fn declared<'a>(
     sweep: &Sweep,
-    system: &System,
+    system: &'a System,
     what: &str,
     component: &str,
     variable: &str,
-    levels: &[Level],
-    range: bool,
-) -> Result<(), MasterError> {
+) -> Result<&'a ScalarVariable, MasterError> {
     let bad = |message: String| {
         MasterError(format!(
             "{}: {what} '{component}.{variable}': {message}",
@@ -151,15 +150,46 @@ fn check_parameter(
             v.causality
         )));
     }
+    Ok(v)
+}
+
+/// Checks the values a sweep gives a declared parameter, each `(level, value)`: every value
+/// has its type and lies within its declared bounds.
+fn check_values(
+    sweep: &Sweep,
+    what: &str,
+    name: &str,
+    v: &ScalarVariable,
+    values: &[(Level, Level)],
+    range: bool,
+) -> Result<(), MasterError> {
+    let bad = |message: String| {
+        MasterError(format!(
+            "{}: {what} '{name}': {message}",
+            sweep.file.display()
+        ))
+    };
+    // A mapped value is named with the level it comes from.
+    let shown = |l: Level| match l {
+        Level::Number(x) => x.to_string(),
+        Level::Boolean(b) => b.to_string(),
+    };
+    let value = |level: Level, value: Level| {
+        if level == value {
+            format!("level {}", shown(level))
+        } else {
+            format!("value {} (of level {})", shown(value), shown(level))
+        }
+    };
     let bound = |b: &Option<String>| b.as_deref().and_then(|s| s.trim().parse::<f64>().ok());
     let (integer, min, max) = match &v.variableType {
         VariableType::Real { min, max, .. } => (false, bound(min), bound(max)),
         VariableType::Integer { min, max, .. } => (true, bound(min), bound(max)),
         VariableType::Boolean { .. } => {
-            return match levels.iter().find(|l| !matches!(l, Level::Boolean(_))) {
-                Some(l) => Err(bad(format!(
-                    "level {} is not a boolean (it is a Boolean parameter)",
-                    l.text()
+            return match values.iter().find(|(_, x)| !matches!(x, Level::Boolean(_))) {
+                Some(&(l, x)) => Err(bad(format!(
+                    "{} is not a boolean (it is a Boolean parameter)",
+                    value(l, x)
                 ))),
                 None => Ok(()),
             };
@@ -171,54 +201,94 @@ fn check_parameter(
             "an Integer parameter takes 'levels', not a 'range'".into()
         ));
     }
-    for level in levels {
-        let Level::Number(x) = *level else {
+    for &(level, x) in values {
+        let Level::Number(n) = x else {
             return Err(bad(format!(
-                "level {} is a boolean; it is a number parameter",
-                level.text()
+                "{} is a boolean; it is a number parameter",
+                value(level, x)
             )));
         };
-        if integer && x.fract() != 0.0 {
+        if integer && n.fract() != 0.0 {
             return Err(bad(format!(
-                "level {x} is not an integer (it is an Integer parameter)"
+                "{} is not an integer (it is an Integer parameter)",
+                value(level, x)
             )));
         }
         if let Some(min) = min
-            && x < min
+            && n < min
         {
-            return Err(bad(format!("level {x} is below its declared min {min}")));
+            return Err(bad(format!(
+                "{} is below its declared min {min}",
+                value(level, x)
+            )));
         }
         if let Some(max) = max
-            && x > max
+            && n > max
         {
-            return Err(bad(format!("level {x} is above its declared max {max}")));
+            return Err(bad(format!(
+                "{} is above its declared max {max}",
+                value(level, x)
+            )));
         }
     }
     Ok(())
 }
 
+/// How a refusal names a factor's parameter: the factor's own name for a factor of one
+/// parameter set to the level, else the factor and its `set`.
+fn what(factor: &Factor) -> String {
+    if factor.is_plain() {
+        "factor".to_owned()
+    } else {
+        format!("factor '{}': set", factor.name)
+    }
+}
+
+/// Checks that every parameter `factor` sets is declared, and that a factor of several
+/// parameters is not also named as one of the system's parameters.
+fn check_declared(sweep: &Sweep, system: &System, factor: &Factor) -> Result<(), MasterError> {
+    for target in &factor.targets {
+        declared(
+            sweep,
+            system,
+            &what(factor),
+            &target.component,
+            &target.variable,
+        )?;
+    }
+    if !factor.is_plain()
+        && let Some((c, v)) = factor.name.split_once('.')
+        && system.fmus.iter().any(|f| {
+            f.name == c
+                && f.model_description
+                    .modelVariables
+                    .iter()
+                    .any(|x| x.name == v)
+        })
+    {
+        return Err(MasterError(format!(
+            "{}: factor '{}': 'name' is a variable of the system and the factor has 'set': \
+             with 'set', 'name' is the column of the level only; give the factor another \
+             name, and the parameter a [[factor.set]]",
+            sweep.file.display(),
+            factor.name
+        )));
+    }
+    Ok(())
+}
+
+/// Checks every value `factor` gives its parameters (its bases put in).
 fn check_factor(sweep: &Sweep, system: &System, factor: &Factor) -> Result<(), MasterError> {
     let (levels, range) = match &factor.levels {
         Levels::List(levels) => (levels.clone(), false),
         Levels::Range { low, high, .. } => (vec![Level::Number(*low), Level::Number(*high)], true),
     };
     for target in &factor.targets {
-        // A factor of several parameters names itself and the one refused.
-        let what = if factor.is_plain() {
-            "factor".to_owned()
-        } else {
-            format!("factor '{}' sets", factor.name)
-        };
-        let values: Vec<Level> = levels.iter().map(|&l| target.map.value(l)).collect();
-        check_parameter(
-            sweep,
-            system,
-            &what,
-            &target.component,
-            &target.variable,
-            &values,
-            range,
-        )?;
+        let what = what(factor);
+        let v = declared(sweep, system, &what, &target.component, &target.variable)?;
+        let values: Vec<(Level, Level)> =
+            levels.iter().map(|&l| (l, target.map.value(l))).collect();
+        check_values(sweep, &what, &target.name(), v, &values, range)?;
     }
     Ok(())
 }
@@ -327,28 +397,33 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
 }
 
 /// Checks `sweep` against the FMUs it would run (`fmu_dir` for a scenario's): its system
-/// loads, every parameter it sets is declared and takes its levels, every metric's
+/// loads, every parameter it sets is declared and takes its values, every metric's
 /// outputs exist. Runs nothing.
 pub fn check_sweep(sweep: &Sweep, fmu_dir: &Path) -> Result<(), MasterError> {
     let r = resolve(sweep, fmu_dir)?;
-    check_loaded(sweep, &load_system(&r)?)
+    check_loaded(sweep, &load_system(&r)?).map(drop)
 }
 
-fn check_loaded(sweep: &Sweep, first: &LoadedSsp) -> Result<(), MasterError> {
+/// Checks `sweep` against its loaded system and gives it back with its maps' bases put in
+/// ([`Sweep::with_bases`]): the sweep that runs.
+fn check_loaded(sweep: &Sweep, first: &LoadedSsp) -> Result<Sweep, MasterError> {
     for factor in &sweep.factors {
-        check_factor(sweep, &first.system, factor)?;
+        check_declared(sweep, &first.system, factor)?;
+    }
+    let sweep = sweep.with_bases(&values::of_loaded(first))?;
+    for factor in &sweep.factors {
+        check_factor(&sweep, &first.system, factor)?;
     }
     if let Some(rep) = &sweep.repeats {
-        let seeds: Vec<Level> = rep.seeds.iter().map(|&s| Level::Number(s as f64)).collect();
-        check_parameter(
-            sweep,
-            &first.system,
-            "repeats.parameter",
-            &rep.component,
-            &rep.variable,
-            &seeds,
-            false,
-        )?;
+        let seeds: Vec<(Level, Level)> = rep
+            .seeds
+            .iter()
+            .map(|&s| (Level::Number(s as f64), Level::Number(s as f64)))
+            .collect();
+        let what = "repeats.parameter";
+        let v = declared(&sweep, &first.system, what, &rep.component, &rep.variable)?;
+        let name = format!("{}.{}", rep.component, rep.variable);
+        check_values(&sweep, what, &name, v, &seeds, false)?;
     }
     for metric in &sweep.metrics {
         for column in metric.columns() {
@@ -361,7 +436,7 @@ fn check_loaded(sweep: &Sweep, first: &LoadedSsp) -> Result<(), MasterError> {
             }
         }
     }
-    Ok(())
+    Ok(sweep)
 }
 
 /// Runs `sweep` (or the share `options.runs`) into `options.out`.
@@ -370,7 +445,7 @@ pub fn run_sweep(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, 
     let r = resolve(sweep, &options.fmu_dir)?;
     // Loaded once up front: a wrong name or level is refused before any run.
     let first = load_system(&r)?;
-    check_loaded(sweep, &first)?;
+    let sweep = &check_loaded(sweep, &first)?;
     let all = design::runs(sweep);
     let share = match &options.runs {
         Some(range) if range.start >= range.end || range.end > all.len() => {
