@@ -7,6 +7,7 @@ pub mod run;
 pub mod spec;
 pub mod table;
 pub mod values;
+pub mod write;
 
 pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
 pub use spec::Sweep;
