@@ -577,8 +577,9 @@ pub fn sweep(
     Ok(ExitCode::SUCCESS)
 }
 
-/// `robustness`: the robustness study into `out` (its tables, figures and report.md).
-/// Without `points`, the hypercube has its default points (`--quick`: its few).
+/// `robustness`: the robustness study into `out` (its tables, figures and report.md), or
+/// with `write_sweeps` its sweeps as sweep files there. Without `points`, the hypercube
+/// has its default points (`--quick`: its few).
 pub fn robustness(
     o: &Options,
     out: PathBuf,
@@ -586,8 +587,11 @@ pub fn robustness(
     quick: bool,
     factors: Option<&str>,
     restart: bool,
+    write_sweeps: Option<PathBuf>,
 ) -> Result<ExitCode, MasterError> {
-    use crate::robustness::{RobustnessOptions, factors as table, plan, run_robustness};
+    use crate::robustness::{
+        RobustnessOptions, factors as table, plan, run_robustness, write_sweeps as write,
+    };
     fmus_ready(o)?;
     let factors = match factors {
         Some(list) => table::select(list)?,
@@ -598,7 +602,7 @@ pub fn robustness(
     } else {
         plan::DEFAULT_POINTS
     });
-    let summary = run_robustness(&RobustnessOptions {
+    let options = RobustnessOptions {
         out,
         jobs: o.jobs,
         points,
@@ -607,7 +611,13 @@ pub fn robustness(
         fmu_dir: o.fmu_dir.clone(),
         restart,
         quiet: o.quiet,
-    })?;
+    };
+    if let Some(dir) = write_sweeps {
+        let files = write(&options, &dir)?;
+        eprintln!("{} sweep files -> {}", files.len(), dir.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let summary = run_robustness(&options)?;
     eprintln!(
         "{} sweeps, {} runs in {:.1} s -> {}",
         summary.sweeps,

@@ -190,6 +190,11 @@ enum Command {
         /// Replace the tables in --out instead of resuming them
         #[arg(long)]
         restart: bool,
+        /// Write each sweep of the study as a sweep file in DIR (its bases resolved to
+        /// numbers: `cosim sweep` or `python -m cosim_dask` on it writes the study's table)
+        /// and exit; runs the baselines only
+        #[arg(long, value_name = "DIR", conflicts_with = "restart")]
+        write_sweeps: Option<PathBuf>,
         #[command(flatten)]
         fmus: FmuDir,
         #[command(flatten)]
@@ -623,6 +628,7 @@ fn main() -> ExitCode {
             quick,
             factors,
             restart,
+            write_sweeps,
             fmus,
             quiet,
         } => {
@@ -638,6 +644,7 @@ fn main() -> ExitCode {
                 quick,
                 factors.as_deref(),
                 restart,
+                write_sweeps,
             )
         }
         Command::Report {

@@ -1,7 +1,8 @@
 //! `cosim robustness` on the packaged FMUs: `--quick` over every factor writes a table per
 //! sweep, the figures and report.md with a paragraph per
 //! factor run; the levels become the parameter values of each scenario; a factor the FMUs
-//! do not declare is refused by name before any run.
+//! do not declare is refused by name before any run; the sweeps written as sweep files
+//! (`--write-sweeps`) give the study's tables under `cosim sweep`.
 
 mod common;
 
@@ -147,6 +148,83 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
         "the command is stated, every factor run"
     );
     assert!(report.contains("1.6 s per run, shortened from the scenarios' 2 s"));
+}
+
+/// The lines of a table without their last field (the wall time, the machine's).
+fn without_wall_time(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_owned())
+        .collect()
+}
+
+fn cosim(args: &[&std::ffi::OsStr]) {
+    let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .arg("--fmu-dir")
+        .arg(fmu_dir())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "cosim {args:?}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+#[test]
+fn the_written_sweeps_give_the_studys_tables_bit_for_bit_under_cosim_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, files, tables) = (
+        dir.path().join("study"),
+        dir.path().join("sweeps"),
+        dir.path().join("tables"),
+    );
+    // The mass error (five parameters, relative to the plant's values) and the torque limit
+    // (relative to the baseline run's static need), alone and in the hypercube.
+    let study = [
+        "robustness",
+        "--quick",
+        "--quiet",
+        "--factors",
+        "mass,torque-limit",
+    ];
+    let study: Vec<&std::ffi::OsStr> = study.iter().map(|a| a.as_ref()).collect();
+    cosim(&[&study[..], &["--out".as_ref(), out.as_os_str()]].concat());
+    cosim(&[&study[..], &["--write-sweeps".as_ref(), files.as_os_str()]].concat());
+    let stems = |dir: &Path, ext: &str| {
+        let mut s: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|f| f.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == ext))
+            .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+            .collect();
+        s.sort();
+        s
+    };
+    let written = stems(&files, "toml");
+    assert_eq!(written, stems(&out, "csv"));
+    assert_eq!(written.len(), 9, "{written:?}");
+    let mass = std::fs::read_to_string(files.join("mass-fixed-rigid.toml")).unwrap();
+    assert_eq!(mass.matches("[[factor.set]]").count(), 5, "{mass}");
+    assert!(
+        mass.contains("parameter = \"controller.model.I2\"\nmap = \"relative\"\nbase = "),
+        "{mass}"
+    );
+    for stem in &written {
+        let table = tables.join(format!("{stem}.csv"));
+        cosim(&[
+            "sweep".as_ref(),
+            files.join(format!("{stem}.toml")).as_os_str(),
+            "--quiet".as_ref(),
+            "--out".as_ref(),
+            table.as_os_str(),
+        ]);
+        let study = without_wall_time(&out.join(format!("{stem}.csv")));
+        assert!(study.len() >= 3, "{stem}: {study:?}");
+        assert_eq!(without_wall_time(&table), study, "{stem}");
+    }
 }
 
 /// A factor whose parameter no FMU declares.

@@ -9,4 +9,4 @@ pub mod plan;
 pub mod run;
 pub mod translate;
 
-pub use run::{RobustnessOptions, RobustnessSummary, run_robustness};
+pub use run::{RobustnessOptions, RobustnessSummary, run_robustness, write_sweeps};

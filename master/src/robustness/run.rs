@@ -11,6 +11,8 @@ use crate::csv::Table;
 use crate::run::RunOptions;
 use crate::ssp::load::{ParameterSetChoice, SspOptions, load};
 use crate::sweep::metrics::Metric;
+use crate::sweep::spec::Base;
+use crate::sweep::write::to_toml;
 use crate::sweep::{SweepOptions, check_sweep, run_sweep};
 use contact_report::robustness as report;
 use contact_system::Scenario;
@@ -46,7 +48,12 @@ pub struct RobustnessSummary {
 
 /// The command line that runs `o` again.
 pub fn command(o: &RobustnessOptions) -> String {
-    let mut c = format!("cosim robustness --out {}", o.out.display());
+    format!("cosim robustness --out {}{}", o.out.display(), sizes(o))
+}
+
+/// The options that choose the study's sweeps.
+fn sizes(o: &RobustnessOptions) -> String {
+    let mut c = String::new();
     if o.quick {
         c.push_str(" --quick");
     }
@@ -181,9 +188,19 @@ fn read_table(
     Ok((runs, seconds))
 }
 
-/// Runs the study into `o.out` and writes its report.
-pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, MasterError> {
-    let started = Instant::now();
+/// The study's baselines and its sweeps, planned over their bases and checked against
+/// the FMUs.
+struct Prepared {
+    size: Size,
+    /// Each baseline's environment index, tool, scenario and stop time.
+    jobs: Vec<(usize, usize, &'static Scenario, f64)>,
+    baselines: Vec<Baseline>,
+    planned: Vec<Planned>,
+    /// The runs of all the sweeps.
+    total: usize,
+}
+
+fn prepare(o: &RobustnessOptions) -> Result<Prepared, MasterError> {
     if o.factors.is_empty() {
         return Err(MasterError("--factors: no factor given".into()));
     }
@@ -191,12 +208,9 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
         quick: o.quick,
         points: o.points,
     };
-    let environments = size.environments();
-    std::fs::create_dir_all(&o.out)
-        .map_err(|e| MasterError(format!("{}: {e}", o.out.display())))?;
     // The baselines, in parallel.
     let mut jobs: Vec<(usize, usize, &'static Scenario, f64)> = Vec::new();
-    for (e, environment) in environments.iter().enumerate() {
+    for (e, environment) in size.environments().iter().enumerate() {
         for (tool, scenario) in scenarios(environment.family)?.into_iter().enumerate() {
             jobs.push((e, tool, scenario, size.stop(environment, scenario)));
         }
@@ -236,6 +250,63 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
         .iter()
         .map(|p| crate::sweep::design::runs(&p.sweep).len())
         .sum();
+    Ok(Prepared {
+        size,
+        jobs,
+        baselines,
+        planned,
+        total,
+    })
+}
+
+/// Writes each sweep the study would run as a sweep file in `dir`
+/// (`<factor>-<scenario>.toml`, `lhs-<scenario>.toml`: the stem of its table), its bases
+/// resolved to numbers (the scenario's values, the baseline's static torque need), so that
+/// `cosim sweep FILE` writes the table the study writes. Runs the baselines only.
+pub fn write_sweeps(o: &RobustnessOptions, dir: &Path) -> Result<Vec<PathBuf>, MasterError> {
+    let prepared = prepare(o)?;
+    std::fs::create_dir_all(dir).map_err(|e| MasterError(format!("{}: {e}", dir.display())))?;
+    let mut written = Vec::new();
+    for p in &prepared.planned {
+        let stem = p
+            .table
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let Base::Scenario(scenario) = &p.sweep.base else {
+            unreachable!("the study's sweeps are over the paper's scenarios")
+        };
+        let comment = format!(
+            "Sweep {stem} of the robustness study, written by\n  \
+             cosim robustness{} --write-sweeps {}\n\
+             Its bases are {scenario}'s values (a torque limit's: the static need in its \
+             baseline run), as numbers.\n\
+             `cosim sweep {stem}.toml` (or `python -m cosim_dask {stem}.toml`) writes the \
+             study's table {stem}.csv.",
+            sizes(o),
+            dir.display()
+        );
+        let file = dir.join(format!("{stem}.toml"));
+        std::fs::write(&file, to_toml(&p.sweep, &comment))
+            .map_err(|e| MasterError(format!("{}: {e}", file.display())))?;
+        written.push(file);
+    }
+    Ok(written)
+}
+
+/// Runs the study into `o.out` and writes its report.
+pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, MasterError> {
+    let started = Instant::now();
+    let Prepared {
+        size,
+        jobs,
+        baselines,
+        planned,
+        total,
+    } = prepare(o)?;
+    let environments = size.environments();
+    std::fs::create_dir_all(&o.out)
+        .map_err(|e| MasterError(format!("{}: {e}", o.out.display())))?;
     if !o.quiet {
         eprintln!("robustness: {} sweeps, {total} runs", planned.len());
     }
