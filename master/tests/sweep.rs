@@ -1,7 +1,8 @@
 //! `cosim sweep` on the packaged FMUs: the table a sweep writes, the same whatever the
 //! number of workers; a factor of several parameters, each a map of the level; a failing
 //! and a diverging point as rows with their reasons; an interrupted sweep resumed; names
-//! and levels (or mapped values) the FMUs do not declare refused up front.
+//! and levels (or mapped values) the FMUs do not declare refused up front; the files of
+//! `sweeps/` check.
 
 mod common;
 
@@ -272,4 +273,41 @@ fn unknown_names_and_levels_outside_the_declared_bounds_are_refused_before_any_r
         "factor 'controller.gain.kNP': 'name' is a variable of the system and the factor \
          has 'set'",
     );
+}
+
+#[test]
+fn the_sweep_files_of_the_workspace_check_and_mass_error_sets_what_the_study_sets() {
+    let dir = fmu_packer::workspace_root().join("sweeps");
+    let mut files = 0;
+    for file in std::fs::read_dir(&dir).unwrap() {
+        let path = file.unwrap().path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            let sweep = Sweep::read(&path).unwrap();
+            cosim::sweep::check_sweep(&sweep, &fmu_dir())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            files += 1;
+        }
+    }
+    assert!(files >= 2, "{files} sweep files in {}", dir.display());
+    // mass-error.toml's bases, the parameters' own values in the scenario, are the plant's
+    // values `cosim robustness`'s mass error is relative to there.
+    let loaded = cosim::ssp::load::load(
+        &fmu_dir().join(fmu_packer::ssp::SSP_FILE),
+        &cosim::ssp::load::SspOptions {
+            parameter_set: cosim::ssp::load::ParameterSetChoice::Named(
+                "fixed-spring-damper".into(),
+            ),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let file = Sweep::read(&dir.join("mass-error.toml"))
+        .unwrap()
+        .with_bases(&cosim::sweep::values::of_loaded(&loaded))
+        .unwrap();
+    let def = cosim::robustness::factors::factor("mass").unwrap();
+    let study = cosim::robustness::translate::Bases::of_loaded("fixed-spring-damper", &loaded)
+        .factor(def, cosim::robustness::translate::levels(def, false))
+        .unwrap();
+    assert_eq!(file.factors, [study]);
 }
