@@ -225,6 +225,18 @@ fn the_written_sweeps_give_the_studys_tables_bit_for_bit_under_cosim_sweep() {
         assert!(study.len() >= 3, "{stem}: {study:?}");
         assert_eq!(without_wall_time(&table), study, "{stem}");
     }
+    // The study resumes those tables: it runs none of their runs again (their wall times
+    // stay) and writes its report from them.
+    let before: Vec<String> = written
+        .iter()
+        .map(|stem| std::fs::read_to_string(tables.join(format!("{stem}.csv"))).unwrap())
+        .collect();
+    cosim(&[&study[..], &["--out".as_ref(), tables.as_os_str()]].concat());
+    for (stem, before) in written.iter().zip(&before) {
+        let after = std::fs::read_to_string(tables.join(format!("{stem}.csv"))).unwrap();
+        assert_eq!(&after, before, "{stem}");
+    }
+    assert!(tables.join("report.md").is_file());
 }
 
 /// A factor whose parameter no FMU declares.
