@@ -6,6 +6,10 @@ its table; the tables are joined in run order into one, the same table `cosim sw
 writes on one machine (its rows are the runs in order, each computed by the same code
 from the same sweep file; only the wall_seconds column is the machine's).
 
+It runs any sweep file `cosim sweep` runs: factors of one parameter or of several
+(`[[factor.set]]`), among them the files `cosim robustness --write-sweeps DIR` writes for
+the robustness study's sweeps.
+
 `--scheduler ADDRESS` connects to a running cluster; without it a LocalCluster of
 `--workers` processes is started. The workers run the `cosim` binary and read the sweep
 file, its SSP and the FMU directory at the paths given here: on a cluster, a shared file

@@ -1,7 +1,8 @@
 """The Dask driver of `cosim sweep` (python -m cosim_dask): a sweep of 16 points run on a
 2-worker LocalCluster gives the table `cosim sweep` writes on one machine, row for row
-and bit for bit in every column but the wall time; with `--scheduler` it runs on a
-cluster that is already up."""
+and bit for bit in every column but the wall time, and so does a sweep whose factors set
+several parameters each ([[factor.set]]); with `--scheduler` it runs on a cluster that
+is already up."""
 
 import subprocess
 import sys
@@ -28,6 +29,36 @@ count = 4
 scale = "log"
 """
 
+# Factors of several parameters, each a map of the level: a mass error of the
+# controller's model (relative to the scenario's values, one of them given) and a ratio
+# of its wall-stiffness estimate to the wall's.
+MULTI = """
+scenario = "fixed-spring-damper"
+stop = 1.5
+[[factor]]
+name = "mass_error"
+levels = [-0.5, -0.25, 0.25, 0.5]
+[[factor.set]]
+parameter = "controller.model.m1"
+map = "relative"
+[[factor.set]]
+parameter = "controller.model.m2"
+map = "relative"
+base = 0.5
+[[factor.set]]
+parameter = "controller.model.I2"
+map = "relative"
+[[factor]]
+name = "kenv_ratio"
+range = [0.3, 3]
+count = 3
+scale = "log"
+[[factor.set]]
+parameter = "controller.kEnv"
+map = "times"
+base = 1e6
+"""
+
 
 def without_wall_time(path):
     """The table's lines without their last column (wall_seconds, the machine's)."""
@@ -36,27 +67,48 @@ def without_wall_time(path):
     return [line.rsplit(b",", 1)[0] for line in lines if line]
 
 
-@pytest.fixture(scope="module")
-def single_machine(tmp_path_factory):
+def run_on_one_machine(d, name, text, runs):
+    """Writes the sweep file, runs it with `cosim sweep` and gives its table."""
     if not COSIM.is_file():
         pytest.fail(f"{COSIM} is missing: build it with `cargo build --release -p cosim`")
-    d = tmp_path_factory.mktemp("sweep")
-    sweep = d / "sixteen.toml"
-    sweep.write_text(SWEEP)
+    sweep = d / name
+    sweep.write_text(text)
     out = d / "cosim.csv"
     p = subprocess.run([str(COSIM), "sweep", str(sweep), "--out", str(out), "--quiet"],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     table = without_wall_time(out)
-    assert len(table) == 17, table
+    assert len(table) == runs + 1, table
     assert all(b",completed,," in row for row in table[1:]), table
     return sweep, table
+
+
+@pytest.fixture(scope="module")
+def single_machine(tmp_path_factory):
+    return run_on_one_machine(tmp_path_factory.mktemp("sweep"), "sixteen.toml", SWEEP, 16)
+
+
+@pytest.fixture(scope="module")
+def multi_parameter(tmp_path_factory):
+    return run_on_one_machine(tmp_path_factory.mktemp("multi"), "multi.toml", MULTI, 12)
 
 
 def test_a_local_cluster_gives_the_table_of_cosim_sweep(single_machine, tmp_path):
     sweep, table = single_machine
     out = tmp_path / "dask.csv"
     assert driver.main([str(sweep), "--workers", "2", "--share", "3", "--out", str(out),
+                        "--cosim", str(COSIM)]) == 0
+    assert without_wall_time(out) == table
+
+
+def test_factors_of_several_parameters_give_the_table_of_cosim_sweep(multi_parameter, tmp_path):
+    sweep, table = multi_parameter
+    # The level's column, then each parameter's value (base x (1 + level), base x level).
+    assert table[0].startswith(b"run,point,mass_error,controller.model.m1,controller.model.m2,"
+                               b"controller.model.I2,kenv_ratio,controller.kEnv,"), table[0]
+    assert table[1].startswith(b"0,0,-0.5,0.5,0.25,0.001875,0.3,300000.0,"), table[1]
+    out = tmp_path / "dask.csv"
+    assert driver.main([str(sweep), "--workers", "2", "--share", "2", "--out", str(out),
                         "--cosim", str(COSIM)]) == 0
     assert without_wall_time(out) == table
 
