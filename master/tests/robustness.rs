@@ -333,7 +333,7 @@ fn levels_become_the_scenarios_parameter_values_as_the_loaded_fmus_declare_them(
         .unwrap();
     let value = |name: &str| {
         let t = mass.targets.iter().find(|t| t.name() == name).unwrap();
-        match t.map.value(Level::Number(0.2)) {
+        match t.map.value(Level::Number(0.2)).unwrap() {
             Level::Number(x) => x,
             Level::Boolean(_) => panic!("a number"),
         }

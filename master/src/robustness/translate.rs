@@ -205,7 +205,7 @@ mod tests {
     fn values(f: &Factor, level: f64) -> BTreeMap<String, f64> {
         f.targets
             .iter()
-            .map(|t| match t.map.value(Level::Number(level)) {
+            .map(|t| match t.map.value(Level::Number(level)).unwrap() {
                 Level::Number(x) => (t.name(), x),
                 Level::Boolean(_) => panic!("a number"),
             })

@@ -286,8 +286,10 @@ fn check_factor(sweep: &Sweep, system: &System, factor: &Factor) -> Result<(), M
     for target in &factor.targets {
         let what = what(factor);
         let v = declared(sweep, system, &what, &target.component, &target.variable)?;
-        let values: Vec<(Level, Level)> =
-            levels.iter().map(|&l| (l, target.map.value(l))).collect();
+        let values = levels
+            .iter()
+            .map(|&l| Ok((l, target.map.value(l)?)))
+            .collect::<Result<Vec<(Level, Level)>, MasterError>>()?;
         check_values(sweep, &what, &target.name(), v, &values, range)?;
     }
     Ok(())
@@ -305,7 +307,7 @@ fn assignments(
             all.push(Assignment::parse(&format!(
                 "{}={}",
                 target.name(),
-                target.map.value(level).text()
+                target.map.value(level)?.text()
             ))?);
         }
     }

@@ -198,20 +198,20 @@ impl Map {
         }
     }
 
-    /// The parameter's value at `level`.
-    ///
-    /// # Panics
-    /// On a [`Map::OwnValue`]: a sweep is run only after [`Sweep::with_bases`].
-    pub fn value(self, level: Level) -> Level {
-        match (self, level) {
+    /// The parameter's value at `level`; an error on a [`Map::OwnValue`], whose base only
+    /// [`Sweep::with_bases`] knows (a sweep is run only after it).
+    pub fn value(self, level: Level) -> Result<Level, MasterError> {
+        Ok(match (self, level) {
             (Map::Level, l) | (_, l @ Level::Boolean(_)) => l,
             (Map::Times(base), Level::Number(x)) => Level::Number(base * x),
             (Map::RelativeTo(base), Level::Number(x)) => Level::Number(base * (1.0 + x)),
             (Map::Plus(base), Level::Number(x)) => Level::Number(base + x),
-            (Map::OwnValue(_), Level::Number(_)) => {
-                panic!("a map's base is used before Sweep::with_bases put it in")
+            (Map::OwnValue(kind), Level::Number(_)) => {
+                return Err(MasterError(format!(
+                    "internal: a `{kind:?}` map's base (the parameter's own value) is used before the system was loaded to give it"
+                )));
             }
-        }
+        })
     }
 }
 
@@ -861,7 +861,12 @@ mod tests {
                 .map(|(k, v)| (k.to_owned(), v))
                 .collect();
         let b = s.with_bases(&values).unwrap();
-        let at = |i: usize, level: f64| b.factors[0].targets[i].map.value(Level::Number(level));
+        let at = |i: usize, level: f64| {
+            b.factors[0].targets[i]
+                .map
+                .value(Level::Number(level))
+                .unwrap()
+        };
         assert_eq!(at(0, -0.5), Level::Number(0.5));
         assert_eq!(at(1, 0.5), Level::Number(0.75));
         assert_eq!(at(2, 0.5), Level::Number(5e5));
@@ -953,6 +958,21 @@ mod tests {
             &(set("parameter = \"robot.sensor.noise.seed\"\nmap = \"plus\"\nbase = 1.0")
                 + "\n[repeats]\nparameter = \"robot.sensor.noise.seed\"\nseeds = [1]"),
             "both a factor and the repeats",
+        );
+    }
+
+    #[test]
+    fn a_base_not_yet_known_is_an_error_not_a_panic() {
+        let e = Map::OwnValue(MapKind::Times)
+            .value(Level::Number(2.0))
+            .unwrap_err();
+        assert!(e.0.contains("before the system was loaded"), "{}", e.0);
+        // A Boolean level passes through any map.
+        assert_eq!(
+            Map::OwnValue(MapKind::Times)
+                .value(Level::Boolean(true))
+                .unwrap(),
+            Level::Boolean(true)
         );
     }
 }

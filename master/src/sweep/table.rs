@@ -52,7 +52,7 @@ fn number(x: f64) -> String {
 }
 
 /// The fields of a row, in the header's order.
-pub fn fields(sweep: &Sweep, row: &Row) -> Vec<String> {
+pub fn fields(sweep: &Sweep, row: &Row) -> Result<Vec<String>, MasterError> {
     let mut f = vec![row.run.index.to_string(), row.run.point.to_string()];
     if let Some(seed) = row.run.seed {
         f.push(seed.to_string());
@@ -64,7 +64,9 @@ pub fn fields(sweep: &Sweep, row: &Row) -> Vec<String> {
     for (factor, &level) in sweep.factors.iter().zip(&row.run.levels) {
         f.push(text(level));
         if !factor.is_plain() {
-            f.extend(factor.targets.iter().map(|t| text(t.map.value(level))));
+            for t in &factor.targets {
+                f.push(text(t.map.value(level)?));
+            }
         }
     }
     f.extend(row.metrics.iter().map(|&m| number(m)));
@@ -80,7 +82,7 @@ pub fn fields(sweep: &Sweep, row: &Row) -> Vec<String> {
         .collect::<Vec<_>>()
         .join(" | ");
     f.extend([status.to_owned(), at, reason, number(row.wall_seconds)]);
-    f
+    Ok(f)
 }
 
 /// The table being written: the rows already there (from an earlier, interrupted start)
@@ -152,7 +154,7 @@ impl TableFile {
                         outcome: Outcome::Completed,
                         wall_seconds: 0.0,
                     },
-                );
+                )?;
                 let n = identity.len() - 4;
                 if record
                     .iter()
@@ -210,7 +212,7 @@ impl TableFile {
 
     /// Appends a row and flushes it to the disk.
     pub fn push(&mut self, sweep: &Sweep, row: &Row) -> Result<(), MasterError> {
-        let fields = fields(sweep, row);
+        let fields = fields(sweep, row)?;
         let path = self.path.display().to_string();
         self.out
             .write_record(&fields)
