@@ -50,6 +50,38 @@ fn at_multiples(r: &[(f64, f64)], every: f64) -> Vec<(i64, f64)> {
         .collect()
 }
 
+/// Saves the state of `a`, continues it with `continued`, and checks that the same
+/// continuation follows the state restored in memory and, deserialized, in a new robot of
+/// each of `params_of_others` (a state carries its parameters and internal state); returns
+/// the continuation.
+fn assert_state_round_trips(
+    fmu: &Fmu,
+    a: &Instance<'_>,
+    continued: impl Fn(&Instance<'_>) -> Vec<f64>,
+    params_of_others: &[&[(&str, f64)]],
+) -> Vec<f64> {
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(a.getFMUstate(&mut state), fmi2Status::Ok);
+    let blob = a.serialize(state);
+    let first = continued(a);
+    assert_eq!(a.setFMUstate(state), fmi2Status::Ok);
+    assert_eq!(continued(a), first, "restored in memory");
+    assert_eq!(a.freeFMUstate(&mut state), fmi2Status::Ok);
+    for params in params_of_others {
+        let b = robot(fmu, params, &[]);
+        let mut restored: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(b.deSerializeFMUstate(&blob, &mut restored), fmi2Status::Ok);
+        assert_eq!(b.setFMUstate(restored), fmi2Status::Ok);
+        assert_eq!(
+            continued(&b),
+            first,
+            "restored from its serialization into a robot with {params:?}"
+        );
+        assert_eq!(b.freeFMUstate(&mut restored), fmi2Status::Ok);
+    }
+    first
+}
+
 #[test]
 fn bias_is_added_to_the_ideal_sensor() {
     let fmu = Fmu::open("robot");
@@ -161,9 +193,6 @@ fn the_sensor_state_survives_save_restore_and_serialization() {
     let force = |t: f64| 5.0 + 50.0 * t;
     let a = robot(&fmu, &params, &[]);
     readings(&a, 1e-4, 5e-3, force);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(a.getFMUstate(&mut state), fmi2Status::Ok);
-    let blob = a.serialize(state);
     let continued = |i: &Instance<'_>| -> Vec<f64> {
         (0..40)
             .map(|k| {
@@ -175,28 +204,10 @@ fn the_sensor_state_survives_save_restore_and_serialization() {
             })
             .collect()
     };
-    let first = continued(&a);
-    assert_eq!(a.setFMUstate(state), fmi2Status::Ok);
-    assert_eq!(continued(&a), first, "restored in memory");
-    assert_eq!(a.freeFMUstate(&mut state), fmi2Status::Ok);
-    // Into another instance, from bytes: the delay line and the filter come back.
-    let b = robot(&fmu, &params, &[]);
-    let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(b.deSerializeFMUstate(&blob, &mut restored), fmi2Status::Ok);
-    assert_eq!(b.setFMUstate(restored), fmi2Status::Ok);
-    assert_eq!(continued(&b), first, "restored from its serialization");
-    assert_eq!(b.freeFMUstate(&mut restored), fmi2Status::Ok);
-    // A state carries its parameters: an instance with an ideal sensor takes the sampled
-    // one back with its delay line.
-    let ideal = robot(&fmu, &[], &[]);
-    let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        ideal.deSerializeFMUstate(&blob, &mut restored),
-        fmi2Status::Ok
-    );
-    assert_eq!(ideal.setFMUstate(restored), fmi2Status::Ok);
-    assert_eq!(continued(&ideal), first, "an ideal instance restored");
-    assert_eq!(ideal.freeFMUstate(&mut restored), fmi2Status::Ok);
+    // Into another instance, from bytes: the delay line and the filter come back, also into
+    // an instance with an ideal sensor.
+    let first = assert_state_round_trips(&fmu, &a, continued, &[&params, &[]]);
+    assert_eq!(first.len(), 40);
 }
 
 #[test]
@@ -426,9 +437,6 @@ fn the_actuator_state_survives_save_restore_and_serialization() {
     assert_eq!(a.doStep(0.0, 1e-3, 1), fmi2Status::Ok);
     assert_eq!(a.set_real("tau1", 4.0), fmi2Status::Ok);
     assert_eq!(a.doStep(1e-3, 1e-3, 1), fmi2Status::Ok);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(a.getFMUstate(&mut state), fmi2Status::Ok);
-    let blob = a.serialize(state);
     let continued = |i: &Instance<'_>| -> Vec<f64> {
         (2..8)
             .map(|k| {
@@ -438,20 +446,12 @@ fn the_actuator_state_survives_save_restore_and_serialization() {
             })
             .collect()
     };
-    let first = continued(&a);
+    // Into an instance without a lag too: the state carries it.
+    let first = assert_state_round_trips(&fmu, &a, continued, &[&params, &[]]);
     assert!(
         first.windows(2).all(|w| w[0] < w[1] && w[1] < 4.0),
         "{first:?}"
     );
-    assert_eq!(a.setFMUstate(state), fmi2Status::Ok);
-    assert_eq!(continued(&a), first, "restored in memory");
-    assert_eq!(a.freeFMUstate(&mut state), fmi2Status::Ok);
-    let b = robot(&fmu, &params, &[]);
-    let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(b.deSerializeFMUstate(&blob, &mut restored), fmi2Status::Ok);
-    assert_eq!(b.setFMUstate(restored), fmi2Status::Ok);
-    assert_eq!(continued(&b), first, "restored from its serialization");
-    assert_eq!(b.freeFMUstate(&mut restored), fmi2Status::Ok);
 }
 
 /// Real parameters set before initialization.
