@@ -274,7 +274,9 @@ pub fn write_sweeps(o: &RobustnessOptions, dir: &Path) -> Result<Vec<PathBuf>, M
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let Base::Scenario(scenario) = &p.sweep.base else {
-            unreachable!("the study's sweeps are over the paper's scenarios")
+            return Err(MasterError(format!(
+                "internal: sweep {stem} is not over one of the paper's scenarios"
+            )));
         };
         let comment = format!(
             "Sweep {stem} of the robustness study, written by\n  \
