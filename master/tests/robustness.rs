@@ -105,7 +105,10 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     }
     assert_eq!(points[0], points[1]);
     assert_eq!(points[0], points[2]);
-    assert!(runs <= 70, "{runs} runs in --quick");
+    // Two levels per factor and tool (the noise's over its three seeds) and four
+    // hypercube points per tool: the quick study stays a test's size.
+    let expected = 3 * (2 * (factors::FACTORS.len() - 1) + 2 * factors::NOISE_SEEDS.len() + 4);
+    assert_eq!(runs, expected, "runs in --quick");
     // The figures: each factor against each metric, and the stability maps.
     for name in [
         "mass-fixed.svg",

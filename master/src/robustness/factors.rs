@@ -226,6 +226,28 @@ pub const FACTORS: &[FactorDef] = &[
         seeds: None,
     },
     FactorDef {
+        key: "lag",
+        column: "actuator_lag",
+        title: "Actuator torque lag",
+        axis: "actuator time constant (ms)",
+        display: Display::Millisecond,
+        neutral: 0.0,
+        levels: LevelsDef::Range {
+            low: 0.0,
+            high: 0.01,
+            count: 6,
+            scale: Scale::Linear,
+        },
+        quick: &[0.0, 0.01],
+        // Not down to 0: a lag shorter than the robot's solver.maxStep (1e-5 s) is refused.
+        lhs: (2e-4, 0.01, Scale::Linear),
+        targets: &[TargetDef {
+            parameter: "robot.actuator.lag",
+            rule: Rule::Level,
+        }],
+        seeds: None,
+    },
+    FactorDef {
         key: "torque-limit",
         column: "torque_limit",
         title: "Torque limit",
