@@ -39,9 +39,10 @@ const FAILED: Style = Style {
 /// The pairs of factors (by key) a stability map is drawn over, when the hypercube has
 /// both: the stiffness estimate against the imperfections of the force loop's timing,
 /// then against the model errors.
-pub const MAP_PAIRS: [(&str, &str); 4] = [
+pub const MAP_PAIRS: [(&str, &str); 5] = [
     ("kenv", "delay"),
     ("kenv", "period"),
+    ("kenv", "lag"),
     ("kenv", "mass"),
     ("kenv", "wall"),
 ];
