@@ -286,6 +286,11 @@ impl ContactDynamics<8> for DrivenPlant<'_> {
             0.0
         }
     }
+
+    /// The applied torques are states only with a lag (they are the last two).
+    fn error_components(&self) -> usize {
+        if self.params.has_actuator_lag() { 8 } else { 6 }
+    }
 }
 
 impl PlantParams {

@@ -30,6 +30,13 @@ pub trait Switched<const N: usize> {
 
     /// ẋ at (t, x) with `mode` held.
     fn rate(&self, t: f64, x: &SVector<f64, N>, mode: Self::Mode) -> SVector<f64, N>;
+
+    /// How many components the error norm is the root mean square over: all N, or fewer
+    /// when some are not states of this configuration (a zero rate, so a zero error), whose
+    /// presence must not loosen the tolerance of the others.
+    fn error_components(&self) -> usize {
+        N
+    }
 }
 
 /// A located change of mode.
@@ -283,7 +290,7 @@ pub fn integrate<S: Switched<N>, const N: usize>(
             let scale = settings.tolerance * (1.0 + x0[i].abs().max(x1[i].abs()));
             sum += (e[i] / scale).powi(2);
         }
-        let err = (sum / N as f64).sqrt();
+        let err = (sum / system.error_components().clamp(1, N) as f64).sqrt();
         if err.is_nan() || err > 1.0 {
             // Rejected (a NaN estimate too: a smaller step may stay in range).
             counters.rejected += 1;

@@ -82,6 +82,11 @@ pub trait ContactDynamics<const N: usize> {
 
     /// A contact that would last less than this comes to rest (s); 0 never.
     fn min_bounce(&self) -> f64;
+
+    /// See [`Switched::error_components`].
+    fn error_components(&self) -> usize {
+        N
+    }
 }
 
 /// α at (t, x): the share of the pushing branch that holds the tip on the surface.
@@ -153,6 +158,10 @@ impl<D: ContactDynamics<N>, const N: usize> Switched<N> for WithResting<'_, D> {
                 free + (contact - free) * alpha
             }
         }
+    }
+
+    fn error_components(&self) -> usize {
+        self.0.error_components()
     }
 }
 

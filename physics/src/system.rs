@@ -318,6 +318,16 @@ impl ContactDynamics<LOOP_STATES> for Loop<'_> {
     fn min_bounce(&self) -> f64 {
         self.min_bounce
     }
+
+    /// The applied torques (components 6 and 7) are states only with a lag; with none the
+    /// norm is over the plant's six and the filter, as if they were not there.
+    fn error_components(&self) -> usize {
+        if self.params.plant.has_actuator_lag() {
+            LOOP_STATES
+        } else {
+            LOOP_STATES - 2
+        }
+    }
 }
 
 impl SystemParams {
