@@ -141,26 +141,35 @@ impl Drive {
     }
 }
 
-/// (q1, q2, s, qd1, qd2, sd, τa1, τa2): the applied torques are states only with an
-/// actuator lag, and keep their value (a zero rate) otherwise.
-type Flat = SVector<f64, 8>;
+/// The plant's states without an actuator lag: (q1, q2, s, qd1, qd2, sd).
+const PLANT: usize = 6;
+/// With one: (q1, q2, s, qd1, qd2, sd, τa1, τa2). The integration runs on the one it needs,
+/// so a run without a lag pays nothing for the two states it does not have.
+const LAGGED: usize = 8;
 
-fn unflat(x: &Flat) -> PlantState {
+/// The state as `N` numbers (`N` is [`PLANT`] or [`LAGGED`]).
+fn flat<const N: usize>(s: &PlantState) -> SVector<f64, N> {
+    let all = [s.q.x, s.q.y, s.s, s.qd.x, s.qd.y, s.sd, s.tau.x, s.tau.y];
+    SVector::from_fn(|i, _| all[i])
+}
+
+/// The state `x` holds; without the lag's states the applied torque stays `tau`.
+fn unflat<const N: usize>(x: &SVector<f64, N>, tau: Vector2<f64>) -> PlantState {
     PlantState {
         q: Vector2::new(x[0], x[1]),
         s: x[2],
         qd: Vector2::new(x[3], x[4]),
         sd: x[5],
-        tau: Vector2::new(x[6], x[7]),
+        tau: if N == LAGGED {
+            Vector2::new(x[6], x[7])
+        } else {
+            tau
+        },
     }
 }
 
-fn flat(s: &PlantState) -> Flat {
-    Flat::from([s.q.x, s.q.y, s.s, s.qd.x, s.qd.y, s.sd, s.tau.x, s.tau.y])
-}
-
-/// The plant and its drive as a system with contact modes.
-struct DrivenPlant<'a> {
+/// The plant and its drive as a system with contact modes, on `N` states.
+struct DrivenPlant<'a, const N: usize> {
     params: &'a PlantParams,
     drive: &'a Drive,
     min_bounce: f64,
@@ -180,8 +189,9 @@ struct Motion {
     velocity: Vector2<f64>,
 }
 
-impl DrivenPlant<'_> {
-    fn new<'a>(params: &'a PlantParams, drive: &'a Drive, min_bounce: f64) -> DrivenPlant<'a> {
+impl<const N: usize> DrivenPlant<'_, N> {
+    fn new<'a>(params: &'a PlantParams, drive: &'a Drive, min_bounce: f64) -> DrivenPlant<'a, N> {
+        debug_assert_eq!(N == LAGGED, params.has_actuator_lag(), "the lag's states");
         DrivenPlant {
             params,
             drive,
@@ -204,9 +214,9 @@ impl DrivenPlant<'_> {
     }
 
     #[inline]
-    fn motion(&self, x: &Flat) -> Motion {
+    fn motion(&self, x: &SVector<f64, N>) -> Motion {
         let p = self.params;
-        let state = unflat(x);
+        let state = unflat(x, Vector2::zeros());
         let arm = p.arm.dynamics_at(&self.trig(state.q), state.qd);
         let (tip, velocity) = if p.tool.kind.is_compliant() {
             (
@@ -226,7 +236,7 @@ impl DrivenPlant<'_> {
 
     /// ẋ and the tip's normal acceleration J_x q̈ + (J̇ q̇)_x − s̈ in `mode` at `m`.
     #[inline]
-    fn field_at(&self, t: f64, m: &Motion, mode: ContactMode) -> (Flat, f64) {
+    fn field_at(&self, t: f64, m: &Motion, mode: ContactMode) -> (SVector<f64, N>, f64) {
         let p = self.params;
         let state = &m.state;
         let u = self
@@ -235,26 +245,24 @@ impl DrivenPlant<'_> {
         let (qdd, sdd) = p.accelerations_from(&m.arm, state, &u.inputs);
         let j = m.arm.jacobian;
         let wrist_ax = j[(0, 0)] * qdd.x + j[(0, 1)] * qdd.y + m.arm.jacobian_dot_qd.x;
-        let lag = p.actuator_rate(state, u.inputs.tau);
-        if p.tool.kind.is_compliant() {
-            (
-                Flat::from([
-                    state.qd.x, state.qd.y, state.sd, qdd.x, qdd.y, sdd, lag.x, lag.y,
-                ]),
-                wrist_ax - sdd,
-            )
+        let lag = if N == LAGGED {
+            p.actuator_rate(state, u.inputs.tau)
         } else {
-            (
-                Flat::from([state.qd.x, state.qd.y, 0.0, qdd.x, qdd.y, 0.0, lag.x, lag.y]),
-                wrist_ax,
-            )
-        }
+            Vector2::zeros()
+        };
+        let (sd, sdd, tip_ax) = if p.tool.kind.is_compliant() {
+            (state.sd, sdd, wrist_ax - sdd)
+        } else {
+            (0.0, 0.0, wrist_ax)
+        };
+        let rate = [state.qd.x, state.qd.y, sd, qdd.x, qdd.y, sdd, lag.x, lag.y];
+        (SVector::from_fn(|i, _| rate[i]), tip_ax)
     }
 }
 
-impl ContactDynamics<8> for DrivenPlant<'_> {
+impl<const N: usize> ContactDynamics<N> for DrivenPlant<'_, N> {
     #[inline]
-    fn law_guards(&self, _t: f64, x: &Flat) -> Guards {
+    fn law_guards(&self, _t: f64, x: &SVector<f64, N>) -> Guards {
         if self.drive.law.is_none() {
             return self.drive.guards(0.0, 0.0);
         }
@@ -263,11 +271,11 @@ impl ContactDynamics<8> for DrivenPlant<'_> {
     }
 
     #[inline]
-    fn field(&self, t: f64, x: &Flat, mode: ContactMode) -> (Flat, f64) {
+    fn field(&self, t: f64, x: &SVector<f64, N>, mode: ContactMode) -> (SVector<f64, N>, f64) {
         self.field_at(t, &self.motion(x), mode)
     }
 
-    fn free_and_pushing(&self, t: f64, x: &Flat) -> [(Flat, f64); 2] {
+    fn free_and_pushing(&self, t: f64, x: &SVector<f64, N>) -> [(SVector<f64, N>, f64); 2] {
         let m = self.motion(x);
         [
             self.field_at(t, &m, ContactMode::Free),
@@ -275,7 +283,7 @@ impl ContactDynamics<8> for DrivenPlant<'_> {
         ]
     }
 
-    fn penetration_rate(&self, x: &Flat) -> f64 {
+    fn penetration_rate(&self, x: &SVector<f64, N>) -> f64 {
         self.motion(x).velocity.x
     }
 
@@ -285,11 +293,6 @@ impl ContactDynamics<8> for DrivenPlant<'_> {
         } else {
             0.0
         }
-    }
-
-    /// The applied torques are states only with a lag (they are the last two).
-    fn error_components(&self) -> usize {
-        if self.params.has_actuator_lag() { 8 } else { 6 }
     }
 }
 
@@ -309,8 +312,28 @@ impl PlantParams {
         counters: &mut Counters,
         on_switch: impl FnMut(Switch<ContactPhase>),
     ) -> Result<(), Failure> {
-        let plant = DrivenPlant::new(self, drive, self.rest_time);
-        let mut x = flat(state);
+        if self.has_actuator_lag() {
+            self.integrate::<LAGGED>(state, t0, h, drive, settings, memory, counters, on_switch)
+        } else {
+            self.integrate::<PLANT>(state, t0, h, drive, settings, memory, counters, on_switch)
+        }
+    }
+
+    /// [`Self::advance_driven`] on `N` states.
+    #[allow(clippy::too_many_arguments)]
+    fn integrate<const N: usize>(
+        &self,
+        state: &mut PlantState,
+        t0: f64,
+        h: f64,
+        drive: &Drive,
+        settings: &Settings,
+        memory: &mut Memory<ContactPhase>,
+        counters: &mut Counters,
+        on_switch: impl FnMut(Switch<ContactPhase>),
+    ) -> Result<(), Failure> {
+        let plant = DrivenPlant::<N>::new(self, drive, self.rest_time);
+        let mut x = flat::<N>(state);
         dopri5::integrate(
             &WithResting(&plant),
             t0,
@@ -321,7 +344,7 @@ impl PlantParams {
             counters,
             on_switch,
         )?;
-        *state = unflat(&x);
+        *state = unflat(&x, state.tau);
         Ok(())
     }
 
@@ -340,8 +363,19 @@ impl PlantParams {
         let velocity = self.tip_velocity(state);
         match phase {
             Some(ContactPhase::Resting) if drive.law.is_some() => {
-                let plant = DrivenPlant::new(self, drive, 0.0);
-                let alpha = share_at(&plant, t, &flat(state));
+                let alpha = if self.has_actuator_lag() {
+                    share_at(
+                        &DrivenPlant::<LAGGED>::new(self, drive, 0.0),
+                        t,
+                        &flat(state),
+                    )
+                } else {
+                    share_at(
+                        &DrivenPlant::<PLANT>::new(self, drive, 0.0),
+                        t,
+                        &flat(state),
+                    )
+                };
                 let at = |mode| drive.inputs_at(self, t, state, tip, velocity, Some(mode));
                 let (free, pushing) = (at(ContactMode::Free), at(ContactMode::Pushing));
                 let mix = |a: Vector2<f64>, b: Vector2<f64>| a + (b - a) * alpha;
