@@ -46,7 +46,7 @@ TORQUE_MODEL = ["torqueModel.valid"] + [
 MODEL_ROUNDS = {1: [("environment", n, "robot", n) for n in LAW],
                 3: [("controller", n, "robot", n) for n in TORQUE_MODEL]}
 
-# The parameter sets of the paper's fixed-environment runs (system/src/lib.rs).
+# The parameter sets of the paper's fixed-environment runs (study/system/src/lib.rs).
 SCENARIOS = {
     "fixed-rigid": {"robot": {"tool.kind": 0}},
     "fixed-spring": {"robot": {"tool.kind": 1, "tool.k": 1e3, "tool.d": 0.0}},

@@ -5,8 +5,8 @@
 //! is not refused by the layer. The expected messages are written here from the
 //! declaration's numbers, not taken from the layer's own formatting code.
 
-use contact_system::Value;
 use fmi_export::{Causality, VarType, Variability, Variable};
+use fmi_values::Value;
 use fmu_tests::{FMUS, Fmu, Instance, fmi2Status};
 
 /// A parameter value tried on an FMU (bounds are declared on Reals and Integers only).

@@ -5,16 +5,15 @@
 //! held at 1e-6 s and at 1e-3 s, and for the models at 1e-3 s in our master, FMPy's
 //! simulate_ssp (as shipped and with its start-up settled) and libcosim's fixed step;
 //! libcosim's adaptive ECCO algorithm with every input held, at three tolerances; and
-//! our master's error-controlled step (`cosim run --step-control`, `cosim::step_control`)
+//! our master's error-controlled step (`cosim run --step-control`, `cosim_engine::step_control`)
 //! with every input held and the contact events located, at three tolerances, with its
 //! rejected steps, rollbacks and fmi2DoStep calls and the error of its contact onset.
 
 use crate::harness::{Row, Stats, timed};
 use crate::{Config, Res, row};
 use contact_system::{Scenario, scenario};
-use cosim::run::{RunOptions, System};
-use cosim::step_control::{Event, StepControl};
-use cosim::system::{Assignment, SystemSpec};
+use cosim_engine::run::{RunOptions, System};
+use cosim_engine::step_control::{Event, StepControl};
 use std::path::Path;
 use std::process::Command;
 
@@ -30,7 +29,7 @@ struct Force {
 
 impl Force {
     fn read(path: &Path) -> Res<Force> {
-        let table = cosim::csv::read(path)?;
+        let table = cosim_engine::csv::read(path)?;
         let fx = table
             .column("robot.sensor.fx")
             .ok_or_else(|| format!("{}: no robot.sensor.fx", path.display()))?;
@@ -86,16 +85,16 @@ struct Outcome {
 
 fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Outcome> {
     let spec = if models {
-        SystemSpec::paper(&cfg.dist)
+        cosim::paper::system(&cfg.dist)
     } else {
-        SystemSpec::paper_held(&cfg.dist)
+        cosim::paper::held_system(&cfg.dist)
     };
     let csv = dir.join(format!("cosim-{h:e}-{models}.csv"));
     let (wall, summary) = timed(|| -> Res<_> {
         let mut system = System::load(&spec).map_err(|e| e.0)?;
         system
             .run(
-                &Assignment::of_scenario(sc),
+                &cosim::paper::scenario_assignments(sc),
                 &RunOptions {
                     start_time: 0.0,
                     stop_time: sc.stop_time,
@@ -121,10 +120,10 @@ fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Ou
 fn controlled(cfg: &Config, sc: &Scenario, tolerance: f64, dir: &Path) -> Res<Outcome> {
     let csv = dir.join(format!("cosim-controlled-{tolerance:e}.csv"));
     let (wall, summary) = timed(|| -> Res<_> {
-        let mut system = System::load(&SystemSpec::paper_held(&cfg.dist)).map_err(|e| e.0)?;
+        let mut system = System::load(&cosim::paper::held_system(&cfg.dist)).map_err(|e| e.0)?;
         system
             .run(
-                &Assignment::of_scenario(sc),
+                &cosim::paper::scenario_assignments(sc),
                 &RunOptions {
                     start_time: 0.0,
                     stop_time: sc.stop_time,

@@ -20,9 +20,9 @@ mod interface_models;
 
 use contact_physics::system::Monolithic;
 use contact_system::{SCENARIOS, Scenario, scenario};
-use cosim::fmu::Fmu;
-use cosim::run::{RunOptions, RunSummary, System};
-use cosim::system::{Assignment, SystemSpec, apply};
+use cosim_engine::fmu::Fmu;
+use cosim_engine::run::{RunOptions, RunSummary, System};
+use cosim_engine::system::{Assignment, apply};
 use fmi_rs::fmi2::types::fmi2Status;
 use harness::{Budget, Row, Stats, per_op, timed};
 use std::hint::black_box;
@@ -126,7 +126,7 @@ fn ready(cfg: &Config, model: &str, scenario: &Scenario) -> Res<Fmu> {
         "fmi2SetupExperiment",
         fmu.instance.setupExperiment(None, 0.0, None),
     )?;
-    let mine: Vec<Assignment> = Assignment::of_scenario(scenario)
+    let mine: Vec<Assignment> = cosim::paper::scenario_assignments(scenario)
         .into_iter()
         .filter(|a| a.component == model)
         .collect();
@@ -475,12 +475,12 @@ fn cosim_run(
     models: bool,
 ) -> Res<(f64, RunSummary)> {
     let spec = if models {
-        SystemSpec::paper(&cfg.dist)
+        cosim::paper::system(&cfg.dist)
     } else {
-        SystemSpec::paper_held(&cfg.dist)
+        cosim::paper::held_system(&cfg.dist)
     };
     let mut system = System::load(&spec).map_err(|e| e.0)?;
-    let assignments = Assignment::of_scenario(sc);
+    let assignments = cosim::paper::scenario_assignments(sc);
     let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
@@ -488,7 +488,7 @@ fn cosim_run(
 /// `cosim_run` with the system loaded as every command loads it: from the SSP, with the
 /// scenario's parameter set (held inputs: the interface models' connections left out).
 fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, RunSummary)> {
-    use cosim::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
+    use cosim_engine::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
     let LoadedSsp {
         mut system,
         assignments,
@@ -499,7 +499,7 @@ fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, Ru
             parameter_set: ParameterSetChoice::Named(sc.name.to_owned()),
             fmus: Vec::new(),
             leave_out: cosim::paper::interface_model_inputs(),
-            loops: cosim::loops::Loops::Refuse,
+            loops: cosim_engine::loops::Loops::Refuse,
         },
     )
     .map_err(|e| e.0)?;
@@ -511,7 +511,7 @@ fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, Ru
 /// interface models (`Monolithic::step_with_models`) if `models`, else sample and hold.
 fn monolithic_run(sc: &Scenario, steps: u64, h: f64, models: bool) -> Res<f64> {
     let mut system: Monolithic =
-        cosim::monolithic::system(&Assignment::of_scenario(sc)).map_err(|e| e.0)?;
+        cosim::monolithic::system(&cosim::paper::scenario_assignments(sc)).map_err(|e| e.0)?;
     let (wall, result) = timed(|| -> Res<()> {
         for _ in 0..steps {
             if models {
@@ -614,7 +614,7 @@ fn master_step(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             "ns/step",
             from_ssp.scaled(1e9),
             Budget::at_most(1000.0),
-            "cosim::ssp::load with the scenario's parameter set, the interface models' connections left out; then System::run as above",
+            "cosim_engine::ssp::load with the scenario's parameter set, the interface models' connections left out; then System::run as above",
         ));
         rows.push(row(
             S,
@@ -647,10 +647,10 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         let h = contact_system::COMMUNICATION_STEP;
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
-            let mut system = System::load(&SystemSpec::paper(&cfg.dist)).map_err(|e| e.0)?;
+            let mut system = System::load(&cosim::paper::system(&cfg.dist)).map_err(|e| e.0)?;
             system
                 .run(
-                    &Assignment::of_scenario(sc),
+                    &cosim::paper::scenario_assignments(sc),
                     &run_options(stop, h, Some(csv.clone())),
                 )
                 .map_err(|e| e.0)
@@ -1009,10 +1009,11 @@ fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool) -> Res<()
     match what {
         Probe::Cosim => {
             let out = tempfile::tempdir().map_err(|e| e.to_string())?;
-            let mut system = System::load(&SystemSpec::paper_held(&cfg.dist)).map_err(|e| e.0)?;
+            let mut system =
+                System::load(&cosim::paper::held_system(&cfg.dist)).map_err(|e| e.0)?;
             let summary = system
                 .run(
-                    &Assignment::of_scenario(sc),
+                    &cosim::paper::scenario_assignments(sc),
                     &run_options(
                         steps as f64 * h,
                         h,

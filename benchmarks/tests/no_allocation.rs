@@ -13,7 +13,7 @@
 //!     (`c_variadic` is unstable), so the test reuses fmi-rs's C logger proxy
 //!     (`add_logger_proxy`, a variadic C function that formats with vsnprintf and forwards
 //!     to a Rust callback) exactly as the fmi-rs importer does.
-//! (b) The master (`cosim::run::System`, the FMUs loaded from dist/ through fmi-rs): the
+//! (b) The master (`cosim_engine::run::System`, the FMUs loaded from dist/ through fmi-rs): the
 //!     allocations of `System::run` over N1 and N2 steps (fresh systems, same scenario)
 //!     must be equal, i.e. no allocation per step, with and without CSV. This counts the
 //!     master process's Rust code (cosim, fmi-rs); the FMUs' shared libraries have their own
@@ -26,13 +26,13 @@
 //!
 //! Run: `cargo test --release -p benchmarks --test no_allocation -- --nocapture`
 
-use contact_system::{COMMUNICATION_STEP, Scenario, Value, connections, scenario};
-use cosim::run::{RunOptions, System};
-use cosim::system::{Assignment, SystemSpec};
+use contact_system::{COMMUNICATION_STEP, Scenario, connections, scenario};
+use cosim_engine::run::{RunOptions, System};
 use fmi_export::ffi::{self, CallbackFunctions, Fmi2Component};
 use fmi_export::{Causality, Model, VarType, Variable};
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2CallbackFunctions, fmi2Status};
+use fmi_values::Value;
 use std::alloc::{GlobalAlloc, Layout, System as SystemAlloc};
 use std::cell::{Cell, RefCell};
 use std::ffi::{CString, c_int, c_void};
@@ -576,7 +576,7 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
         environment.initialize("environment", sc, &[]);
         controller.initialize("controller", sc, &[]);
         let pairs = |from: &str, to: &str, ty: VarType| -> (Vec<u32>, Vec<u32>) {
-            let ty_of = |c: &&contact_system::Connection| match from {
+            let ty_of = |c: &&ssp_format::Connection| match from {
                 "robot" => robot.vr(&c.from.1).0,
                 "environment" => environment.vr(&c.from.1).0,
                 _ => controller.vr(&c.from.1).0,
@@ -714,7 +714,7 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
 }
 
 // ---------------------------------------------------------------------------------------
-// (b) The master loop: cosim::run::System over the packaged FMUs, through fmi-rs.
+// (b) The master loop: cosim_engine::run::System over the packaged FMUs, through fmi-rs.
 
 /// Allocations of one `System::run` of `steps` steps (load not counted); the backtrace
 /// captured is that of allocation number `capture_after + 1`.
@@ -727,8 +727,8 @@ fn master_run(
     static FRESH: std::sync::Once = std::sync::Once::new();
     let dist = fmu_packer::workspace_root().join("dist");
     FRESH.call_once(|| cosim::paper::ensure_fmus(&dist).expect("FMUs in dist/"));
-    let mut system = System::load(&SystemSpec::paper(&dist)).expect("load");
-    let assignments = Assignment::of_scenario(sc);
+    let mut system = System::load(&cosim::paper::system(&dist)).expect("load");
+    let assignments = cosim::paper::scenario_assignments(sc);
     let h = COMMUNICATION_STEP;
     let options = RunOptions {
         start_time: 0.0,

@@ -1,5 +1,5 @@
 """The project's FMUs as the packer lists them in dist/fmus.json, written from the registry
-(contact_system::FMUS in system/src/fmus.rs; `cosim list --fmus --json` gives the same
+(contact_system::FMUS in study/system/src/fmus.rs; `cosim list --fmus --json` gives the same
 fields, test-only FMUs included): the Python tests read the list from there instead of
 naming the FMUs again, so a new FMU of the paper's system is tested without editing them.
 """

@@ -1,5 +1,5 @@
 """Each FMU simulated alone by FMPy with an input table gives the outputs that the
-physics crate gives for the same inputs (master/examples/model_reference.rs computes
+physics crate gives for the same inputs (study/cosim/examples/model_reference.rs computes
 those without FMI, sampling as FMPy does)."""
 
 import pathlib

@@ -1,5 +1,5 @@
 //! The rows of docs/bad-input.md that the colleague's integration tests (tests/*.rs) and
-//! the master's tests (master/tests/*.rs) do not already check: every call in every state
+//! the master's tests (study/cosim/tests/*.rs) do not already check: every call in every state
 //! of the FMI 2.0 Co-Simulation state machine, a null pointer in every pointer argument,
 //! accessors of the wrong type, huge and non-finite inputs and parameters, the extreme
 //! step sizes, the tolerance of the communication point, parameters in each state, GUIDs,
@@ -8,8 +8,8 @@
 //!
 //! None of them may end in a crash, an abort, a hang or a NaN output.
 
-use cosim::run::{RunOptions, System};
-use cosim::system::{Assignment, SystemSpec};
+use cosim_engine::run::{RunOptions, System};
+use cosim_engine::system::Assignment;
 use fmi_rs::model_description::fmi2::{Causality, Variability};
 use fmu_tests::raw::{FMI2_CO_SIMULATION, RawInstance, RawLib, status};
 use fmu_tests::{Fmu, Logged, Ty, assert_logged, assert_refused, fmi2Status, real_start, ty};
@@ -1646,9 +1646,10 @@ fn singular_arm_configuration() {
     // the run goes on, finite.
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("singular.csv");
-    let mut system = System::load(&SystemSpec::paper(&robustness::dist())).expect("loads");
-    let mut assignments =
-        Assignment::of_scenario(contact_system::scenario("fixed-rigid").expect("scenario"));
+    let mut system = System::load(&cosim::paper::system(&robustness::dist())).expect("loads");
+    let mut assignments = cosim::paper::scenario_assignments(
+        contact_system::scenario("fixed-rigid").expect("scenario"),
+    );
     assignments.push(Assignment::parse("robot.init.q2=0").expect("valid"));
     let result = system.run(
         &assignments,
@@ -1665,7 +1666,7 @@ fn singular_arm_configuration() {
     // The closed loop cannot hold the stretched arm (its commands through the damped
     // inverse drive the plant out of the floating-point range within a fraction of a
     // millisecond): the robot discards that step, and the master stops there, naming it.
-    let table = cosim::csv::read(&csv).expect("the CSV");
+    let table = cosim_engine::csv::read(&csv).expect("the CSV");
     assert!(
         table.columns.iter().flatten().all(|x| !x.is_nan()),
         "no NaN in the result ({result:?})"
@@ -1739,9 +1740,10 @@ fn tip_far_inside_the_wall() {
     // wall pushes it out) or the master stops with the FMU's status; no NaN in the CSV.
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("inside.csv");
-    let mut system = System::load(&SystemSpec::paper(&robustness::dist())).expect("loads");
-    let mut assignments =
-        Assignment::of_scenario(contact_system::scenario("fixed-rigid").expect("scenario"));
+    let mut system = System::load(&cosim::paper::system(&robustness::dist())).expect("loads");
+    let mut assignments = cosim::paper::scenario_assignments(
+        contact_system::scenario("fixed-rigid").expect("scenario"),
+    );
     assignments.push(Assignment::parse("environment.wall.x=0.3149").expect("valid"));
     let result = system.run(
         &assignments,
@@ -1755,7 +1757,7 @@ fn tip_far_inside_the_wall() {
             step_control: None,
         },
     );
-    let table = cosim::csv::read(&csv).expect("the CSV");
+    let table = cosim_engine::csv::read(&csv).expect("the CSV");
     assert!(
         table.columns.iter().flatten().all(|x| !x.is_nan()),
         "{result:?}"
@@ -1775,7 +1777,7 @@ fn tip_far_inside_the_wall() {
 /// finite numbers are refused naming the variable; the command refuses such options.
 #[test]
 fn master_refuses_non_finite_options_and_values() {
-    let spec = SystemSpec::paper(&robustness::dist());
+    let spec = cosim::paper::system(&robustness::dist());
     let mut system = System::load(&spec).expect("loads");
     let base = RunOptions {
         start_time: 0.0,

@@ -1,6 +1,6 @@
 //! The master when an FMU fails: a step discarded or refused mid-run, outputs that cannot
 //! be read, an FMU without a binary for this platform, an FMU whose binary does not accept
-//! its own modelDescription's GUID. The master (`cosim::run::System`, and the `cosim run`
+//! its own modelDescription's GUID. The master (`cosim_engine::run::System`, and the `cosim run`
 //! command) names the FMU, the time, the function and its status and the FMU's logged
 //! messages, and keeps the CSV rows written before the failure.
 //!
@@ -8,9 +8,9 @@
 //! packaged by the test, in the environment's place: it has the environment's interface
 //! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
-use cosim::run::{RunOptions, System};
-use cosim::step_control::StepControl;
-use cosim::system::{Assignment, SystemSpec};
+use cosim_engine::run::{RunOptions, System};
+use cosim_engine::step_control::StepControl;
+use cosim_engine::system::{Assignment, SystemSpec};
 use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -23,7 +23,7 @@ const ROWS_BEFORE: usize = 11;
 
 /// The paper's system, its §6 connections only, with the fault FMU as the environment.
 fn faulty_system() -> SystemSpec {
-    let mut spec = SystemSpec::paper_held(&robustness::dist());
+    let mut spec = cosim::paper::held_system(&robustness::dist());
     let env = spec
         .components
         .iter_mut()
@@ -62,7 +62,7 @@ fn point(k: u32) -> f64 {
 
 #[track_caller]
 fn assert_rows_kept(csv: &Path, rows: usize) {
-    let table = cosim::csv::read(csv).expect("the CSV of the failed run reads back");
+    let table = cosim_engine::csv::read(csv).expect("the CSV of the failed run reads back");
     assert_eq!(
         table.time.len(),
         rows,
@@ -162,7 +162,7 @@ fn the_fault_fmu_runs_clean_without_a_fault() {
     assert_rows_kept(&csv, 21);
 }
 
-/// Under step control (`cosim::step_control`) a discarded step is rolled back (the fault
+/// Under step control (`cosim_engine::step_control`) a discarded step is rolled back (the fault
 /// FMU out of its step-failed state through fmi2SetFMUstate) and retried at half its
 /// length: the run closes in on fault.time from below and stops only when the step would
 /// be shorter than the minimum, naming the FMU and keeping the rows before.
@@ -271,7 +271,7 @@ fn an_fmu_without_a_binary_for_this_platform_is_named() {
     let mut entries = read_archive(&robot);
     entries.push(("binaries/win64/robot.dll".to_owned(), b"MZ".to_vec()));
     robustness::package::write_archive(&robot, &entries);
-    let mut spec = SystemSpec::paper(&robustness::dist());
+    let mut spec = cosim::paper::system(&robustness::dist());
     spec.components[0].1 = robot.clone();
     let e = System::load(&spec).err().expect("refused").0;
     for needle in [
@@ -340,7 +340,7 @@ fn an_fmu_whose_guid_does_not_match_its_binary_is_named() {
             })
         },
     );
-    let mut spec = SystemSpec::paper(&robustness::dist());
+    let mut spec = cosim::paper::system(&robustness::dist());
     spec.components[2].1 = controller.clone();
     let e = System::load(&spec).err().expect("refused").0;
     for needle in [

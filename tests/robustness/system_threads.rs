@@ -4,8 +4,8 @@
 //! thread.
 
 use contact_system::{COMMUNICATION_STEP, scenario};
-use cosim::run::{RunOptions, System};
-use cosim::system::{Assignment, SystemSpec};
+use cosim_engine::run::{RunOptions, System};
+use cosim_engine::system::SystemSpec;
 use std::path::Path;
 
 const THREADS: usize = 8;
@@ -17,7 +17,7 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
     let mut system = System::load(spec).expect("the system loads");
     let summary = system
         .run(
-            &Assignment::of_scenario(s),
+            &cosim::paper::scenario_assignments(s),
             &RunOptions {
                 start_time: 0.0,
                 stop_time: STOP,
@@ -34,7 +34,7 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
 
 #[test]
 fn eight_threads_give_the_csv_of_one() {
-    let spec = SystemSpec::paper(&robustness::dist());
+    let spec = cosim::paper::system(&robustness::dist());
     let dir = tempfile::tempdir().expect("tempdir");
     let alone = dir.path().join("alone.csv");
     let steps = run(&spec, &alone);

@@ -17,7 +17,7 @@ use std::sync::{Arc, Mutex};
 /// One FMU of the project with its model linked (modelIdentifier, `ModelInfo`, variable
 /// declaration, parameter check), and every FMU of the registry (`contact_system::FMUS`),
 /// test-only ones included, in registry order. Derived from the registry at build time
-/// (packer/build.rs): adding an FMU to the registry adds it here.
+/// (study/packer/build.rs): adding an FMU to the registry adds it here.
 pub use fmu_packer::{LinkedModel as FmuEntry, MODELS as FMUS};
 
 /// The command that writes the `.fmu` files the tests load.

@@ -1,13 +1,13 @@
 """A Kelvin-Voigt wall written with PythonFMU: a foreign stand-in for our environment FMU.
 
 Nobody on the team wrote this against our Rust code; it is written from MODEL.md section 3
-and from what fmu-environment/src/lib.rs and physics/src/{environment,contact}.rs do, so
+and from what models/fmu-environment/src/lib.rs and models/physics/src/{environment,contact}.rs do, so
 that `robot + controller + kelvin_voigt_wall` run with held inputs (only the connections of
 MODEL.md section 6; no `law.*` interface model, which this FMU does not publish) gives the
 same numbers as `robot + controller + environment`.
 
 The interface is the part of the environment's that the master connects and that the
-scenario `fixed-rigid` sets (system/src/lib.rs): inputs tip.x, tip.y, tip.vx, tip.vy;
+scenario `fixed-rigid` sets (study/system/src/lib.rs): inputs tip.x, tip.y, tip.vx, tip.vy;
 outputs force.fx, force.fy (F on the tool), penetration, plus force.normal, inContact and
 power; parameters wall.model (Integer), wall.k, wall.d (Real), disturbance.enabled
 (Boolean), and the other environment parameters with the same names, types and defaults.
@@ -151,7 +151,7 @@ class KelvinVoigtWall(Fmi2Slave):
 
     def contact(self):
         """Every output at the current inputs and time, in the order our environment
-        computes them (physics/src/environment.rs contact_in, contact.rs contact_output),
+        computes them (models/physics/src/environment.rs contact_in, contact.rs contact_output),
         so that the floating-point results are the same, not merely close."""
         v = self.values
         penetration = v["tip.x"] - v["wall.x"]

@@ -1,4 +1,4 @@
-//! The export layer's serialized FMU state (fmi-export/src/state.rs), read back.
+//! The export layer's serialized FMU state (generic/fmi-export/src/state.rs), read back.
 //!
 //! `MAGIC`, the GUID (u32 length and bytes), the phase byte, time, start time and last
 //! successful time (f64), a stop-time flag and value, the Real, Integer and Boolean values

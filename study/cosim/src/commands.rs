@@ -1,0 +1,629 @@
+//! The commands of `cosim`, with every option resolved: what the binary calls once clap
+//! has read the command line (the binary is the command line and nothing else).
+
+use crate::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
+use contact_report::{HuntCrossleyRuns, ReportInputs, ScenarioResult, write_report};
+use contact_system::{Family, SCENARIOS, Scenario};
+use cosim_engine::MasterError;
+use cosim_engine::check::{Tolerance, compare};
+use cosim_engine::loops::Loops;
+use cosim_engine::run::{Recording, RunOptions};
+use cosim_engine::step_control::StepControl;
+use cosim_engine::system::Assignment;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// What the commands read, with every default filled in.
+pub struct Options {
+    pub scenario: Option<&'static Scenario>,
+    /// `run`'s system, when not the paper's.
+    pub ssp: Option<PathBuf>,
+    pub parameter_set: Option<String>,
+    pub fmu_overrides: Vec<(String, PathBuf)>,
+    pub recording: Recording,
+    pub fmu_dir: PathBuf,
+    /// Whether `fmu_dir` is the user's (`--fmu-dir`), which the master never rebuilds into.
+    pub fmu_dir_given: bool,
+    pub results: PathBuf,
+    /// Communication step override; by default [`DEFAULT_STEP`].
+    pub step: Option<f64>,
+    pub stop: Option<f64>,
+    pub output_interval: f64,
+    pub sets: Vec<Assignment>,
+    pub out: Option<PathBuf>,
+    pub event_tolerance: f64,
+    pub tolerance: Tolerance,
+    pub jobs: usize,
+    pub halving: bool,
+    pub quiet: bool,
+    pub interface_models: bool,
+    /// `run --step-control`: the step under error control.
+    pub step_control: Option<StepControl>,
+    /// `run --loops`: algebraic loops refused or solved.
+    pub loops: Loops,
+}
+
+impl Options {
+    /// Every option at its default.
+    pub fn defaults() -> Options {
+        let root = fmu_packer::workspace_root();
+        Options {
+            scenario: None,
+            ssp: None,
+            parameter_set: None,
+            fmu_overrides: Vec::new(),
+            recording: Recording::Outputs,
+            fmu_dir: root.join("dist"),
+            fmu_dir_given: false,
+            results: root.join("results"),
+            step: None,
+            stop: None,
+            output_interval: DEFAULT_OUTPUT_INTERVAL,
+            sets: Vec::new(),
+            out: None,
+            event_tolerance: contact_report::convergence::EVENT_BETWEEN_MASTERS,
+            tolerance: Tolerance::default(),
+            jobs: paper::default_threads(),
+            halving: true,
+            quiet: false,
+            interface_models: true,
+            step_control: None,
+            loops: Loops::Refuse,
+        }
+    }
+}
+
+/// The workspace's own `dist/` is packaged again when its FMUs are older than their
+/// sources; a directory given with `--fmu-dir` is used as it is.
+fn fmus_ready(o: &Options) -> Result<(), MasterError> {
+    if o.fmu_dir_given {
+        Ok(())
+    } else {
+        paper::ensure_fmus(&o.fmu_dir)
+    }
+}
+
+/// Whether `paper` also runs `scenario` at half its step. The published-gains runs never
+/// reach the wall (MODEL.md §9 item 7): they are smooth free-space runs at the variable
+/// family's step, whose halving the variable runs already show, so they are not repeated.
+fn halved(o: &Options, scenario: &Scenario) -> bool {
+    o.halving && scenario.family != Family::VariablePublishedGains
+}
+
+/// The communication step of every run: `--step` if given, else the default.
+fn step_of(o: &Options) -> f64 {
+    o.step.unwrap_or(DEFAULT_STEP)
+}
+
+pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
+    use cosim_engine::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
+    let ssp = match &o.ssp {
+        Some(path) => path.clone(),
+        None => {
+            fmus_ready(o)?;
+            o.fmu_dir.join(fmu_packer::ssp::SSP_FILE)
+        }
+    };
+    let parameter_set = match (&o.parameter_set, o.scenario) {
+        (Some(text), _) => ParameterSetChoice::parse(text),
+        (None, Some(s)) => ParameterSetChoice::Named(s.name.to_owned()),
+        (None, None) => ParameterSetChoice::Bound,
+    };
+    let one_fmu = ssp
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
+    let (mut system, mut assignments, experiment) = if one_fmu {
+        if o.parameter_set.is_some() || !o.fmu_overrides.is_empty() || o.scenario.is_some() {
+            return Err(MasterError(format!(
+                "{}: a single FMU has no parameter sets or components to replace \
+                 (--parameter-set, --fmu and --scenario are for SSP systems); use --set",
+                ssp.display()
+            )));
+        }
+        let f = cosim_engine::ssp::load::load_fmu(&ssp, o.loops)?;
+        (
+            f.system,
+            Vec::new(),
+            (f.start_time, f.stop_time, f.step_size),
+        )
+    } else {
+        let LoadedSsp {
+            system,
+            assignments,
+            ssp: read,
+        } = load(
+            &ssp,
+            &SspOptions {
+                parameter_set: parameter_set.clone(),
+                fmus: o.fmu_overrides.clone(),
+                leave_out: if o.interface_models {
+                    Vec::new()
+                } else {
+                    paper::interface_model_inputs()
+                },
+                loops: o.loops,
+            },
+        )?;
+        (
+            system,
+            assignments,
+            (read.start_time, read.stop_time, read.step_size),
+        )
+    };
+    assignments.extend(o.sets.iter().cloned());
+    system.set_recording(o.recording);
+    let start = experiment.0.unwrap_or(0.0);
+    let stop = o
+        .stop
+        .or(o.scenario.map(|s| s.stop_time))
+        .or(experiment.1)
+        .unwrap_or(2.0);
+    let label = match (o.scenario, &parameter_set) {
+        (Some(s), _) => s.name.to_owned(),
+        (None, ParameterSetChoice::Named(name)) => name.clone(),
+        (None, ParameterSetChoice::File(file)) => file
+            .file_stem()
+            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
+        (None, ParameterSetChoice::Bound) => ssp
+            .file_stem()
+            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
+    };
+    let out = o
+        .out
+        .clone()
+        .unwrap_or_else(|| o.results.join(format!("{label}.csv")));
+    let summary = system.run(
+        &assignments,
+        &RunOptions {
+            start_time: start,
+            stop_time: stop,
+            step: o.step.or(experiment.2).unwrap_or(DEFAULT_STEP),
+            output_interval: o.output_interval,
+            csv: Some(out.clone()),
+            progress: (!o.quiet).then(|| cosim_engine::progress::bar(&label, None)),
+            step_control: o.step_control.clone(),
+        },
+    )?;
+    let control = o.step_control.as_ref().map_or(String::new(), |c| {
+        format!(
+            " ({} rejected, {} discarded; {} rollbacks, {} fmi2DoStep calls{})",
+            summary.rejected,
+            summary.discarded,
+            summary.rollbacks,
+            summary.do_steps,
+            c.event.as_ref().map_or(String::new(), |e| format!(
+                "; {} zero crossings of {}.{}{}",
+                summary.events.len(),
+                e.component,
+                e.output,
+                summary
+                    .events
+                    .first()
+                    .map_or(String::new(), |t| format!(", the first at t = {t} s"))
+            ))
+        )
+    });
+    eprintln!(
+        "{} steps{control}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
+        summary.steps,
+        summary.rows,
+        summary.wall.as_secs_f64(),
+        (stop - start) / summary.wall.as_secs_f64(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
+    fmus_ready(o)?;
+    let started = std::time::Instant::now();
+    let mut jobs: Vec<Job> = SCENARIOS
+        .iter()
+        .map(|s| Job {
+            scenario: s,
+            step: step_of(o),
+            output_interval: o.output_interval,
+            csv: o.results.join(format!("{}.csv", s.name)),
+            overrides: o.sets.clone(),
+            progress: !o.quiet,
+            interface_models: true,
+        })
+        .collect();
+    if o.halving {
+        jobs.extend(SCENARIOS.iter().filter(|s| halved(o, s)).map(|s| {
+            Job {
+                scenario: s,
+                step: step_of(o) / 2.0,
+                output_interval: o.output_interval,
+                csv: o
+                    .results
+                    .join("halved-step")
+                    .join(format!("{}.csv", s.name)),
+                overrides: o.sets.clone(),
+                progress: !o.quiet,
+                interface_models: true,
+            }
+        }));
+    }
+    // fixed-rigid with a Hunt–Crossley wall, with the models and held (the report's
+    // figure of what the models buy on a wall whose law is not linear).
+    for (csv, interface_models) in hunt_crossley_csvs(o) {
+        let mut overrides = o.sets.clone();
+        overrides.push(paper::hunt_crossley());
+        jobs.push(Job {
+            scenario: contact_report::hunt_crossley_scenario(),
+            step: step_of(o),
+            output_interval: o.output_interval,
+            csv,
+            overrides,
+            progress: !o.quiet,
+            interface_models,
+        });
+    }
+    let results = paper::run_jobs(&o.fmu_dir, &jobs, o.jobs);
+    let mut failed = false;
+    for (job, result) in jobs.iter().zip(&results) {
+        match result {
+            Ok(s) => eprintln!(
+                "{:<40} h = {:<8} {:>8} steps {:>7.2} s wall -> {}",
+                job.scenario.name,
+                job.step,
+                s.steps,
+                s.wall.as_secs_f64(),
+                job.csv.display()
+            ),
+            Err(e) => {
+                failed = true;
+                eprintln!("{e}");
+            }
+        }
+    }
+    let wall_seconds = started.elapsed().as_secs_f64();
+    eprintln!("all runs: {wall_seconds:.2} s wall");
+    if failed {
+        return Ok(ExitCode::FAILURE);
+    }
+    report(o, wall_seconds)
+}
+
+/// Where `paper` writes the Hunt–Crossley runs: (CSV, with the interface models).
+fn hunt_crossley_csvs(o: &Options) -> [(PathBuf, bool); 2] {
+    let dir = o.results.join("hunt-crossley");
+    [
+        (dir.join("interface-models.csv"), true),
+        (dir.join("held-inputs.csv"), false),
+    ]
+}
+
+/// Writes the report from the CSVs of a `paper` run.
+pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
+    let results = SCENARIOS
+        .iter()
+        .map(|s| ScenarioResult {
+            scenario: s,
+            step: step_of(o),
+            csv: o.results.join(format!("{}.csv", s.name)),
+            halved_csv: halved(o, s).then(|| {
+                o.results
+                    .join("halved-step")
+                    .join(format!("{}.csv", s.name))
+            }),
+        })
+        .collect();
+    let written = write_report(
+        &o.results,
+        &ReportInputs {
+            output_interval: o.output_interval,
+            results,
+            wall_seconds,
+            hunt_crossley: {
+                let [(models, _), (held, _)] = hunt_crossley_csvs(o);
+                (models.exists() && held.exists()).then_some(HuntCrossleyRuns { models, held })
+            },
+            references: &paper::References,
+        },
+    )
+    .map_err(MasterError)?;
+    eprintln!(
+        "report: {} ({} files written)",
+        o.results.join("report.md").display(),
+        written.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn reference(o: &Options, scenario: &Scenario) -> Result<ExitCode, MasterError> {
+    let out = o.out.clone().unwrap_or_else(|| {
+        o.results
+            .join("reference")
+            .join(format!("{}.csv", scenario.name))
+    });
+    let started = std::time::Instant::now();
+    let table = crate::reference::run(scenario, &o.sets, o.stop, &crate::reference::SETTINGS)?;
+    crate::reference::write(&table, &out)?;
+    eprintln!(
+        "{}: reference (tolerance {:e}) in {:.2} s -> {}",
+        scenario.name,
+        crate::reference::SETTINGS.tolerance,
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A result file of any master against the reference, statistic by statistic: one
+/// tab-separated line each (verdict, row, statistic, reference, result, allowed), then a
+/// summary line.
+pub fn converged(
+    o: &Options,
+    scenario: &Scenario,
+    path: &std::path::Path,
+) -> Result<ExitCode, MasterError> {
+    use contact_report::convergence;
+    let result = cosim_engine::csv::read(path).map_err(MasterError)?;
+    let stop = *result
+        .time
+        .last()
+        .ok_or_else(|| MasterError(format!("{}: no data rows", path.display())))?;
+    let reference =
+        crate::reference::run(scenario, &o.sets, Some(stop), &crate::reference::SETTINGS)?;
+    // A master may have no row at the start time (libcosim, FMPy): compare its samples.
+    let reference = crate::reference::at_times(reference, &result.time)
+        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    let (first, reference_rows) = (result.time[0], result.time.len());
+    let comparisons =
+        convergence::compare(reference, result, scenario.tool_kind(), o.event_tolerance)
+            .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    for c in &comparisons {
+        let verdict = match (&c.left_out, c.agrees()) {
+            (Some(_), _) => "left-out",
+            (None, true) => "agrees",
+            (None, false) => "differs",
+        };
+        println!(
+            "{verdict}\t{}\t{}\t{}\t{}\t{}",
+            c.label,
+            c.stat_name().to_lowercase(),
+            c.base,
+            c.other,
+            c.allowed
+        );
+    }
+    let agree = comparisons.iter().filter(|c| c.agrees()).count();
+    println!(
+        "{}: {agree} of {} statistics agree with the reference (MODEL.md §8) over the {} \
+         samples from t = {first} to {stop} s",
+        path.display(),
+        comparisons.len(),
+        reference_rows
+    );
+    Ok(if agree == comparisons.len() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, MasterError> {
+    let scenario = o.scenario.expect("check has a required --scenario");
+    let reference = cosim_engine::csv::read(reference_path).map_err(MasterError)?;
+    fmus_ready(o)?;
+    let out = o.out.clone().unwrap_or_else(|| {
+        o.results
+            .join("check")
+            .join(format!("{}.csv", scenario.name))
+    });
+    paper::run_job(
+        &o.fmu_dir,
+        &Job {
+            scenario,
+            step: step_of(o),
+            output_interval: o.output_interval,
+            csv: out.clone(),
+            overrides: o.sets.clone(),
+            progress: !o.quiet,
+            interface_models: o.interface_models,
+        },
+    )?;
+    let result = cosim_engine::csv::read(&out).map_err(MasterError)?;
+    let drifts = compare(&result, &reference, o.tolerance).map_err(MasterError)?;
+    if drifts.is_empty() {
+        println!(
+            "{}: {} signals at {} times within tolerance (rtol {}, atol {} of range) of {}",
+            scenario.name,
+            reference.headers.len(),
+            reference.time.len(),
+            o.tolerance.relative,
+            o.tolerance.absolute,
+            reference_path.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{}: {} signals drift from {}:",
+        scenario.name,
+        drifts.len(),
+        reference_path.display()
+    );
+    for d in &drifts {
+        println!(
+            "  {:<32} from t = {} ({} samples outside); worst at t = {}: {} vs reference {} (allowed ±{:.3e})",
+            d.signal,
+            d.first_time,
+            d.samples_outside,
+            d.worst_time,
+            d.worst_value,
+            d.worst_reference,
+            d.worst_allowed
+        );
+    }
+    Ok(ExitCode::FAILURE)
+}
+
+/// One setting as `{"component", "name", "value"}` with the value in its own JSON type.
+fn setting_json(s: &contact_system::Setting) -> serde_json::Value {
+    use fmi_values::Value;
+    let value = match s.value {
+        Value::Real(x) => serde_json::json!(x),
+        Value::Integer(i) => serde_json::json!(i),
+        Value::Boolean(b) => serde_json::json!(b),
+    };
+    serde_json::json!({"component": s.component, "name": s.name, "value": value})
+}
+
+pub fn list(json: bool) {
+    if json {
+        let scenarios: Vec<serde_json::Value> = SCENARIOS
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "name": s.name,
+                    "family": format!("{:?}", s.family),
+                    "tool_kind": s.tool_kind(),
+                    "stop_time": s.stop_time,
+                    "settings": s.settings().iter().map(setting_json).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(scenarios));
+        return;
+    }
+    for s in SCENARIOS {
+        println!(
+            "{:<40} tool.kind {}  stop {} s",
+            s.name,
+            s.tool_kind(),
+            s.stop_time
+        );
+    }
+}
+
+/// `cosim list --fmus [--json]`: the registry of FMUs (`contact_system::FMUS`), which the
+/// packer, the test suites and scripts read too.
+pub fn list_fmus(json: bool) {
+    if json {
+        let fmus: Vec<serde_json::Value> = contact_system::FMUS
+            .iter()
+            .map(|f| {
+                serde_json::json!({
+                    "model_identifier": f.model_identifier,
+                    "name": f.name,
+                    "package": f.package,
+                    "role": f.role.as_str(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(fmus));
+        return;
+    }
+    for f in contact_system::FMUS {
+        println!(
+            "{:<12} {:<10} {:<16} {}",
+            f.model_identifier,
+            f.role.as_str(),
+            f.package,
+            f.name
+        );
+    }
+}
+
+/// `sweep`: the sweep file's runs (or `runs` of them) into its table; `count` only prints
+/// how many runs it has (what a cluster driver shares out).
+pub fn sweep(
+    o: &Options,
+    file: &std::path::Path,
+    runs: Option<std::ops::Range<usize>>,
+    count: bool,
+    restart: bool,
+) -> Result<ExitCode, MasterError> {
+    use crate::sweep::{Sweep, SweepOptions, design, run_sweep};
+    let sweep = Sweep::read(file)?;
+    if count {
+        println!("{}", design::runs(&sweep).len());
+        return Ok(ExitCode::SUCCESS);
+    }
+    if matches!(sweep.base, crate::sweep::spec::Base::Scenario(_)) {
+        fmus_ready(o)?;
+    }
+    let stem = file
+        .file_stem()
+        .map_or("sweep".to_owned(), |s| s.to_string_lossy().into_owned());
+    let out = o
+        .out
+        .clone()
+        .unwrap_or_else(|| o.results.join(format!("{stem}.csv")));
+    let summary = run_sweep(
+        &sweep,
+        &SweepOptions {
+            out: out.clone(),
+            jobs: o.jobs,
+            runs,
+            restart,
+            quiet: o.quiet,
+            fmu_dir: o.fmu_dir.clone(),
+        },
+    )?;
+    let wall = summary.wall.as_secs_f64();
+    eprintln!(
+        "{} runs ({} now: {} completed, {} diverged, {} failed) in {wall:.2} s ({:.1} runs/s) -> {}",
+        summary.runs,
+        summary.ran,
+        summary.completed,
+        summary.diverged,
+        summary.failed,
+        summary.ran as f64 / wall,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `robustness`: the robustness study into `out` (its tables, figures and report.md), or
+/// with `write_sweeps` its sweeps as sweep files there. Without `points`, the hypercube
+/// has its default points (`--quick`: its few).
+pub fn robustness(
+    o: &Options,
+    out: PathBuf,
+    points: Option<usize>,
+    quick: bool,
+    factors: Option<&str>,
+    restart: bool,
+    write_sweeps: Option<PathBuf>,
+) -> Result<ExitCode, MasterError> {
+    use crate::robustness::{
+        RobustnessOptions, factors as table, plan, run_robustness, write_sweeps as write,
+    };
+    fmus_ready(o)?;
+    let factors = match factors {
+        Some(list) => table::select(list)?,
+        None => table::FACTORS.iter().collect(),
+    };
+    let points = points.unwrap_or(if quick {
+        plan::QUICK_POINTS
+    } else {
+        plan::DEFAULT_POINTS
+    });
+    let options = RobustnessOptions {
+        out,
+        jobs: o.jobs,
+        points,
+        quick,
+        factors,
+        fmu_dir: o.fmu_dir.clone(),
+        restart,
+        quiet: o.quiet,
+    };
+    if let Some(dir) = write_sweeps {
+        let files = write(&options, &dir)?;
+        eprintln!("{} sweep files -> {}", files.len(), dir.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let summary = run_robustness(&options)?;
+    eprintln!(
+        "{} sweeps, {} runs in {:.1} s -> {}",
+        summary.sweeps,
+        summary.runs,
+        summary.wall.as_secs_f64(),
+        summary.report.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,281 @@
+//! The paper's runs: FMUs built when missing or stale, the nine scenarios in parallel,
+//! the CSVs, and the converged references the report (contact-report) compares them with.
+
+use contact_report::{ReferenceRunner, ReferenceWall, Table};
+use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
+use cosim_engine::MasterError;
+use cosim_engine::run::{RunOptions, RunSummary};
+use cosim_engine::ssp::{
+    self,
+    load::{LoadedSsp, ParameterSetChoice, SspOptions},
+};
+use cosim_engine::system::{Assignment, ParamValue, SystemSpec};
+use fmi_values::Value;
+use fmu_packer::ssp::SSP_FILE;
+use indicatif::MultiProgress;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::SystemTime;
+
+pub use contact_system::COMMUNICATION_STEP as DEFAULT_STEP;
+/// Sampling of the result files and the statistics (MODEL.md §8).
+pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
+
+fn newest_source(dir: &Path, newest: &mut SystemTime) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            newest_source(&path, newest);
+        } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
+            *newest = (*newest).max(modified);
+        }
+    }
+}
+
+/// Whether the packaged FMUs in `fmu_dir` are older than the sources they come from.
+pub fn fmus_stale(fmu_dir: &Path) -> bool {
+    let root = fmu_packer::workspace_root();
+    let mut newest = SystemTime::UNIX_EPOCH;
+    // Everything the FMUs and the SSP are built from: the generic layer and the models
+    // (the sources of the FMU libraries), and the system and the packer (the archives).
+    for dir in ["generic", "models", "study/system", "study/packer"] {
+        newest_source(&root.join(dir), &mut newest);
+    }
+    if let Ok(m) = std::fs::metadata(root.join("Cargo.lock")).and_then(|m| m.modified()) {
+        newest = newest.max(m);
+    }
+    ["robot.fmu", "controller.fmu", "environment.fmu", SSP_FILE]
+        .iter()
+        .any(|f| {
+            std::fs::metadata(fmu_dir.join(f))
+                .and_then(|m| m.modified())
+                .map(|built| built < newest)
+                .unwrap_or(true)
+        })
+}
+
+/// Builds and packages the FMUs into `fmu_dir` when they are missing or stale.
+pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
+    if !fmus_stale(fmu_dir) {
+        return Ok(());
+    }
+    eprintln!("building and packaging the FMUs into {}", fmu_dir.display());
+    fmu_packer::package(&fmu_packer::PackOptions {
+        out_dir: fmu_dir.to_path_buf(),
+        build: true,
+        extra_binaries: Vec::new(),
+    })
+    .map(|_| ())
+    .map_err(|e| MasterError(format!("packaging the FMUs failed: {e}")))
+}
+
+/// The paper's system (MODEL.md §6, with the interface models of §11) from the FMUs in
+/// `fmu_dir`.
+pub fn system(fmu_dir: &Path) -> SystemSpec {
+    connected_system(fmu_dir, true)
+}
+
+/// The paper's system with only the connections of MODEL.md §6: the FMUs hold their
+/// inputs over each step, as with a master that ignores the interface models.
+pub fn held_system(fmu_dir: &Path) -> SystemSpec {
+    connected_system(fmu_dir, false)
+}
+
+fn connected_system(fmu_dir: &Path, interface_models: bool) -> SystemSpec {
+    SystemSpec {
+        components: COMPONENTS
+            .iter()
+            .map(|c| {
+                (
+                    c.name.to_owned(),
+                    fmu_dir.join(format!("{}.fmu", c.model_identifier)),
+                )
+            })
+            .collect(),
+        connections: if interface_models {
+            contact_system::connections().cloned().collect()
+        } else {
+            SIGNALS.to_vec()
+        },
+    }
+}
+
+/// The settings of a scenario, as assignments.
+pub fn scenario_assignments(scenario: &Scenario) -> Vec<Assignment> {
+    scenario
+        .settings()
+        .iter()
+        .map(|s| Assignment {
+            component: s.component.to_owned(),
+            variable: s.name.to_owned(),
+            value: ParamValue::Typed(s.value),
+        })
+        .collect()
+}
+
+/// The inputs the interface models of MODEL.md §11 feed, as (component, input): what
+/// `--held-inputs` leaves unconnected, so every input is held over a step.
+pub fn interface_model_inputs() -> Vec<(String, String)> {
+    INTERFACE_MODELS
+        .iter()
+        .map(|c| (c.to.0.to_string(), c.to.1.to_string()))
+        .collect()
+}
+
+/// One scenario run of the paper's system (the SSP in the FMU directory with the
+/// scenario's parameter set).
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub scenario: &'static Scenario,
+    pub step: f64,
+    pub output_interval: f64,
+    pub csv: PathBuf,
+    pub overrides: Vec<Assignment>,
+    pub progress: bool,
+    /// Whether the interface models of MODEL.md §11 are connected (else every input is
+    /// held over a step).
+    pub interface_models: bool,
+}
+
+/// Runs one job with its own FMU instances (a progress bar on a terminal if the job asks).
+pub fn run_job(fmu_dir: &Path, job: &Job) -> Result<RunSummary, MasterError> {
+    run_job_in(fmu_dir, job, None)
+}
+
+/// The label of a job's progress bar.
+fn label(job: &Job) -> String {
+    format!("{} h={}", job.scenario.name, job.step)
+}
+
+/// Runs one job, its progress bar (if it asks for one) in `group` or on its own.
+fn run_job_in(
+    fmu_dir: &Path,
+    job: &Job,
+    group: Option<&MultiProgress>,
+) -> Result<RunSummary, MasterError> {
+    let LoadedSsp {
+        mut system,
+        mut assignments,
+        ..
+    } = ssp::load::load(
+        &fmu_dir.join(SSP_FILE),
+        &SspOptions {
+            parameter_set: ParameterSetChoice::Named(job.scenario.name.to_owned()),
+            fmus: Vec::new(),
+            leave_out: if job.interface_models {
+                Vec::new()
+            } else {
+                interface_model_inputs()
+            },
+            loops: cosim_engine::loops::Loops::Refuse,
+        },
+    )?;
+    assignments.extend(job.overrides.iter().cloned());
+    system
+        .run(
+            &assignments,
+            &RunOptions {
+                start_time: 0.0,
+                stop_time: job.scenario.stop_time,
+                step: job.step,
+                output_interval: job.output_interval,
+                csv: Some(job.csv.clone()),
+                progress: job
+                    .progress
+                    .then(|| cosim_engine::progress::bar(&label(job), group)),
+                step_control: None,
+            },
+        )
+        .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))
+}
+
+/// Runs the jobs on `threads` worker threads, longest first (a FIFO pool), one progress
+/// bar per running job on a terminal; results in job order.
+pub fn run_jobs(
+    fmu_dir: &Path,
+    jobs: &[Job],
+    threads: usize,
+) -> Vec<Result<RunSummary, MasterError>> {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+    {
+        Ok(pool) => pool,
+        Err(e) => {
+            let e = MasterError(format!("cannot start {threads} worker threads: {e}"));
+            return jobs.iter().map(|_| Err(e.clone())).collect();
+        }
+    };
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| {
+        let cost = |j: &Job| j.scenario.stop_time / j.step;
+        cost(&jobs[b]).total_cmp(&cost(&jobs[a]))
+    });
+    let group = MultiProgress::new();
+    let results: Mutex<Vec<Option<Result<RunSummary, MasterError>>>> =
+        Mutex::new((0..jobs.len()).map(|_| None).collect());
+    pool.scope_fifo(|scope| {
+        for &i in &order {
+            let (group, results) = (&group, &results);
+            scope.spawn_fifo(move |_| {
+                let result = run_job_in(fmu_dir, &jobs[i], Some(group));
+                results.lock().expect("results lock")[i] = Some(result);
+            });
+        }
+    });
+    results
+        .into_inner()
+        .expect("results lock")
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(MasterError("job did not run".to_owned()))))
+        .collect()
+}
+
+/// Worker threads to use by default: one per core.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// The override that makes fixed-rigid's wall a Hunt–Crossley one (the runs of
+/// [`contact_report::HuntCrossleyRuns`]).
+pub fn hunt_crossley() -> Assignment {
+    Assignment {
+        component: "environment".to_owned(),
+        variable: "wall.model".to_owned(),
+        value: ParamValue::Typed(Value::Integer(3)),
+    }
+}
+
+/// The report's converged references, run in process by [`crate::reference`] (the report
+/// crate runs nothing itself: it cannot depend on the master).
+pub struct References;
+
+impl ReferenceRunner for References {
+    fn run(
+        &self,
+        scenario: &'static Scenario,
+        wall: ReferenceWall,
+        stop: f64,
+    ) -> Result<Table, String> {
+        let overrides = match wall {
+            ReferenceWall::Scenario => Vec::new(),
+            ReferenceWall::HuntCrossley => vec![hunt_crossley()],
+        };
+        crate::reference::run(
+            scenario,
+            &overrides,
+            Some(stop),
+            &crate::reference::SETTINGS,
+        )
+        .map_err(|e| e.0)
+    }
+
+    fn tolerance(&self) -> f64 {
+        crate::reference::SETTINGS.tolerance
+    }
+}

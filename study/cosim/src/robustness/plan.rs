@@ -1,0 +1,179 @@
+//! What `cosim robustness` runs: the environments, their scenarios (one per tool), and the
+//! sweeps (each factor alone over each scenario; the Latin hypercube over all of them).
+
+use super::factors::{FactorDef, NOISE_SEED};
+use super::translate::{Bases, levels, lhs_range};
+use crate::sweep::metrics::Metric;
+use crate::sweep::spec::{Base, DesignKind, Repeats, Sweep};
+use contact_system::{Family, SCENARIOS, Scenario};
+use cosim_engine::MasterError;
+use std::path::PathBuf;
+
+/// One environment: the scenarios of a family, one per tool, and how long they run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Environment {
+    pub key: &'static str,
+    pub title: &'static str,
+    pub family: Family,
+    /// The stop time of the full study (None: the scenarios' own).
+    pub stop: Option<f64>,
+}
+
+/// The wall standing still and the wall with the disturbance (MODEL.md §7).
+pub const ENVIRONMENTS: [Environment; 2] = [
+    Environment {
+        key: "fixed",
+        title: "fixed wall",
+        family: Family::Fixed,
+        stop: None,
+    },
+    Environment {
+        key: "variable",
+        title: "disturbed wall",
+        family: Family::Variable,
+        stop: None,
+    },
+];
+
+/// `--quick`: the fixed wall only, this long (first contact at about 1.35 s).
+pub const QUICK_STOP: f64 = 1.6;
+/// `--quick`: the Latin hypercube's points.
+pub const QUICK_POINTS: usize = 4;
+/// The Latin hypercube's points by default.
+pub const DEFAULT_POINTS: usize = 1000;
+/// The Latin hypercube's seed.
+pub const LHS_SEED: u64 = 16;
+/// The Latin hypercube runs on these environments (each point for the three tools).
+pub const LHS_FAMILIES: [Family; 1] = [Family::Fixed];
+
+/// The three scenarios of `family`, rigid, spring, spring-damper.
+pub fn scenarios(family: Family) -> Result<[&'static Scenario; 3], MasterError> {
+    let mut found: Vec<&'static Scenario> =
+        SCENARIOS.iter().filter(|s| s.family == family).collect();
+    found.sort_by_key(|s| s.tool_kind());
+    found.try_into().map_err(|v: Vec<_>| {
+        MasterError(format!(
+            "the {family:?} family has {} scenarios, not one per tool",
+            v.len()
+        ))
+    })
+}
+
+/// How big the study is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Size {
+    pub quick: bool,
+    pub points: usize,
+}
+
+impl Size {
+    /// The environments run.
+    pub fn environments(self) -> Vec<Environment> {
+        if self.quick {
+            ENVIRONMENTS[..1].to_vec()
+        } else {
+            ENVIRONMENTS.to_vec()
+        }
+    }
+
+    /// The stop time of `scenario` in `environment`.
+    pub fn stop(self, environment: &Environment, scenario: &Scenario) -> f64 {
+        if self.quick {
+            QUICK_STOP
+        } else {
+            environment.stop.unwrap_or(scenario.stop_time)
+        }
+    }
+}
+
+/// One sweep of the study and the table it writes.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    pub sweep: Sweep,
+    pub table: PathBuf,
+    /// Indices into the study's environments and factors; `tool` 0 rigid, 1 spring,
+    /// 2 spring-damper.
+    pub environment: usize,
+    pub tool: usize,
+    /// One factor (one at a time) or every factor of the study (the Latin hypercube).
+    pub factors: Vec<usize>,
+}
+
+fn sweep(name: &str, scenario: &Scenario, stop: f64) -> Sweep {
+    Sweep {
+        file: PathBuf::from(format!("cosim robustness, sweep {name}")),
+        base: Base::Scenario(scenario.name.to_owned()),
+        stop: Some(stop),
+        step: None,
+        design: DesignKind::Grid,
+        points: 0,
+        seed: 1,
+        factors: Vec::new(),
+        repeats: None,
+        metrics: Metric::ALL.to_vec(),
+    }
+}
+
+fn repeats(seeds: &[i64]) -> Repeats {
+    let (component, variable) = NOISE_SEED.split_once('.').expect("component.variable");
+    Repeats {
+        component: component.to_owned(),
+        variable: variable.to_owned(),
+        seeds: seeds.to_vec(),
+    }
+}
+
+/// Every sweep of the study over `factors`, given each scenario's bases
+/// (`bases(environment index, tool)`).
+pub fn plan(
+    factors: &[&'static FactorDef],
+    size: Size,
+    out: &std::path::Path,
+    bases: impl Fn(usize, usize) -> Bases,
+) -> Result<Vec<Planned>, MasterError> {
+    let mut planned = Vec::new();
+    let environments = size.environments();
+    for (e, environment) in environments.iter().enumerate() {
+        let scenarios = scenarios(environment.family)?;
+        for (i, def) in factors.iter().enumerate() {
+            for (tool, scenario) in scenarios.iter().enumerate() {
+                let name = format!("{}-{}", def.key, scenario.name);
+                let mut s = sweep(&name, scenario, size.stop(environment, scenario));
+                s.factors = vec![bases(e, tool).factor(def, levels(def, size.quick))?];
+                s.repeats = def.seeds.map(|(_, seeds)| repeats(seeds));
+                planned.push(Planned {
+                    sweep: s,
+                    table: out.join(format!("{name}.csv")),
+                    environment: e,
+                    tool,
+                    factors: vec![i],
+                });
+            }
+        }
+        if LHS_FAMILIES.contains(&environment.family) {
+            for (tool, scenario) in scenarios.iter().enumerate() {
+                let name = format!("lhs-{}", scenario.name);
+                let mut s = sweep(&name, scenario, size.stop(environment, scenario));
+                s.design = DesignKind::LatinHypercube;
+                s.points = size.points;
+                s.seed = LHS_SEED;
+                s.factors = factors
+                    .iter()
+                    .map(|def| bases(e, tool).factor(def, lhs_range(def)))
+                    .collect::<Result<_, _>>()?;
+                // A noise factor's seed: one per point, the same for the three tools.
+                if factors.iter().any(|d| d.seeds.is_some()) {
+                    s.repeats = Some(repeats(&[1]));
+                }
+                planned.push(Planned {
+                    sweep: s,
+                    table: out.join(format!("{name}.csv")),
+                    environment: e,
+                    tool,
+                    factors: (0..factors.len()).collect(),
+                });
+            }
+        }
+    }
+    Ok(planned)
+}

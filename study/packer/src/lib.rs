@@ -1,0 +1,414 @@
+//! Packaging of the FMUs: release build of the shared libraries, then one `.fmu` (zip) per
+//! model with its modelDescription.xml, binaries and documentation.
+//!
+//! Which FMUs there are comes from the registry `contact_system::FMUS`: `package` writes the
+//! paper's into `dist/` with `fmus.json` (the registry's paper entries, for scripts and the
+//! Python tests), `package_test_fmu` a test-only one wherever a test suite wants it.
+
+pub mod ssp;
+
+use contact_system::FmuEntry;
+use fmi_export::{Model, ModelInfo, Values, Variable};
+use std::fmt;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A registry entry (`contact_system::FMUS`) with its model linked: what only the Rust
+/// type knows. [`MODELS`] holds one per entry, generated from the registry by build.rs.
+pub struct LinkedModel {
+    pub entry: &'static FmuEntry,
+    pub info: ModelInfo,
+    pub variables: fn() -> Vec<Variable>,
+    /// The layer's checks of the declared rules, then `Model::configure`
+    /// (`fmi_export::configure`): the largest step the configured model takes, or its
+    /// refusal (the rules the FMU applies, for tests that predict what it accepts).
+    pub configure: fn(&Values) -> Result<f64, String>,
+    /// `Model::configure` alone, without the layer's checks: for the test that no model
+    /// refuses a declared bound a second time.
+    pub configure_alone: fn(&Values) -> Result<f64, String>,
+    documentation: fn() -> String,
+}
+
+fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
+    fmi_export::configure::<M>(values)
+        .map(|m| m.max_step_size())
+        .map_err(|e| e.0)
+}
+
+fn configure_alone<M: Model>(values: &Values) -> Result<f64, String> {
+    M::configure(values)
+        .map(|m| m.max_step_size())
+        .map_err(|e| e.0)
+}
+
+impl LinkedModel {
+    pub const fn of<M: Model>(entry: &'static FmuEntry) -> LinkedModel {
+        LinkedModel {
+            entry,
+            info: M::INFO,
+            variables: M::variables,
+            configure: configure_of::<M>,
+            configure_alone: configure_alone::<M>,
+            documentation: fmi_export::documentation::index_html::<M>,
+        }
+    }
+}
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+/// The linked model of the FMU whose modelIdentifier is `model_identifier`.
+pub fn model(model_identifier: &str) -> Option<&'static LinkedModel> {
+    MODELS
+        .iter()
+        .find(|m| m.entry.model_identifier == model_identifier)
+}
+
+/// What the packer knows of one FMU, taken from the model's own declaration.
+pub struct FmuSpec {
+    /// Cargo package that builds the shared library.
+    pub package: &'static str,
+    pub model_identifier: &'static str,
+    pub model_description: String,
+    pub guid: String,
+    pub documentation: String,
+}
+
+impl FmuSpec {
+    pub fn of(model: &LinkedModel) -> Result<Self, PackError> {
+        let (model_description, guid) =
+            fmi_export::model_description::generate(&model.info, &(model.variables)())
+                .map_err(|e| PackError(format!("{}: {e}", model.info.model_identifier)))?;
+        Ok(FmuSpec {
+            package: model.entry.package,
+            model_identifier: model.info.model_identifier,
+            model_description,
+            guid,
+            documentation: (model.documentation)(),
+        })
+    }
+}
+
+/// The FMUs `dist/` holds: the registry's paper FMUs (a test-only one is packaged by
+/// [`package_test_fmu`] where a test asks for it).
+pub fn paper_fmus() -> Result<Vec<FmuSpec>, PackError> {
+    MODELS
+        .iter()
+        .filter(|m| m.entry.is_paper())
+        .map(FmuSpec::of)
+        .collect()
+}
+
+#[derive(Debug)]
+pub struct PackError(pub String);
+
+impl fmt::Display for PackError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PackError {}
+
+impl From<std::io::Error> for PackError {
+    fn from(e: std::io::Error) -> Self {
+        PackError(e.to_string())
+    }
+}
+
+impl From<zip::result::ZipError> for PackError {
+    fn from(e: zip::result::ZipError) -> Self {
+        PackError(e.to_string())
+    }
+}
+
+/// The workspace root (the packer lives in `study/packer`).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .expect("the packer crate sits two levels inside the workspace")
+        .to_path_buf()
+}
+
+/// A binary for another platform to put into an FMU beside the linux64 one.
+#[derive(Clone, Debug)]
+pub struct ExtraBinary {
+    pub model_identifier: String,
+    /// FMI platform folder name, e.g. `win64`, `darwin64`, `aarch64-linux`.
+    pub platform: String,
+    pub path: PathBuf,
+}
+
+impl std::str::FromStr for ExtraBinary {
+    type Err = PackError;
+    /// `MODEL:PLATFORM=PATH`, e.g. `robot:win64=target/x86_64-pc-windows-gnu/release/robot.dll`.
+    fn from_str(s: &str) -> Result<Self, PackError> {
+        let bad = || PackError(format!("--binary '{s}': expected MODEL:PLATFORM=PATH"));
+        let (target, path) = s.split_once('=').ok_or_else(bad)?;
+        let (model, platform) = target.split_once(':').ok_or_else(bad)?;
+        if model.is_empty() || platform.is_empty() || path.is_empty() {
+            return Err(bad());
+        }
+        Ok(ExtraBinary {
+            model_identifier: model.to_owned(),
+            platform: platform.to_owned(),
+            path: PathBuf::from(path),
+        })
+    }
+}
+
+pub struct PackOptions {
+    pub out_dir: PathBuf,
+    /// Run `cargo build --release` first (off when the caller has just built).
+    pub build: bool,
+    pub extra_binaries: Vec<ExtraBinary>,
+}
+
+/// The target directory the FMUs' shared libraries are built in: `<target>/fmu-export`, apart
+/// from the workspace's own, because an FMU crate's rlib has no hash in its name, so a build
+/// with `export` in the shared directory would overwrite the rlib other crates (the packer, the
+/// master, their doc-tests) were compiled against.
+pub fn export_target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+        .join("fmu-export")
+}
+
+/// Builds the release shared libraries of `fmus` with their C symbols exported, in
+/// [`export_target_dir`].
+pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let mut command = Command::new(cargo);
+    command
+        .current_dir(workspace_root())
+        .env("CARGO_TARGET_DIR", export_target_dir())
+        .args(["build", "--release", "--locked"]);
+    let mut features = Vec::new();
+    for fmu in fmus {
+        command.args(["-p", fmu.package]);
+        features.push(format!("{}/export", fmu.package));
+    }
+    command.args(["--features", &features.join(",")]);
+    let status = command.status()?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(PackError(format!(
+            "cargo build of the FMU libraries failed ({status})"
+        )))
+    }
+}
+
+/// The release shared library of `fmu`, as [`build_libraries`] leaves it.
+pub fn library_path(fmu: &FmuSpec) -> PathBuf {
+    export_target_dir()
+        .join("release")
+        .join(format!("lib{}.so", fmu.model_identifier))
+}
+
+/// Writes `<out_dir>/<modelIdentifier>.fmu` for every FMU, then the system as
+/// `<out_dir>/robot-contact.ssp` (see [`ssp`]), and refreshes the committed
+/// `modelDescription/<modelIdentifier>.xml` files. Returns the paths written, the `.ssp` last.
+pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
+    let fmus = paper_fmus()?;
+    for extra in &options.extra_binaries {
+        if !fmus
+            .iter()
+            .any(|f| f.model_identifier == extra.model_identifier)
+        {
+            return Err(PackError(format!(
+                "--binary names unknown model '{}'",
+                extra.model_identifier
+            )));
+        }
+    }
+    if options.build {
+        build_libraries(&fmus)?;
+    }
+    fs::create_dir_all(&options.out_dir)?;
+    let committed = workspace_root().join("modelDescription");
+    fs::create_dir_all(&committed)?;
+    let mut written = Vec::new();
+    for fmu in &fmus {
+        fs::write(
+            committed.join(format!("{}.xml", fmu.model_identifier)),
+            &fmu.model_description,
+        )?;
+        let library = fs::read(library_path(fmu)).map_err(|e| {
+            PackError(format!(
+                "{}: {e} (build it with the packer, which enables the `export` feature)",
+                library_path(fmu).display()
+            ))
+        })?;
+        let mut binaries = vec![("linux64".to_owned(), library, "so")];
+        for extra in options
+            .extra_binaries
+            .iter()
+            .filter(|e| e.model_identifier == fmu.model_identifier)
+        {
+            let bytes = fs::read(&extra.path)
+                .map_err(|e| PackError(format!("{}: {e}", extra.path.display())))?;
+            let extension = extra
+                .path
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("so")
+                .to_owned();
+            binaries.push((
+                extra.platform.clone(),
+                bytes,
+                match extension.as_str() {
+                    "dll" => "dll",
+                    "dylib" => "dylib",
+                    _ => "so",
+                },
+            ));
+        }
+        let path = options
+            .out_dir
+            .join(format!("{}.fmu", fmu.model_identifier));
+        write_fmu(&path, fmu, &binaries)?;
+        written.push(path);
+    }
+    let listing = options.out_dir.join(FMUS_JSON);
+    fs::write(&listing, fmus_json())?;
+    written.push(listing);
+    let ssp = options.out_dir.join(ssp::SSP_FILE);
+    ssp::write_ssp(&ssp, &options.out_dir, ssp::DEFAULT_SCENARIO)?;
+    written.push(ssp);
+    Ok(written)
+}
+
+/// The file beside the `.fmu`s that lists them (the registry's paper entries).
+pub const FMUS_JSON: &str = "fmus.json";
+
+/// `text` as a JSON string.
+fn json_string(text: &str) -> String {
+    let mut out = String::from('"');
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if u32::from(c) < 0x20 => out.push_str(&format!("\\u{:04x}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The text of `fmus.json`: the paper's FMUs of the registry, in its order, with the fields
+/// `cosim list --fmus --json` gives (scripts can read this without building the master).
+pub fn fmus_json() -> String {
+    let entries: Vec<String> = contact_system::paper_fmus()
+        .map(|f| {
+            format!(
+                "  {{\"model_identifier\": {}, \"name\": {}, \"package\": {}, \"role\": {}}}",
+                json_string(f.model_identifier),
+                json_string(f.name),
+                json_string(f.package),
+                json_string(f.role.as_str())
+            )
+        })
+        .collect();
+    format!("[\n{}\n]\n", entries.join(",\n"))
+}
+
+/// Builds (with `build`) and packages the FMU `model_identifier` of the registry as
+/// `<out_dir>/<model_identifier>.fmu`, as [`package`] does the paper's: for the test suites,
+/// which package the test-only FMUs where they need them. Returns the path written.
+pub fn package_test_fmu(
+    model_identifier: &str,
+    out_dir: &Path,
+    build: bool,
+) -> Result<PathBuf, PackError> {
+    let linked = model(model_identifier)
+        .ok_or_else(|| PackError(format!("no FMU of the registry is '{model_identifier}'")))?;
+    let fmu = FmuSpec::of(linked)?;
+    if build {
+        build_libraries(std::slice::from_ref(&fmu))?;
+    }
+    let library = fs::read(library_path(&fmu))
+        .map_err(|e| PackError(format!("{}: {e}", library_path(&fmu).display())))?;
+    fs::create_dir_all(out_dir)?;
+    let path = out_dir.join(format!("{model_identifier}.fmu"));
+    write_fmu(&path, &fmu, &[("linux64".to_owned(), library, "so")])?;
+    Ok(path)
+}
+
+fn write_fmu(
+    path: &Path,
+    fmu: &FmuSpec,
+    binaries: &[(String, Vec<u8>, &str)],
+) -> Result<(), PackError> {
+    // Named by process: the test suites package test-only FMUs from several processes.
+    let partial = path.with_extension(format!("fmu.partial.{}", std::process::id()));
+    let file = fs::File::create(&partial)?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    zip.start_file("modelDescription.xml", options)?;
+    zip.write_all(fmu.model_description.as_bytes())?;
+    for (platform, bytes, extension) in binaries {
+        zip.start_file(
+            format!("binaries/{platform}/{}.{extension}", fmu.model_identifier),
+            options.unix_permissions(0o755),
+        )?;
+        zip.write_all(bytes)?;
+    }
+    zip.start_file("documentation/index.html", options)?;
+    zip.write_all(fmu.documentation.as_bytes())?;
+    zip.finish()?;
+    fs::rename(&partial, path)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contact_system::{FMUS, Role};
+
+    /// The generated table links every registry entry to the model it names: the same
+    /// modelIdentifier and modelName, and a declaration the generator accepts.
+    #[test]
+    fn every_registry_entry_is_linked_to_its_model() {
+        assert_eq!(MODELS.len(), FMUS.len());
+        for (m, f) in MODELS.iter().zip(FMUS) {
+            assert_eq!(m.entry, f);
+            assert_eq!(m.info.model_identifier, f.model_identifier, "{}", f.model);
+            assert_eq!(m.info.model_name, f.name, "{}", f.model);
+            let spec = FmuSpec::of(m).unwrap();
+            assert_eq!(spec.package, f.package);
+            assert!(
+                spec.model_description
+                    .contains(&format!("modelIdentifier=\"{}\"", f.model_identifier))
+            );
+        }
+        // The fault FMU is registered as a test-only FMU and linked like the others.
+        let fault = model("fault").expect("the test-only fault FMU is in the registry");
+        assert_eq!(fault.entry.role, Role::TestOnly);
+        assert!(model("nonesuch").is_none());
+    }
+
+    /// dist/ gets the paper's FMUs only, and fmus.json lists exactly those.
+    #[test]
+    fn dist_holds_the_paper_fmus_and_lists_them() {
+        let packed: Vec<&str> = paper_fmus()
+            .unwrap()
+            .iter()
+            .map(|f| f.model_identifier)
+            .collect();
+        assert_eq!(packed, ["robot", "controller", "environment"]);
+        let json = fmus_json();
+        for f in FMUS {
+            let listed =
+                json.contains(&format!("\"model_identifier\": \"{}\"", f.model_identifier));
+            assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier);
+        }
+        assert_eq!(json_string("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\"");
+    }
+}

@@ -1,0 +1,118 @@
+//! The co-simulated system of MODEL.md §6–7: its three components, the connections
+//! between them and the paper's scenarios as parameter sets.
+//!
+//! The master, the SSP package and the documentation all read these tables; a test checks
+//! every name against the FMUs' own variable declarations. Beside them: the registry of the
+//! project's FMUs ([`FMUS`]).
+
+mod fmus;
+mod scenarios;
+
+use ssp_format::Connection;
+
+pub use fmus::{FMUS, FmuEntry, Role, fmu, paper_fmus};
+pub use scenarios::{
+    Disturbance, Family, Gains, SCENARIOS, Scenario, Setting, Settings, Tool, ToolKind, Wall,
+    WallPosition, scenario,
+};
+
+/// One FMU instance of the system.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Component {
+    /// Instance name in the system (and prefix of its columns in result files).
+    pub name: &'static str,
+    /// The FMU's modelIdentifier (`<id>.fmu`).
+    pub model_identifier: &'static str,
+}
+
+/// The components, in the order of MODEL.md §6's evaluation sequence.
+pub const COMPONENTS: &[Component] = &[
+    Component {
+        name: "robot",
+        model_identifier: "robot",
+    },
+    Component {
+        name: "environment",
+        model_identifier: "environment",
+    },
+    Component {
+        name: "controller",
+        model_identifier: "controller",
+    },
+];
+
+/// The signals of MODEL.md §6: what every master connects.
+pub static SIGNALS: &[Connection] = &[
+    wire("robot", "tip.x", "environment", "tip.x"),
+    wire("robot", "tip.y", "environment", "tip.y"),
+    wire("robot", "tip.vx", "environment", "tip.vx"),
+    wire("robot", "tip.vy", "environment", "tip.vy"),
+    wire("environment", "force.fx", "robot", "contact.fx"),
+    wire("environment", "force.fy", "robot", "contact.fy"),
+    wire("robot", "q1", "controller", "q1"),
+    wire("robot", "q2", "controller", "q2"),
+    wire("robot", "qd1", "controller", "qd1"),
+    wire("robot", "qd2", "controller", "qd2"),
+    wire("robot", "sensor.fx", "controller", "force.fx"),
+    wire("robot", "sensor.fy", "controller", "force.fy"),
+    wire("controller", "tau1", "robot", "tau1"),
+    wire("controller", "tau2", "robot", "tau2"),
+];
+
+/// The interface models of MODEL.md §11 (same names on both sides): a master that
+/// leaves these out runs the FMUs with held inputs.
+pub static INTERFACE_MODELS: &[Connection] = &[
+    model("environment", "law.valid"),
+    model("environment", "law.x"),
+    model("environment", "law.c0"),
+    model("environment", "law.k"),
+    model("environment", "law.d"),
+    model("environment", "law.offset"),
+    model("environment", "law.offsetRate"),
+    model("environment", "law.offsetGated"),
+    model("environment", "law.mu"),
+    model("environment", "law.vEps"),
+    model("controller", "torqueModel.valid"),
+    model("controller", "tau1.c0"),
+    model("controller", "dtau1.dq1"),
+    model("controller", "dtau1.dq2"),
+    model("controller", "dtau1.dqd1"),
+    model("controller", "dtau1.dqd2"),
+    model("controller", "dtau1.dfx"),
+    model("controller", "dtau1.dfy"),
+    model("controller", "dtau1.dt"),
+    model("controller", "tau2.c0"),
+    model("controller", "dtau2.dq1"),
+    model("controller", "dtau2.dq2"),
+    model("controller", "dtau2.dqd1"),
+    model("controller", "dtau2.dqd2"),
+    model("controller", "dtau2.dfx"),
+    model("controller", "dtau2.dfy"),
+    model("controller", "dtau2.dt"),
+];
+
+/// Every connection of the paper's system: [`SIGNALS`], then [`INTERFACE_MODELS`].
+pub fn connections() -> impl Iterator<Item = &'static Connection> + Clone {
+    SIGNALS.iter().chain(INTERFACE_MODELS)
+}
+
+const fn wire(
+    from: &'static str,
+    output: &'static str,
+    to: &'static str,
+    input: &'static str,
+) -> Connection {
+    Connection::fixed((from, output), (to, input))
+}
+
+/// An interface model signal of MODEL.md §11 from `from` to the robot input of the same
+/// name.
+const fn model(from: &'static str, signal: &'static str) -> Connection {
+    wire(from, signal, "robot", signal)
+}
+
+/// The communication step of every scenario and of a run without one (s). The interface
+/// models of MODEL.md §11 make the answer independent of it down to the statistics'
+/// tolerance (the report's step study halves it); with held inputs the fixed runs need
+/// steps of about 1e-6 s.
+pub const COMMUNICATION_STEP: f64 = 1e-3;
