@@ -129,9 +129,9 @@ fn initializing(inst: &Instance<'_>) {
 fn every_declared_bound_is_enforced_by_the_layer_with_one_message() {
     let (mut refused, mut accepted, mut by_cross_rule) = (0, 0, Vec::new());
     for entry in FMUS {
-        let fmu = Fmu::open(entry.entry.model_identifier);
+        let fmu = Fmu::open(entry.model_identifier());
         let inst = fmu.instantiate("declared bounds");
-        for v in (entry.variables)()
+        for v in (entry.model.variables)()
             .iter()
             .filter(|v| v.causality == Causality::Parameter)
         {
@@ -235,8 +235,8 @@ fn every_declared_bound_is_enforced_by_the_layer_with_one_message() {
 #[test]
 fn a_strict_bound_is_said_in_the_xml() {
     for entry in FMUS {
-        let fmu = Fmu::open(entry.entry.model_identifier);
-        for v in (entry.variables)().iter().filter(|v| v.min_exclusive) {
+        let fmu = Fmu::open(entry.model_identifier());
+        for v in (entry.model.variables)().iter().filter(|v| v.min_exclusive) {
             let lo = v.min.expect("a strict bound has a value");
             let sv = fmu.var(v.name);
             assert!(
@@ -299,9 +299,9 @@ fn configure_alone(
 fn no_model_repeats_a_declared_bound() {
     let mut checked = 0;
     for entry in FMUS {
-        let variables = (entry.variables)();
+        let variables = (entry.model.variables)();
         let configure = |variables: &[Variable], v: &Variable, value: Value| {
-            configure_alone(entry.configure_alone, variables, v, value)
+            configure_alone(entry.model.configure_alone, variables, v, value)
         };
         for v in variables
             .iter()
@@ -337,7 +337,7 @@ fn no_model_repeats_a_declared_bound() {
                             assert!(
                                 others > 0,
                                 "{}: {} = {value:?} ({rule}) is refused again by the model: {e}",
-                                entry.entry.model_identifier,
+                                entry.model_identifier(),
                                 v.name
                             );
                         }

@@ -24,7 +24,7 @@ fn the_tested_fmus_are_the_packed_ones() {
     let tested: Vec<&str> = Fmu::all().iter().map(|f| f.id).collect();
     assert_eq!(packed, tested);
     let paper: Vec<&str> = contact_system::paper_fmus()
-        .map(|f| f.model_identifier)
+        .map(|f| f.model_identifier())
         .collect();
     assert_eq!(tested, paper);
 }

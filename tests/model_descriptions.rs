@@ -18,8 +18,9 @@ fn committed_generated_and_packaged_xml_agree() {
             .find(|s| s.model_identifier == fmu.id)
             .unwrap_or_else(|| panic!("the packer builds {}", fmu.id));
         let e = entry(fmu.id);
-        let (generated, guid) = fmi_export::model_description::generate(&e.info, &(e.variables)())
-            .expect("valid declaration");
+        let (generated, guid) =
+            fmi_export::model_description::generate(&e.model.info, &(e.model.variables)())
+                .expect("valid declaration");
         assert_eq!(spec.model_description, generated, "{}: packer spec", fmu.id);
         assert_eq!(spec.guid, guid);
         let committed_path = workspace_root()
@@ -76,7 +77,7 @@ fn fmi_rs_reads_and_validates_the_xml() {
         let md = &fmu.md;
         let problems: Vec<String> = md.validate().into_iter().map(|p| p.message).collect();
         assert!(problems.is_empty(), "{}: {problems:#?}", fmu.id);
-        assert_eq!(md.modelName, entry(fmu.id).info.model_name);
+        assert_eq!(md.modelName, entry(fmu.id).model.info.model_name);
         let cs = md.coSimulation.as_ref().expect("Co-Simulation");
         assert!(md.modelExchange.is_none(), "Co-Simulation only");
         assert_eq!(cs.modelIdentifier, fmu.id);
@@ -85,7 +86,7 @@ fn fmi_rs_reads_and_validates_the_xml() {
         assert!(!cs.providesDirectionalDerivative);
         assert_eq!(
             cs.canInterpolateInputs,
-            entry(fmu.id).info.can_interpolate_inputs,
+            entry(fmu.id).model.info.can_interpolate_inputs,
             "{}: canInterpolateInputs",
             fmu.id
         );
@@ -101,14 +102,14 @@ fn fmi_rs_reads_and_validates_the_xml() {
             .expect("stepSize")
             .parse()
             .expect("number");
-        assert_eq!(step, entry(fmu.id).info.default_step_size);
+        assert_eq!(step, entry(fmu.id).model.info.default_step_size);
     }
 }
 
 #[test]
 fn variables_and_model_structure_follow_the_declaration() {
     for fmu in Fmu::all() {
-        let declared = (entry(fmu.id).variables)();
+        let declared = (entry(fmu.id).model.variables)();
         let md = &fmu.md;
         let names: Vec<&str> = md.modelVariables.iter().map(|v| v.name.as_str()).collect();
         let declared_names: Vec<&str> = declared.iter().map(|v| v.name).collect();

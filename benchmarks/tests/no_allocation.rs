@@ -485,11 +485,11 @@ fn robot_steady_state_step_allocates_nothing() {
         "fixed-spring-damper",
         "variable-spring-damper",
     ] {
-        steady_state::<robot::Robot>("robot", name, &[], 1e-5, inputs);
-        steady_state::<robot::Robot>("robot", name, &[], 1e-4, inputs);
+        steady_state::<fmu_robot::Robot>("robot", name, &[], 1e-5, inputs);
+        steady_state::<fmu_robot::Robot>("robot", name, &[], 1e-4, inputs);
     }
     // Actuator limits that clip (applied.saturated switches) and the wrist sensor.
-    steady_state::<robot::Robot>(
+    steady_state::<fmu_robot::Robot>(
         "robot",
         "fixed-spring-damper",
         &[
@@ -511,10 +511,16 @@ fn environment_steady_state_step_allocates_nothing() {
         u[2] = wave(k, 0.0, 0.01, 70.0);
         u[3] = wave(k, 0.0, 0.02, 90.0);
     };
-    steady_state::<environment::Environment>("environment", "fixed-rigid", &[], 1e-6, inputs);
-    steady_state::<environment::Environment>("environment", "variable-rigid", &[], 1e-5, inputs);
+    steady_state::<fmu_environment::Environment>("environment", "fixed-rigid", &[], 1e-6, inputs);
+    steady_state::<fmu_environment::Environment>(
+        "environment",
+        "variable-rigid",
+        &[],
+        1e-5,
+        inputs,
+    );
     for model in [1, 3] {
-        steady_state::<environment::Environment>(
+        steady_state::<fmu_environment::Environment>(
             "environment",
             "variable-rigid",
             &[
@@ -545,9 +551,15 @@ fn controller_steady_state_step_allocates_nothing() {
         "variable-rigid",
         "variable-published-gains-spring",
     ] {
-        steady_state::<controller::Controller>("controller", name, &[], COMMUNICATION_STEP, inputs);
+        steady_state::<fmu_controller::Controller>(
+            "controller",
+            name,
+            &[],
+            COMMUNICATION_STEP,
+            inputs,
+        );
     }
-    steady_state::<controller::Controller>(
+    steady_state::<fmu_controller::Controller>(
         "controller",
         "fixed-rigid",
         &[
@@ -569,9 +581,9 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
     for name in ["fixed-spring-damper", "variable-rigid"] {
         let sc = scenario(name).expect("scenario");
         let h = COMMUNICATION_STEP;
-        let robot = Raw::<robot::Robot>::instantiate("robot");
-        let environment = Raw::<environment::Environment>::instantiate("environment");
-        let controller = Raw::<controller::Controller>::instantiate("controller");
+        let robot = Raw::<fmu_robot::Robot>::instantiate("robot");
+        let environment = Raw::<fmu_environment::Environment>::instantiate("environment");
+        let controller = Raw::<fmu_controller::Controller>::instantiate("controller");
         robot.initialize("robot", sc, &[]);
         environment.initialize("environment", sc, &[]);
         controller.initialize("controller", sc, &[]);

@@ -102,7 +102,7 @@ impl Target {
     fn new(id: &'static str) -> Target {
         let fmu = Fmu::open(id);
         let linked = fmu_tests::entry(id);
-        let configure = linked.configure;
+        let configure = linked.model.configure;
         let mut vars: [Vec<VarInfo>; 3] = Default::default();
         let mut outputs: [Vec<u32>; 3] = Default::default();
         for v in &fmu.md.modelVariables {
@@ -144,14 +144,14 @@ impl Target {
         }
         let foreign = fmu_tests::FMUS
             .iter()
-            .map(|e| e.entry.model_identifier)
+            .map(|e| e.model_identifier())
             .filter(|&other| other != id)
             .map(|other| fresh_blob(&Fmu::open(other)))
             .collect();
         let held = std::array::from_fn(|t| {
             vars[t]
                 .iter()
-                .filter(|v| linked.entry.failure_switches.contains(&v.name.as_str()))
+                .filter(|v| linked.failure_switches.contains(&v.name.as_str()))
                 .map(|v| v.vr)
                 .collect()
         });
@@ -2531,7 +2531,7 @@ fn bounded(id: &'static str, via: Via) {
 /// The ids of every FMU of the registry, test-only ones included: one registry entry puts
 /// an FMU under the fuzzer.
 fn registered() -> impl Iterator<Item = &'static str> {
-    fmu_tests::FMUS.iter().map(|e| e.entry.model_identifier)
+    fmu_tests::FMUS.iter().map(|e| e.model_identifier())
 }
 
 #[test]

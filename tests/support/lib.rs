@@ -15,10 +15,9 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// One FMU of the project with its model linked (modelIdentifier, `ModelInfo`, variable
-/// declaration, parameter check), and every FMU of the registry (`contact_system::FMUS`),
-/// test-only ones included, in registry order. Derived from the registry at build time
-/// (study/packer/build.rs): adding an FMU to the registry adds it here.
-pub use fmu_packer::{LinkedModel as FmuEntry, MODELS as FMUS};
+/// declaration, parameter check), and every FMU of the registry, test-only ones included,
+/// in registry order: adding an FMU to the registry adds it here.
+pub use contact_system::{FMUS, FmuEntry};
 
 /// The command that writes the `.fmu` files the tests load.
 pub const PACKER_COMMAND: &str = "cargo run --release -q -p fmu-packer -- --out dist";
@@ -70,7 +69,7 @@ fn test_fmu_file(id: &str) -> PathBuf {
 
 /// The linked model of the FMU `id`.
 pub fn entry(id: &str) -> &'static FmuEntry {
-    fmu_packer::model(id).unwrap_or_else(|| panic!("'{id}' is no FMU of the registry"))
+    contact_system::fmu(id).unwrap_or_else(|| panic!("'{id}' is no FMU of the registry"))
 }
 
 /// A message an FMU sent to the logger.
@@ -235,15 +234,15 @@ impl Fmu {
     /// check; [`Fmu::every`] adds the test-only ones.
     pub fn all() -> Vec<Fmu> {
         FMUS.iter()
-            .filter(|e| e.entry.is_paper())
-            .map(|e| Fmu::open(e.entry.model_identifier))
+            .filter(|e| e.is_paper())
+            .map(|e| Fmu::open(e.model_identifier()))
             .collect()
     }
 
     /// Every FMU of the registry, test-only ones included (the fuzz and memory suites).
     pub fn every() -> Vec<Fmu> {
         FMUS.iter()
-            .map(|e| Fmu::open(e.entry.model_identifier))
+            .map(|e| Fmu::open(e.model_identifier()))
             .collect()
     }
 

@@ -11,6 +11,7 @@ pub mod documentation;
 pub mod ffi;
 mod guard;
 mod instance;
+mod linked;
 mod logging;
 pub mod model_description;
 mod state;
@@ -23,6 +24,7 @@ pub use fmi_values::{Choice, choice_enum};
 pub use instance::Phase;
 #[doc(hidden)]
 pub use instance::Slot;
+pub use linked::LinkedModel;
 pub use logging::Log;
 pub use variables::{
     Boolean, Causality, Initial, Integer, Real, Start, Values, VarType, Variability, Variable,
@@ -59,6 +61,30 @@ pub struct ModelInfo {
     /// `canInterpolateInputs`: whether the model uses the input derivatives an importer
     /// sets with `fmi2SetRealInputDerivatives` (read in its step with [`Values::rate`]).
     pub can_interpolate_inputs: bool,
+    /// Who made the model: the modelDescription's `author`, `version` and `license`.
+    pub producer: Producer,
+}
+
+/// The modelDescription's producer fields; [`producer_from_manifest!`] takes them from the
+/// model crate's own Cargo manifest, so the layer names no author of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Producer {
+    pub author: &'static str,
+    pub version: &'static str,
+    pub license: &'static str,
+}
+
+/// The [`Producer`] of the crate this is written in: its manifest's `authors`, `version` and
+/// `license` (`env!` expands in the calling crate, so these are the model's, not this layer's).
+#[macro_export]
+macro_rules! producer_from_manifest {
+    () => {
+        $crate::Producer {
+            author: env!("CARGO_PKG_AUTHORS"),
+            version: env!("CARGO_PKG_VERSION"),
+            license: env!("CARGO_PKG_LICENSE"),
+        }
+    };
 }
 
 /// A failure of the model, reported to the importer with the message as given.

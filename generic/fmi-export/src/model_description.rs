@@ -500,9 +500,9 @@ pub fn generate(
         model_name: info.model_name,
         guid: String::new(),
         description: info.description,
-        author: "robot-contact co-simulation project",
-        version: env!("CARGO_PKG_VERSION"),
-        license: "MIT",
+        author: info.producer.author,
+        version: info.producer.version,
+        license: info.producer.license,
         generation_tool: concat!("fmi-export ", env!("CARGO_PKG_VERSION")),
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
@@ -583,6 +583,11 @@ mod tests {
         default_stop_time: 1.0,
         default_step_size: 1e-3,
         can_interpolate_inputs: false,
+        producer: crate::Producer {
+            author: "the generator's tests",
+            version: "1.2.3",
+            license: "MIT",
+        },
     };
 
     #[track_caller]
@@ -697,6 +702,19 @@ mod tests {
         changed[2] = Variable::real("k", Parameter, Fixed, 3.0);
         let (_, other) = generate(&INFO, &declare(changed)).unwrap();
         assert_ne!(guid, other, "a changed start value changes the GUID");
+    }
+
+    /// The producer fields are the model's: the layer writes no author, version or license
+    /// of its own, and the generation tool is the layer.
+    #[test]
+    fn the_producer_fields_are_the_models() {
+        let (xml, _) = generate(&INFO, &valid()).unwrap();
+        assert!(
+            xml.contains(
+                r#"author="the generator's tests" version="1.2.3" license="MIT" generationTool="fmi-export "#
+            ),
+            "{xml}"
+        );
     }
 
     #[test]

@@ -50,6 +50,7 @@ impl Model for Tiny {
         default_stop_time: 1.0,
         default_step_size: 0.1,
         can_interpolate_inputs: true,
+        producer: crate::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<crate::Variable> {

@@ -1,8 +1,7 @@
 //! The controller FMU (MODEL.md §4–5): feedback-linearized hybrid control, position along
 //! the wall (a double-S reference) and force along its normal.
-#![deny(unsafe_op_in_unsafe_fn)]
+#![forbid(unsafe_code)]
 
-use contact_physics::arm::ArmParams;
 use contact_physics::controller::{ControllerParams, ForceRateFilter, ForceRateSource, Gains};
 use contact_physics::double_s::{DoubleS, DoubleSLimits};
 use contact_physics::signal::hold::SampleClock;
@@ -10,6 +9,7 @@ use contact_physics::torque_model::ControllerPoint;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
 };
+use fmu_interface::{arm, torque_model};
 use nalgebra::Vector2;
 
 const ALL_INPUTS: &[&str] = &["q1", "q2", "qd1", "qd2", "force.fx", "force.fy"];
@@ -65,38 +65,38 @@ fmi_export::declare_variables! {
             .describe("Task-space force J^-T tau, x").depends_on(ALL_INPUTS),
         TASK_FORCE_FY = Variable::real("taskForce.fy", Output, Continuous, 0.0).unit("N")
             .describe("Task-space force J^-T tau, y (the paper's tangential 'force')").depends_on(ALL_INPUTS),
-        TAU1_C0 = Variable::real("tau1.c0", Output, Continuous, 0.0).unit("N.m")
+        TAU1_C0 = Variable::real(torque_model::ROWS[0][0], Output, Continuous, 0.0).unit("N.m")
             .describe("Torque model (MODEL.md 11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped")
             .depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DQ1 = Variable::real("dtau1.dq1", Output, Continuous, 0.0).unit("N.m/rad")
+        DTAU1_DQ1 = Variable::real(torque_model::ROWS[0][1], Output, Continuous, 0.0).unit("N.m/rad")
             .describe("Torque model: d tau1 / d q1 (0 where tau1 is clipped)").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DQ2 = Variable::real("dtau1.dq2", Output, Continuous, 0.0).unit("N.m/rad")
+        DTAU1_DQ2 = Variable::real(torque_model::ROWS[0][2], Output, Continuous, 0.0).unit("N.m/rad")
             .describe("Torque model: d tau1 / d q2").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DQD1 = Variable::real("dtau1.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
+        DTAU1_DQD1 = Variable::real(torque_model::ROWS[0][3], Output, Continuous, 0.0).unit("N.m.s/rad")
             .describe("Torque model: d tau1 / d qd1").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DQD2 = Variable::real("dtau1.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
+        DTAU1_DQD2 = Variable::real(torque_model::ROWS[0][4], Output, Continuous, 0.0).unit("N.m.s/rad")
             .describe("Torque model: d tau1 / d qd2").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DFX = Variable::real("dtau1.dfx", Output, Continuous, 0.0).unit("m")
+        DTAU1_DFX = Variable::real(torque_model::ROWS[0][5], Output, Continuous, 0.0).unit("m")
             .describe("Torque model: d tau1 / d fx").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DFY = Variable::real("dtau1.dfy", Output, Continuous, 0.0).unit("m")
+        DTAU1_DFY = Variable::real(torque_model::ROWS[0][6], Output, Continuous, 0.0).unit("m")
             .describe("Torque model: d tau1 / d fy").depends_on(ALL_INPUTS).on_demand(),
-        DTAU1_DT = Variable::real("dtau1.dt", Output, Continuous, 0.0).unit("N.m/s")
+        DTAU1_DT = Variable::real(torque_model::ROWS[0][7], Output, Continuous, 0.0).unit("N.m/s")
             .describe("Torque model: d tau1 / d t (the tangential reference and the force-rate filter)").depends_on(ALL_INPUTS).on_demand(),
-        TAU2_C0 = Variable::real("tau2.c0", Output, Continuous, 0.0).unit("N.m")
+        TAU2_C0 = Variable::real(torque_model::ROWS[1][0], Output, Continuous, 0.0).unit("N.m")
             .describe("Torque model: tau2 = c0 + sum_j dtau2/dy_j y_j + dtau2/dt t").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DQ1 = Variable::real("dtau2.dq1", Output, Continuous, 0.0).unit("N.m/rad")
+        DTAU2_DQ1 = Variable::real(torque_model::ROWS[1][1], Output, Continuous, 0.0).unit("N.m/rad")
             .describe("Torque model: d tau2 / d q1 (0 where tau2 is clipped)").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DQ2 = Variable::real("dtau2.dq2", Output, Continuous, 0.0).unit("N.m/rad")
+        DTAU2_DQ2 = Variable::real(torque_model::ROWS[1][2], Output, Continuous, 0.0).unit("N.m/rad")
             .describe("Torque model: d tau2 / d q2").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DQD1 = Variable::real("dtau2.dqd1", Output, Continuous, 0.0).unit("N.m.s/rad")
+        DTAU2_DQD1 = Variable::real(torque_model::ROWS[1][3], Output, Continuous, 0.0).unit("N.m.s/rad")
             .describe("Torque model: d tau2 / d qd1").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DQD2 = Variable::real("dtau2.dqd2", Output, Continuous, 0.0).unit("N.m.s/rad")
+        DTAU2_DQD2 = Variable::real(torque_model::ROWS[1][4], Output, Continuous, 0.0).unit("N.m.s/rad")
             .describe("Torque model: d tau2 / d qd2").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DFX = Variable::real("dtau2.dfx", Output, Continuous, 0.0).unit("m")
+        DTAU2_DFX = Variable::real(torque_model::ROWS[1][5], Output, Continuous, 0.0).unit("m")
             .describe("Torque model: d tau2 / d fx").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DFY = Variable::real("dtau2.dfy", Output, Continuous, 0.0).unit("m")
+        DTAU2_DFY = Variable::real(torque_model::ROWS[1][6], Output, Continuous, 0.0).unit("m")
             .describe("Torque model: d tau2 / d fy").depends_on(ALL_INPUTS).on_demand(),
-        DTAU2_DT = Variable::real("dtau2.dt", Output, Continuous, 0.0).unit("N.m/s")
+        DTAU2_DT = Variable::real(torque_model::ROWS[1][7], Output, Continuous, 0.0).unit("N.m/s")
             .describe("Torque model: d tau2 / d t").depends_on(ALL_INPUTS).on_demand(),
         SAMPLE_TAU1 = Variable::real("sample.tau1", Local, Discrete, 0.0).unit("N.m")
             .describe("Sampled controller: joint 1 torque held since the last sample"),
@@ -106,13 +106,13 @@ fmi_export::declare_variables! {
             .describe("Sampled controller: index k of the next sample instant k * sample.period"),
         FILTER_STATE = Variable::real("forceRate.filterState", Local, Continuous, 0.0).unit("N")
             .describe("Memory of the low-pass filter of the measured force (forceRate.source = 1)"),
-        GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, 1e3).unit("1/s2").min(0.0)
+        GAIN_KTP = Variable::real("gain.kTP", Parameter, Fixed, Gains::FIXED.k_tp).unit("1/s2").min(0.0)
             .describe("Tangential position gain k_TP"),
-        GAIN_KTV = Variable::real("gain.kTV", Parameter, Fixed, 1e2).unit("1/s").min(0.0)
+        GAIN_KTV = Variable::real("gain.kTV", Parameter, Fixed, Gains::FIXED.k_tv).unit("1/s").min(0.0)
             .describe("Tangential velocity gain k_TV"),
-        GAIN_KNP = Variable::real("gain.kNP", Parameter, Fixed, 1e7).unit("1/s2").min(0.0)
+        GAIN_KNP = Variable::real("gain.kNP", Parameter, Fixed, Gains::FIXED.k_np).unit("1/s2").min(0.0)
             .describe("Normal force gain k_NP (fixed set 1e7; published variable set 10)"),
-        GAIN_KNV = Variable::real("gain.kNV", Parameter, Fixed, 1e3).unit("1/s").min(0.0)
+        GAIN_KNV = Variable::real("gain.kNV", Parameter, Fixed, Gains::FIXED.k_nv).unit("1/s").min(0.0)
             .describe("Normal force-rate gain k_NV (fixed set 1e3; published variable set 0.01)"),
         K_ENV = Variable::real("kEnv", Parameter, Fixed, 1e6).unit("N/m").positive()
             .describe("The controller's estimate of the wall stiffness"),
@@ -164,11 +164,37 @@ fmi_export::declare_variables! {
         SINGULAR = Variable::boolean("singular", Output, Discrete, false)
             .describe("True while |det J| < dls.threshold and damped least squares is used")
             .depends_on(&["q1", "q2"]),
-        TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Output, Discrete, false)
+        TORQUE_MODEL_VALID = Variable::boolean(torque_model::VALID, Output, Discrete, false)
             .describe("Torque model: true, tau<i>.c0 and dtau<i>.* model the torques (connect to robot.torqueModel.valid)")
             .depends_on_nothing(),
     }
 }
+
+/// The torque model the controller publishes (MODEL.md §11.2).
+const TORQUE_MODEL: torque_model::Variables = torque_model::Variables {
+    valid: TORQUE_MODEL_VALID,
+    rows: [
+        [
+            TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
+        ],
+        [
+            TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
+        ],
+    ],
+};
+
+/// The controller's model of the arm (MODEL.md §10, the `model.` parameters).
+const ARM: arm::Variables = arm::Variables {
+    l1: MODEL_L1,
+    l2: MODEL_L2,
+    m1: MODEL_M1,
+    m2: MODEL_M2,
+    lc1: MODEL_LC1,
+    lc2: MODEL_LC2,
+    i1: MODEL_I1,
+    i2: MODEL_I2,
+    g: MODEL_G,
+};
 
 /// The controller with its checked parameters and planned reference.
 #[derive(Clone, Debug)]
@@ -220,6 +246,7 @@ impl Model for Controller {
         default_stop_time: 2.0,
         default_step_size: 1e-3,
         can_interpolate_inputs: false,
+        producer: fmi_export::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<Variable> {
@@ -229,17 +256,7 @@ impl Model for Controller {
     fn configure(v: &Values) -> Result<Self, ModelError> {
         let force_rate_source = v.choice::<ForceRateSource>(FORCE_RATE_SOURCE)?;
         let params = ControllerParams {
-            model: ArmParams {
-                l1: v[MODEL_L1],
-                l2: v[MODEL_L2],
-                m1: v[MODEL_M1],
-                m2: v[MODEL_M2],
-                lc1: v[MODEL_LC1],
-                lc2: v[MODEL_LC2],
-                i1: v[MODEL_I1],
-                i2: v[MODEL_I2],
-                g: v[MODEL_G],
-            },
+            model: ARM.read(v),
             tool_mass: v[MODEL_TOOL_MASS],
             gains: Gains {
                 k_tp: v[GAIN_KTP],
@@ -323,23 +340,7 @@ impl Model for Controller {
     /// itself, so it is computed only for the masters that read it.
     fn update_on_demand_outputs(&mut self, v: &mut Values, time: f64) {
         let (_, model) = self.params.torque_model(&self.point(v, time));
-        let rows = [
-            [
-                TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY,
-                DTAU1_DT,
-            ],
-            [
-                TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY,
-                DTAU2_DT,
-            ],
-        ];
-        for (i, row) in rows.iter().enumerate() {
-            v[row[0]] = model.c0[i];
-            for j in 0..6 {
-                v[row[1 + j]] = model.dy[(i, j)];
-            }
-            v[row[7]] = model.dt[i];
-        }
+        TORQUE_MODEL.write_coefficients(v, &model);
     }
 
     fn do_step(
@@ -374,5 +375,5 @@ impl Model for Controller {
     }
 }
 
-#[cfg(feature = "export")]
-fmi_export::export_fmu!(Controller);
+#[cfg(test)]
+mod tests;

@@ -1,10 +1,11 @@
 //! The environment FMU (MODEL.md §3): the contact force of a wall on the tool tip.
-#![deny(unsafe_op_in_unsafe_fn)]
+#![forbid(unsafe_code)]
 
 use contact_physics::environment::{Disturbance, DisturbanceGating, EnvironmentParams, WallModel};
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
 };
+use fmu_interface::normal_law;
 use nalgebra::Vector2;
 
 /// The communication step the environment expects until it has taken one (s).
@@ -35,28 +36,28 @@ fmi_export::declare_variables! {
         POWER = Variable::real("power", Output, Continuous, 0.0).unit("W")
             .describe("Power F . v delivered by the environment to the tool")
             .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
-        LAW_X = Variable::real("law.x", Output, Continuous, 0.0).unit("m")
+        LAW_X = Variable::real(normal_law::X, Output, Continuous, 0.0).unit("m")
             .describe("Interface model (MODEL.md 11.1): the surface x_s; delta = tip.x - law.x")
             .depends_on_nothing(),
-        LAW_C0 = Variable::real("law.c0", Output, Continuous, 0.0).unit("N")
+        LAW_C0 = Variable::real(normal_law::C0, Output, Continuous, 0.0).unit("N")
             .describe("Interface model: Fn = max(0, c0 + k delta + d delta_dot) while delta > 0 (0 for the linear walls; Hunt-Crossley's tangent or chord)")
             .depends_on(&["tip.x", "tip.vx"]),
-        LAW_K = Variable::real("law.k", Output, Continuous, 0.0).unit("N/m")
+        LAW_K = Variable::real(normal_law::K, Output, Continuous, 0.0).unit("N/m")
             .describe("Interface model: stiffness k of the normal law (wall.k for the linear walls)")
             .depends_on(&["tip.x", "tip.vx"]),
-        LAW_D = Variable::real("law.d", Output, Continuous, 0.0).unit("N.s/m")
+        LAW_D = Variable::real(normal_law::D, Output, Continuous, 0.0).unit("N.s/m")
             .describe("Interface model: damping d of the normal law (wall.d for kelvin-voigt)")
             .depends_on(&["tip.x", "tip.vx"]),
-        LAW_OFFSET = Variable::real("law.offset", Output, Continuous, 0.0).unit("N")
+        LAW_OFFSET = Variable::real(normal_law::OFFSET, Output, Continuous, 0.0).unit("N")
             .describe("Interface model: the disturbance as offset + offsetRate * t (its tangent at the communication point, absolute time)")
             .depends_on_nothing(),
-        LAW_OFFSET_RATE = Variable::real("law.offsetRate", Output, Continuous, 0.0).unit("N/s")
+        LAW_OFFSET_RATE = Variable::real(normal_law::OFFSET_RATE, Output, Continuous, 0.0).unit("N/s")
             .describe("Interface model: rate of the disturbance's tangent")
             .depends_on_nothing(),
-        LAW_MU = Variable::real("law.mu", Output, Continuous, 0.0)
+        LAW_MU = Variable::real(normal_law::MU, Output, Continuous, 0.0)
             .describe("Interface model: friction coefficient of Ft = -mu (Fn + d) tanh(v_y / vEps) on the surface")
             .depends_on_nothing(),
-        LAW_V_EPS = Variable::real("law.vEps", Output, Continuous, 0.0).unit("m/s")
+        LAW_V_EPS = Variable::real(normal_law::V_EPS, Output, Continuous, 0.0).unit("m/s")
             .describe("Interface model: velocity scale of the friction law")
             .depends_on_nothing(),
         LAW_HORIZON = Variable::real("law.horizon", Local, Continuous, DEFAULT_STEP).unit("s")
@@ -94,16 +95,30 @@ fmi_export::declare_variables! {
         IN_CONTACT = Variable::boolean("inContact", Output, Discrete, false)
             .describe("True while the tip penetrates the wall (penetration > 0)")
             .depends_on(&["tip.x"]),
-        LAW_VALID = Variable::boolean("law.valid", Output, Discrete, false)
+        LAW_VALID = Variable::boolean(normal_law::VALID, Output, Discrete, false)
             .describe("Interface model: true, the law.* signals model the normal law (connect to robot.law.valid)")
             .depends_on_nothing(),
-        LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Output, Discrete, false)
+        LAW_OFFSET_GATED = Variable::boolean(normal_law::OFFSET_GATED, Output, Discrete, false)
             .describe("Interface model: the disturbance acts only while delta > 0")
             .depends_on_nothing(),
         DISTURBANCE_ENABLED = Variable::boolean("disturbance.enabled", Parameter, Fixed, false)
             .describe("Switches the normal disturbance d(t) of the variable-environment scenarios on"),
     }
 }
+
+/// The normal law the environment publishes (MODEL.md §11.1).
+const LAW: normal_law::Variables = normal_law::Variables {
+    valid: LAW_VALID,
+    x: LAW_X,
+    c0: LAW_C0,
+    k: LAW_K,
+    d: LAW_D,
+    offset: LAW_OFFSET,
+    offset_rate: LAW_OFFSET_RATE,
+    offset_gated: LAW_OFFSET_GATED,
+    mu: LAW_MU,
+    v_eps: LAW_V_EPS,
+};
 
 /// The environment model: its parameters, checked once (by the layer, against the
 /// declaration); it has no state of its own.
@@ -127,6 +142,7 @@ impl Model for Environment {
         default_stop_time: 2.0,
         default_step_size: DEFAULT_STEP,
         can_interpolate_inputs: false,
+        producer: fmi_export::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<Variable> {
@@ -166,16 +182,7 @@ impl Model for Environment {
         let velocity = Vector2::new(v[TIP_VX], v[TIP_VY]);
         let contact = self.params.contact(time, tip, velocity);
         let law = self.params.law(time, tip, velocity, v[LAW_HORIZON]);
-        v[LAW_VALID] = true;
-        v[LAW_X] = law.surface;
-        v[LAW_C0] = law.c0;
-        v[LAW_K] = law.k;
-        v[LAW_D] = law.d;
-        v[LAW_OFFSET] = law.offset;
-        v[LAW_OFFSET_RATE] = law.offset_rate;
-        v[LAW_OFFSET_GATED] = law.gated;
-        v[LAW_MU] = law.friction.mu;
-        v[LAW_V_EPS] = law.friction.v_eps;
+        LAW.write(v, &law);
         v[FORCE_FX] = contact.force.x;
         v[FORCE_FY] = contact.force.y;
         v[FORCE_NORMAL] = contact.normal;
@@ -202,5 +209,5 @@ impl Model for Environment {
     }
 }
 
-#[cfg(feature = "export")]
-fmi_export::export_fmu!(Environment);
+#[cfg(test)]
+mod tests;

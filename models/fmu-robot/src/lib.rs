@@ -1,11 +1,10 @@
 //! The robot plant FMU (MODEL.md §2): a 2-link planar arm carrying a tool with an optional
 //! passive prismatic degree of freedom, integrated with RK4 substeps inside each
 //! communication step.
-#![deny(unsafe_op_in_unsafe_fn)]
+#![forbid(unsafe_code)]
 
-use contact_physics::arm::ArmParams;
 use contact_physics::contact::ContactMode;
-use contact_physics::contact::{Friction, NormalLaw};
+use contact_physics::contact::NormalLaw;
 use contact_physics::coupled::{ContactEvents, Drive};
 use contact_physics::dopri5::{Counters, Memory, Settings};
 use contact_physics::plant::{
@@ -15,10 +14,10 @@ use contact_physics::plant::{
 use contact_physics::resting::ContactPhase;
 use contact_physics::signal::lag::FirstOrderLag;
 use contact_physics::signal::sensor::{SampledSensor, SensorChain};
-use contact_physics::torque_model::TorqueModel;
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
 };
+use fmu_interface::{arm, normal_law, torque_model};
 use nalgebra::Vector2;
 
 /// Largest number of RK4 substeps one communication step may take: a bigger step is
@@ -29,66 +28,17 @@ const MAX_SUBSTEPS_PER_STEP: f64 = 1e7;
 const MAX_SENSOR_SAMPLES_PER_STEP: f64 = 1e6;
 
 /// What `sensor.fx` reads: the held contact force or the law (friction does not enter).
-const SENSOR_FX_DEPENDS: &[&str] = &[
-    "contact.fx",
-    "law.valid",
-    "law.x",
-    "law.c0",
-    "law.k",
-    "law.d",
-    "law.offset",
-    "law.offsetRate",
-    "law.offsetGated",
-];
+const SENSOR_FX_DEPENDS: [&str; 9] = fmu_interface::concat(&[&["contact.fx"], &normal_law::NORMAL]);
 /// What `sensor.fy` reads: as fx, and the friction law.
-const SENSOR_FY_DEPENDS: &[&str] = &[
-    "contact.fy",
-    "law.valid",
-    "law.x",
-    "law.c0",
-    "law.k",
-    "law.d",
-    "law.offset",
-    "law.offsetRate",
-    "law.offsetGated",
-    "law.mu",
-    "law.vEps",
-];
+const SENSOR_FY_DEPENDS: [&str; 11] =
+    fmu_interface::concat(&[&["contact.fy"], &normal_law::NORMAL, &normal_law::FRICTION]);
 /// What the applied torques read: the held command or the torque model, which depends
 /// on the measured force and so on whatever that reads.
-const APPLIED_DEPENDS: &[&str] = &[
-    "tau1",
-    "tau2",
-    "contact.fx",
-    "contact.fy",
-    "law.valid",
-    "law.x",
-    "law.c0",
-    "law.k",
-    "law.d",
-    "law.offset",
-    "law.offsetRate",
-    "law.offsetGated",
-    "law.mu",
-    "law.vEps",
-    "torqueModel.valid",
-    "tau1.c0",
-    "dtau1.dq1",
-    "dtau1.dq2",
-    "dtau1.dqd1",
-    "dtau1.dqd2",
-    "dtau1.dfx",
-    "dtau1.dfy",
-    "dtau1.dt",
-    "tau2.c0",
-    "dtau2.dq1",
-    "dtau2.dq2",
-    "dtau2.dqd1",
-    "dtau2.dqd2",
-    "dtau2.dfx",
-    "dtau2.dfy",
-    "dtau2.dt",
-];
+const APPLIED_DEPENDS: [&str; 31] = fmu_interface::concat(&[
+    &["tau1", "tau2", "contact.fx", "contact.fy"],
+    &normal_law::PORTS,
+    &torque_model::PORTS,
+]);
 
 fmi_export::declare_variables! {
     real {
@@ -104,39 +54,39 @@ fmi_export::declare_variables! {
             .describe("Joint disturbance torque tau_d of joint 1 (the paper's Eq. 1)"),
         DIST_TAU2 = Variable::real("disturbance.tau2", Input, Continuous, 0.0).unit("N.m")
             .describe("Joint disturbance torque tau_d of joint 2"),
-        LAW_X = Variable::real("law.x", Input, Continuous, 0.5).unit("m")
+        LAW_X = Variable::real(normal_law::X, Input, Continuous, 0.5).unit("m")
             .describe("Normal-law model (MODEL.md 11.1, from environment.law.x): the surface x_s"),
-        LAW_C0 = Variable::real("law.c0", Input, Continuous, 0.0).unit("N")
+        LAW_C0 = Variable::real(normal_law::C0, Input, Continuous, 0.0).unit("N")
             .describe("Normal-law model: Fn = max(0, c0 + k delta + d delta_dot) while delta = tip.x - law.x > 0"),
-        LAW_K = Variable::real("law.k", Input, Continuous, 0.0).unit("N/m").min(0.0)
+        LAW_K = Variable::real(normal_law::K, Input, Continuous, 0.0).unit("N/m").min(0.0)
             .describe("Normal-law model: stiffness k (>= 0)"),
-        LAW_D = Variable::real("law.d", Input, Continuous, 0.0).unit("N.s/m").min(0.0)
+        LAW_D = Variable::real(normal_law::D, Input, Continuous, 0.0).unit("N.s/m").min(0.0)
             .describe("Normal-law model: damping d (>= 0)"),
-        LAW_OFFSET = Variable::real("law.offset", Input, Continuous, 0.0).unit("N")
+        LAW_OFFSET = Variable::real(normal_law::OFFSET, Input, Continuous, 0.0).unit("N")
             .describe("Normal-law model: disturbance offset + offsetRate * t added to Fn"),
-        LAW_OFFSET_RATE = Variable::real("law.offsetRate", Input, Continuous, 0.0).unit("N/s")
+        LAW_OFFSET_RATE = Variable::real(normal_law::OFFSET_RATE, Input, Continuous, 0.0).unit("N/s")
             .describe("Normal-law model: disturbance rate"),
-        LAW_MU = Variable::real("law.mu", Input, Continuous, 0.0).min(0.0)
+        LAW_MU = Variable::real(normal_law::MU, Input, Continuous, 0.0).min(0.0)
             .describe("Normal-law model: friction coefficient (>= 0)"),
-        LAW_V_EPS = Variable::real("law.vEps", Input, Continuous, 1e-3).unit("m/s").min(0.0)
+        LAW_V_EPS = Variable::real(normal_law::V_EPS, Input, Continuous, 1e-3).unit("m/s").min(0.0)
             .describe("Normal-law model: velocity scale of the friction tanh (> 0)"),
-        TAU1_C0 = Variable::real("tau1.c0", Input, Continuous, 0.0).unit("N.m")
+        TAU1_C0 = Variable::real(torque_model::ROWS[0][0], Input, Continuous, 0.0).unit("N.m")
             .describe("Torque model (MODEL.md 11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time"),
-        DTAU1_DQ1 = Variable::real("dtau1.dq1", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q1"),
-        DTAU1_DQ2 = Variable::real("dtau1.dq2", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q2"),
-        DTAU1_DQD1 = Variable::real("dtau1.dqd1", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd1"),
-        DTAU1_DQD2 = Variable::real("dtau1.dqd2", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd2"),
-        DTAU1_DFX = Variable::real("dtau1.dfx", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fx"),
-        DTAU1_DFY = Variable::real("dtau1.dfy", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fy"),
-        DTAU1_DT = Variable::real("dtau1.dt", Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau1 / d t"),
-        TAU2_C0 = Variable::real("tau2.c0", Input, Continuous, 0.0).unit("N.m").describe("Torque model: tau2 = c0 + ..."),
-        DTAU2_DQ1 = Variable::real("dtau2.dq1", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q1"),
-        DTAU2_DQ2 = Variable::real("dtau2.dq2", Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q2"),
-        DTAU2_DQD1 = Variable::real("dtau2.dqd1", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd1"),
-        DTAU2_DQD2 = Variable::real("dtau2.dqd2", Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd2"),
-        DTAU2_DFX = Variable::real("dtau2.dfx", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fx"),
-        DTAU2_DFY = Variable::real("dtau2.dfy", Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fy"),
-        DTAU2_DT = Variable::real("dtau2.dt", Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau2 / d t"),
+        DTAU1_DQ1 = Variable::real(torque_model::ROWS[0][1], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q1"),
+        DTAU1_DQ2 = Variable::real(torque_model::ROWS[0][2], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q2"),
+        DTAU1_DQD1 = Variable::real(torque_model::ROWS[0][3], Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd1"),
+        DTAU1_DQD2 = Variable::real(torque_model::ROWS[0][4], Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd2"),
+        DTAU1_DFX = Variable::real(torque_model::ROWS[0][5], Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fx"),
+        DTAU1_DFY = Variable::real(torque_model::ROWS[0][6], Input, Continuous, 0.0).unit("m").describe("Torque model: d tau1 / d fy"),
+        DTAU1_DT = Variable::real(torque_model::ROWS[0][7], Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau1 / d t"),
+        TAU2_C0 = Variable::real(torque_model::ROWS[1][0], Input, Continuous, 0.0).unit("N.m").describe("Torque model: tau2 = c0 + ..."),
+        DTAU2_DQ1 = Variable::real(torque_model::ROWS[1][1], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q1"),
+        DTAU2_DQ2 = Variable::real(torque_model::ROWS[1][2], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau2 / d q2"),
+        DTAU2_DQD1 = Variable::real(torque_model::ROWS[1][3], Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd1"),
+        DTAU2_DQD2 = Variable::real(torque_model::ROWS[1][4], Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau2 / d qd2"),
+        DTAU2_DFX = Variable::real(torque_model::ROWS[1][5], Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fx"),
+        DTAU2_DFY = Variable::real(torque_model::ROWS[1][6], Input, Continuous, 0.0).unit("m").describe("Torque model: d tau2 / d fy"),
+        DTAU2_DT = Variable::real(torque_model::ROWS[1][7], Input, Continuous, 0.0).unit("N.m/s").describe("Torque model: d tau2 / d t"),
         Q1 = Variable::real("q1", Output, Continuous, 0.0).unit("rad").display_unit("deg")
             .describe("Joint 1 angle, from +x").depends_on_nothing(),
         Q2 = Variable::real("q2", Output, Continuous, 0.0).unit("rad").display_unit("deg")
@@ -155,20 +105,20 @@ fmi_export::declare_variables! {
             .describe("Tool tip velocity y").depends_on_nothing(),
         SENSOR_FX = Variable::real("sensor.fx", Output, Continuous, 0.0).unit("N")
             .describe("Measured interaction force f on the environment, x (pushing the wall gives fx > 0); from the normal-law model at this FMU's own state while law.valid")
-            .depends_on(SENSOR_FX_DEPENDS),
+            .depends_on(&SENSOR_FX_DEPENDS),
         SENSOR_FY = Variable::real("sensor.fy", Output, Continuous, 0.0).unit("N")
             .describe("Measured interaction force f on the environment, y")
-            .depends_on(SENSOR_FY_DEPENDS),
+            .depends_on(&SENSOR_FY_DEPENDS),
         PASSIVE_S = Variable::real("passive.s", Output, Continuous, 0.0).unit("m").display_unit("mm")
             .describe("Compression s of the passive element (0 for the rigid tool)").depends_on_nothing(),
         PASSIVE_SD = Variable::real("passive.sd", Output, Continuous, 0.0).unit("m/s")
             .describe("Compression rate of the passive element").depends_on_nothing(),
         APPLIED_TAU1 = Variable::real("applied.tau1", Output, Continuous, 0.0).unit("N.m")
             .describe("Torque applied at joint 1 after the actuator limit and lag (from the torque model at this FMU's own state while torqueModel.valid and there is no lag)")
-            .depends_on(APPLIED_DEPENDS),
+            .depends_on(&APPLIED_DEPENDS),
         APPLIED_TAU2 = Variable::real("applied.tau2", Output, Continuous, 0.0).unit("N.m")
             .describe("Torque applied at joint 2 after the actuator limit and lag")
-            .depends_on(APPLIED_DEPENDS),
+            .depends_on(&APPLIED_DEPENDS),
         ENERGY_KINETIC = Variable::real("energy.kinetic", Output, Continuous, 0.0).unit("J")
             .describe("Kinetic energy of arm and tool").depends_on_nothing(),
         ENERGY_POTENTIAL = Variable::real("energy.potential", Output, Continuous, 0.0).unit("J")
@@ -282,15 +232,15 @@ fmi_export::declare_variables! {
     boolean {
         SATURATED = Variable::boolean("applied.saturated", Output, Discrete, false)
             .describe("True while an actuator limit clips the commanded torque")
-            .depends_on(APPLIED_DEPENDS),
+            .depends_on(&APPLIED_DEPENDS),
         EVENT_IN_CONTACT = Variable::boolean("event.inContact", Output, Discrete, false)
             .describe("True while the tip touches the wall in the driven steps: pushing, let go of inside it, or resting on it (false while every input is held)")
             .depends_on_nothing(),
-        LAW_VALID = Variable::boolean("law.valid", Input, Discrete, false)
+        LAW_VALID = Variable::boolean(normal_law::VALID, Input, Discrete, false)
             .describe("Normal-law model valid (from environment.law.valid): the contact force comes from law.* at this FMU's own state inside its steps; false holds contact.*"),
-        LAW_OFFSET_GATED = Variable::boolean("law.offsetGated", Input, Discrete, true)
+        LAW_OFFSET_GATED = Variable::boolean(normal_law::OFFSET_GATED, Input, Discrete, true)
             .describe("Normal-law model: the disturbance acts only while delta > 0"),
-        TORQUE_MODEL_VALID = Variable::boolean("torqueModel.valid", Input, Discrete, false)
+        TORQUE_MODEL_VALID = Variable::boolean(torque_model::VALID, Input, Discrete, false)
             .describe("Torque model valid (from controller.torqueModel.valid): the torques come from tau<i>.c0 and dtau<i>.* inside the steps; false holds tau1, tau2"),
         ACTUATOR_STARTED = Variable::boolean("actuator.started", Local, Discrete, false)
             .describe("Whether the lagging actuator's state was set (on the first step's command; false before the first step)"),
@@ -390,44 +340,49 @@ fn inputs_of(v: &Values) -> PlantInputs {
     }
 }
 
-/// The torque model inputs, row by row: c0, then the sensitivities to q1, q2, qd1, qd2,
-/// fx, fy and t.
-const TORQUE_MODEL: [[fmi_export::Real; 8]; 2] = [
-    [
-        TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
+/// The interface models the robot reads (MODEL.md §11).
+const LAW: normal_law::Variables = normal_law::Variables {
+    valid: LAW_VALID,
+    x: LAW_X,
+    c0: LAW_C0,
+    k: LAW_K,
+    d: LAW_D,
+    offset: LAW_OFFSET,
+    offset_rate: LAW_OFFSET_RATE,
+    offset_gated: LAW_OFFSET_GATED,
+    mu: LAW_MU,
+    v_eps: LAW_V_EPS,
+};
+const TORQUE_MODEL: torque_model::Variables = torque_model::Variables {
+    valid: TORQUE_MODEL_VALID,
+    rows: [
+        [
+            TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
+        ],
+        [
+            TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
+        ],
     ],
-    [
-        TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
-    ],
-];
+};
+
+/// The arm's parameters (MODEL.md §10).
+const ARM: arm::Variables = arm::Variables {
+    l1: L1,
+    l2: L2,
+    m1: M1,
+    m2: M2,
+    lc1: LC1,
+    lc2: LC2,
+    i1: I1,
+    i2: I2,
+    g: G,
+};
 
 /// What drives the plant from the communication point at `time`: the held inputs with
 /// the derivatives a master set, and the interface models whose `valid` input is true.
 fn drive_of(v: &Values, time: f64) -> Drive {
-    let law = v[LAW_VALID].then(|| NormalLaw {
-        surface: v[LAW_X],
-        c0: v[LAW_C0],
-        k: v[LAW_K],
-        d: v[LAW_D],
-        offset: v[LAW_OFFSET],
-        offset_rate: v[LAW_OFFSET_RATE],
-        gated: v[LAW_OFFSET_GATED],
-        friction: Friction {
-            mu: v[LAW_MU],
-            v_eps: v[LAW_V_EPS],
-        },
-    });
-    let torque = v[TORQUE_MODEL_VALID].then(|| {
-        let mut model = TorqueModel::default();
-        for (i, row) in TORQUE_MODEL.iter().enumerate() {
-            model.c0[i] = v[row[0]];
-            for j in 0..6 {
-                model.dy[(i, j)] = v[row[1 + j]];
-            }
-            model.dt[i] = v[row[7]];
-        }
-        model
-    });
+    let law = LAW.read(v);
+    let torque = TORQUE_MODEL.read(v);
     Drive {
         held: inputs_of(v),
         rates: PlantInputs {
@@ -499,6 +454,7 @@ impl Model for Robot {
         default_stop_time: 2.0,
         default_step_size: 1e-3,
         can_interpolate_inputs: true,
+        producer: fmi_export::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<Variable> {
@@ -507,17 +463,7 @@ impl Model for Robot {
 
     fn configure(v: &Values) -> Result<Self, ModelError> {
         let params = PlantParams {
-            arm: ArmParams {
-                l1: v[L1],
-                l2: v[L2],
-                m1: v[M1],
-                m2: v[M2],
-                lc1: v[LC1],
-                lc2: v[LC2],
-                i1: v[I1],
-                i2: v[I2],
-                g: v[G],
-            },
+            arm: ARM.read(v),
             tool: ToolParams {
                 kind: v.choice::<ToolKind>(TOOL_KIND)?,
                 mass: v[TOOL_MASS],
@@ -900,5 +846,5 @@ impl Robot {
     }
 }
 
-#[cfg(feature = "export")]
-fmi_export::export_fmu!(Robot);
+#[cfg(test)]
+mod tests;

@@ -49,10 +49,10 @@ fn main() {
     let n = table.time.len();
     match model.as_str() {
         "robot" => {
-            let v = values::<robot::Robot>(settings);
-            let robot = robot::Robot::configure(&v).unwrap();
+            let v = values::<fmu_robot::Robot>(settings);
+            let robot = fmu_robot::Robot::configure(&v).unwrap();
             let p = *robot.params();
-            let mut state: PlantState = robot::Robot::initial_state(&v);
+            let mut state: PlantState = fmu_robot::Robot::initial_state(&v);
             let names = [
                 "q1",
                 "q2",
@@ -108,8 +108,8 @@ fn main() {
             w.flush().unwrap();
         }
         "controller" => {
-            let v = values::<controller::Controller>(settings);
-            let c = controller::Controller::configure(&v).unwrap();
+            let v = values::<fmu_controller::Controller>(settings);
+            let c = fmu_controller::Controller::configure(&v).unwrap();
             let (p, reference) = (*c.params(), *c.reference());
             let names = [
                 "tau1",

@@ -506,8 +506,8 @@ pub fn list_fmus(json: bool) {
             .iter()
             .map(|f| {
                 serde_json::json!({
-                    "model_identifier": f.model_identifier,
-                    "name": f.name,
+                    "model_identifier": f.model_identifier(),
+                    "name": f.name(),
                     "package": f.package,
                     "role": f.role.as_str(),
                 })
@@ -518,11 +518,11 @@ pub fn list_fmus(json: bool) {
     }
     for f in contact_system::FMUS {
         println!(
-            "{:<12} {:<10} {:<16} {}",
-            f.model_identifier,
+            "{:<12} {:<10} {:<24} {}",
+            f.model_identifier(),
             f.role.as_str(),
             f.package,
-            f.name
+            f.name()
         );
     }
 }

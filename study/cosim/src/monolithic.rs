@@ -39,20 +39,20 @@ fn values_for<M: Model>(
 /// The closed loop the assignments describe, at its initial state.
 pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
     let err = |e: fmi_export::ModelError| MasterError(e.0);
-    let robot_values = values_for::<robot::Robot>("robot", assignments)?;
-    let robot = fmi_export::configure::<robot::Robot>(&robot_values).map_err(err)?;
-    let controller = fmi_export::configure::<controller::Controller>(&values_for::<
-        controller::Controller,
+    let robot_values = values_for::<fmu_robot::Robot>("robot", assignments)?;
+    let robot = fmi_export::configure::<fmu_robot::Robot>(&robot_values).map_err(err)?;
+    let controller =
+        fmi_export::configure::<fmu_controller::Controller>(&values_for::<
+            fmu_controller::Controller,
+        >("controller", assignments)?)
+        .map_err(err)?;
+    let environment = fmi_export::configure::<fmu_environment::Environment>(&values_for::<
+        fmu_environment::Environment,
     >(
-        "controller", assignments
+        "environment",
+        assignments,
     )?)
     .map_err(err)?;
-    let environment =
-        fmi_export::configure::<environment::Environment>(&values_for::<environment::Environment>(
-            "environment",
-            assignments,
-        )?)
-        .map_err(err)?;
     // The one-ODE loop is continuous: what samples a signal is the FMUs' alone.
     if robot.has_sampled_sensor() {
         return Err(MasterError(
@@ -73,7 +73,7 @@ pub fn system(assignments: &[Assignment]) -> Result<Monolithic, MasterError> {
         tolerance: robot.tolerance(),
         min_dwell: robot.min_dwell(),
     };
-    let initial: PlantState = robot::Robot::initial_state(&robot_values);
+    let initial: PlantState = fmu_robot::Robot::initial_state(&robot_values);
     Ok(Monolithic::new(params, initial))
 }
 

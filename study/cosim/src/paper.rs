@@ -1,8 +1,9 @@
-//! The paper's runs: FMUs built when missing or stale, the nine scenarios in parallel,
+//! The paper's runs: FMUs built and packaged when missing or stale, the nine scenarios in parallel,
 //! the CSVs, and the converged references the report (contact-report) compares them with.
 
+use contact_physics::environment::WallModel;
 use contact_report::{ReferenceRunner, ReferenceWall, Table};
-use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
+use contact_system::{COMPONENTS, FmuEntry, INTERFACE_MODELS, SIGNALS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::run::{RunOptions, RunSummary};
 use cosim_engine::ssp::{
@@ -10,7 +11,8 @@ use cosim_engine::ssp::{
     load::{LoadedSsp, ParameterSetChoice, SspOptions},
 };
 use cosim_engine::system::{Assignment, ParamValue, SystemSpec};
-use fmi_values::Value;
+use fmi_values::{Choice, Value};
+use fmu_packer::BuiltLibrary;
 use fmu_packer::ssp::SSP_FILE;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
@@ -21,51 +23,48 @@ pub use contact_system::COMMUNICATION_STEP as DEFAULT_STEP;
 /// Sampling of the result files and the statistics (MODEL.md §8).
 pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
 
-fn newest_source(dir: &Path, newest: &mut SystemTime) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
+fn modified(path: &Path) -> Option<SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+}
+
+/// Whether the packaged FMUs in `fmu_dir` are missing or older than what they are made of:
+/// each `.fmu` than its library as cargo just left it (`libraries`, which cargo rebuilt if
+/// any source of the generic layer or the models changed), and every `.fmu` and the SSP than
+/// this program, whose code (the registry, the scenarios, the packer) writes the archives.
+/// The files are the registry's paper FMUs and the SSP.
+pub fn fmus_stale(fmu_dir: &Path, libraries: &[BuiltLibrary]) -> bool {
+    let program = std::env::current_exe().ok().and_then(|p| modified(&p));
+    let Some(program) = program else {
+        return true;
     };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            newest_source(&path, newest);
-        } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
-            *newest = (*newest).max(modified);
+    let packaged = |file: &str| modified(&fmu_dir.join(file));
+    let fmus_fresh = contact_system::paper_fmus().all(|f| {
+        let built = libraries
+            .iter()
+            .find(|l| l.model_identifier == f.model_identifier());
+        match (built, packaged(&format!("{}.fmu", f.model_identifier()))) {
+            (Some(library), Some(fmu)) => {
+                library.fresh && modified(&library.path).is_some_and(|l| l <= fmu) && program <= fmu
+            }
+            _ => false,
         }
-    }
+    });
+    !(fmus_fresh && packaged(SSP_FILE).is_some_and(|ssp| program <= ssp))
 }
 
-/// Whether the packaged FMUs in `fmu_dir` are older than the sources they come from.
-pub fn fmus_stale(fmu_dir: &Path) -> bool {
-    let root = fmu_packer::workspace_root();
-    let mut newest = SystemTime::UNIX_EPOCH;
-    // Everything the FMUs and the SSP are built from: the generic layer and the models
-    // (the sources of the FMU libraries), and the system and the packer (the archives).
-    for dir in ["generic", "models", "study/system", "study/packer"] {
-        newest_source(&root.join(dir), &mut newest);
-    }
-    if let Ok(m) = std::fs::metadata(root.join("Cargo.lock")).and_then(|m| m.modified()) {
-        newest = newest.max(m);
-    }
-    ["robot.fmu", "controller.fmu", "environment.fmu", SSP_FILE]
-        .iter()
-        .any(|f| {
-            std::fs::metadata(fmu_dir.join(f))
-                .and_then(|m| m.modified())
-                .map(|built| built < newest)
-                .unwrap_or(true)
-        })
-}
-
-/// Builds and packages the FMUs into `fmu_dir` when they are missing or stale.
+/// Builds the paper FMUs' libraries (cargo decides what is out of date) and packages them
+/// into `fmu_dir` when [`fmus_stale`] says so.
 pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
-    if !fmus_stale(fmu_dir) {
+    let paper: Vec<&FmuEntry> = contact_system::paper_fmus().collect();
+    let libraries = fmu_packer::build_libraries(&paper)
+        .map_err(|e| MasterError(format!("building the FMU libraries failed: {e}")))?;
+    if !fmus_stale(fmu_dir, &libraries) {
         return Ok(());
     }
-    eprintln!("building and packaging the FMUs into {}", fmu_dir.display());
+    eprintln!("packaging the FMUs into {}", fmu_dir.display());
     fmu_packer::package(&fmu_packer::PackOptions {
         out_dir: fmu_dir.to_path_buf(),
-        build: true,
+        libraries: fmu_packer::Libraries::Built(libraries),
         extra_binaries: Vec::new(),
     })
     .map(|_| ())
@@ -247,7 +246,7 @@ pub fn hunt_crossley() -> Assignment {
     Assignment {
         component: "environment".to_owned(),
         variable: "wall.model".to_owned(),
-        value: ParamValue::Typed(Value::Integer(3)),
+        value: ParamValue::Typed(Value::Integer(WallModel::HuntCrossley.value())),
     }
 }
 

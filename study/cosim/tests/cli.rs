@@ -164,9 +164,9 @@ fn list_fmus_gives_the_registry() {
     let listed = listed.as_array().unwrap();
     assert_eq!(listed.len(), contact_system::FMUS.len());
     for (json, f) in listed.iter().zip(contact_system::FMUS) {
-        assert_eq!(json["model_identifier"], f.model_identifier);
+        assert_eq!(json["model_identifier"], f.model_identifier());
         assert_eq!(json["package"], f.package);
-        assert_eq!(json["name"], f.name);
+        assert_eq!(json["name"], f.name());
         assert_eq!(json["role"], f.role.as_str());
     }
     let fault = listed
@@ -180,7 +180,7 @@ fn list_fmus_gives_the_registry() {
     assert_eq!(lines.len(), contact_system::FMUS.len());
     for (line, f) in lines.iter().zip(contact_system::FMUS) {
         assert!(
-            line.starts_with(f.model_identifier) && line.contains(f.role.as_str()),
+            line.starts_with(f.model_identifier()) && line.contains(f.role.as_str()),
             "{line}"
         );
     }

@@ -5,70 +5,27 @@
 //! paper's into `dist/` with `fmus.json` (the registry's paper entries, for scripts and the
 //! Python tests), `package_test_fmu` a test-only one wherever a test suite wants it.
 
+pub mod cargo;
 pub mod ssp;
 
+pub use cargo::{BuiltLibrary, LibraryBuild, build_libraries, cargo_build_args, library_build};
 use contact_system::FmuEntry;
-use fmi_export::{Model, ModelInfo, Values, Variable};
+use fmi_export::LinkedModel;
 use std::fmt;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// A registry entry (`contact_system::FMUS`) with its model linked: what only the Rust
-/// type knows. [`MODELS`] holds one per entry, generated from the registry by build.rs.
-pub struct LinkedModel {
-    pub entry: &'static FmuEntry,
-    pub info: ModelInfo,
-    pub variables: fn() -> Vec<Variable>,
-    /// The layer's checks of the declared rules, then `Model::configure`
-    /// (`fmi_export::configure`): the largest step the configured model takes, or its
-    /// refusal (the rules the FMU applies, for tests that predict what it accepts).
-    pub configure: fn(&Values) -> Result<f64, String>,
-    /// `Model::configure` alone, without the layer's checks: for the test that no model
-    /// refuses a declared bound a second time.
-    pub configure_alone: fn(&Values) -> Result<f64, String>,
-    documentation: fn() -> String,
-}
-
-fn configure_of<M: Model>(values: &Values) -> Result<f64, String> {
-    fmi_export::configure::<M>(values)
-        .map(|m| m.max_step_size())
-        .map_err(|e| e.0)
-}
-
-fn configure_alone<M: Model>(values: &Values) -> Result<f64, String> {
-    M::configure(values)
-        .map(|m| m.max_step_size())
-        .map_err(|e| e.0)
-}
-
-impl LinkedModel {
-    pub const fn of<M: Model>(entry: &'static FmuEntry) -> LinkedModel {
-        LinkedModel {
-            entry,
-            info: M::INFO,
-            variables: M::variables,
-            configure: configure_of::<M>,
-            configure_alone: configure_alone::<M>,
-            documentation: fmi_export::documentation::index_html::<M>,
-        }
-    }
-}
-
-include!(concat!(env!("OUT_DIR"), "/models.rs"));
-
-/// The linked model of the FMU whose modelIdentifier is `model_identifier`.
+/// The linked model of the FMU whose modelIdentifier is `model_identifier` (any entry of the
+/// registry, test-only ones included).
 pub fn model(model_identifier: &str) -> Option<&'static LinkedModel> {
-    MODELS
-        .iter()
-        .find(|m| m.entry.model_identifier == model_identifier)
+    contact_system::fmu(model_identifier).map(|f| &f.model)
 }
 
 /// What the packer knows of one FMU, taken from the model's own declaration.
 pub struct FmuSpec {
-    /// Cargo package that builds the shared library.
-    pub package: &'static str,
+    /// Its registry entry (which names the cargo package of its shared library).
+    pub entry: &'static FmuEntry,
     pub model_identifier: &'static str,
     pub model_description: String,
     pub guid: String,
@@ -76,12 +33,13 @@ pub struct FmuSpec {
 }
 
 impl FmuSpec {
-    pub fn of(model: &LinkedModel) -> Result<Self, PackError> {
+    pub fn of(fmu: &'static FmuEntry) -> Result<Self, PackError> {
+        let model = &fmu.model;
         let (model_description, guid) =
             fmi_export::model_description::generate(&model.info, &(model.variables)())
                 .map_err(|e| PackError(format!("{}: {e}", model.info.model_identifier)))?;
         Ok(FmuSpec {
-            package: model.entry.package,
+            entry: fmu,
             model_identifier: model.info.model_identifier,
             model_description,
             guid,
@@ -93,11 +51,7 @@ impl FmuSpec {
 /// The FMUs `dist/` holds: the registry's paper FMUs (a test-only one is packaged by
 /// [`package_test_fmu`] where a test asks for it).
 pub fn paper_fmus() -> Result<Vec<FmuSpec>, PackError> {
-    MODELS
-        .iter()
-        .filter(|m| m.entry.is_paper())
-        .map(FmuSpec::of)
-        .collect()
+    contact_system::paper_fmus().map(FmuSpec::of).collect()
 }
 
 #[derive(Debug)]
@@ -161,52 +115,58 @@ impl std::str::FromStr for ExtraBinary {
 
 pub struct PackOptions {
     pub out_dir: PathBuf,
-    /// Run `cargo build --release` first (off when the caller has just built).
-    pub build: bool,
+    pub libraries: Libraries,
     pub extra_binaries: Vec<ExtraBinary>,
 }
 
-/// The target directory the FMUs' shared libraries are built in: `<target>/fmu-export`, apart
-/// from the workspace's own, because an FMU crate's rlib has no hash in its name, so a build
-/// with `export` in the shared directory would overwrite the rlib other crates (the packer, the
-/// master, their doc-tests) were compiled against.
-pub fn export_target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace_root().join("target"))
-        .join("fmu-export")
+/// Where the FMUs' shared libraries come from.
+#[derive(Clone, Debug)]
+pub enum Libraries {
+    /// Built first (`cargo build --release` of their packages).
+    Build,
+    /// Where a release build of the workspace left them ([`release_library`]).
+    Released,
+    /// Built already, as cargo said ([`build_libraries`]).
+    Built(Vec<BuiltLibrary>),
 }
 
-/// Builds the release shared libraries of `fmus` with their C symbols exported, in
-/// [`export_target_dir`].
-pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(workspace_root())
-        .env("CARGO_TARGET_DIR", export_target_dir())
-        .args(["build", "--release", "--locked"]);
-    let mut features = Vec::new();
-    for fmu in fmus {
-        command.args(["-p", fmu.package]);
-        features.push(format!("{}/export", fmu.package));
-    }
-    command.args(["--features", &features.join(",")]);
-    let status = command.status()?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(PackError(format!(
-            "cargo build of the FMU libraries failed ({status})"
-        )))
-    }
+/// Where a release build of the workspace leaves the shared library `model_identifier`
+/// (cargo's target directory, asked of cargo).
+pub fn release_library(model_identifier: &str) -> Result<PathBuf, PackError> {
+    let target = cargo::Metadata::of_workspace()?.target_directory;
+    Ok(target.join("release").join(format!(
+        "{}{model_identifier}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    )))
 }
 
-/// The release shared library of `fmu`, as [`build_libraries`] leaves it.
-pub fn library_path(fmu: &FmuSpec) -> PathBuf {
-    export_target_dir()
-        .join("release")
-        .join(format!("lib{}.so", fmu.model_identifier))
+/// The shared library of each of `fmus`, from `libraries`.
+fn library_paths(fmus: &[FmuSpec], libraries: &Libraries) -> Result<Vec<PathBuf>, PackError> {
+    let built = match libraries {
+        Libraries::Build => {
+            let entries: Vec<&FmuEntry> = fmus.iter().map(|f| f.entry).collect();
+            build_libraries(&entries)?
+        }
+        Libraries::Built(built) => built.clone(),
+        Libraries::Released => {
+            return fmus
+                .iter()
+                .map(|f| release_library(f.model_identifier))
+                .collect();
+        }
+    };
+    fmus.iter()
+        .map(|f| {
+            built
+                .iter()
+                .find(|l| l.model_identifier == f.model_identifier)
+                .map(|l| l.path.clone())
+                .ok_or_else(|| {
+                    PackError(format!("no library was built for {}", f.model_identifier))
+                })
+        })
+        .collect()
 }
 
 /// Writes `<out_dir>/<modelIdentifier>.fmu` for every FMU, then the system as
@@ -225,22 +185,21 @@ pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
             )));
         }
     }
-    if options.build {
-        build_libraries(&fmus)?;
-    }
+    let libraries = library_paths(&fmus, &options.libraries)?;
     fs::create_dir_all(&options.out_dir)?;
     let committed = workspace_root().join("modelDescription");
     fs::create_dir_all(&committed)?;
     let mut written = Vec::new();
-    for fmu in &fmus {
+    for (fmu, library) in fmus.iter().zip(&libraries) {
         fs::write(
             committed.join(format!("{}.xml", fmu.model_identifier)),
             &fmu.model_description,
         )?;
-        let library = fs::read(library_path(fmu)).map_err(|e| {
+        let library = fs::read(library).map_err(|e| {
             PackError(format!(
-                "{}: {e} (build it with the packer, which enables the `export` feature)",
-                library_path(fmu).display()
+                "{}: {e} (build it with `cargo build --release -p {}`)",
+                library.display(),
+                fmu.entry.package
             ))
         })?;
         let mut binaries = vec![("linux64".to_owned(), library, "so")];
@@ -307,8 +266,8 @@ pub fn fmus_json() -> String {
         .map(|f| {
             format!(
                 "  {{\"model_identifier\": {}, \"name\": {}, \"package\": {}, \"role\": {}}}",
-                json_string(f.model_identifier),
-                json_string(f.name),
+                json_string(f.model_identifier()),
+                json_string(f.name()),
                 json_string(f.package),
                 json_string(f.role.as_str())
             )
@@ -325,14 +284,17 @@ pub fn package_test_fmu(
     out_dir: &Path,
     build: bool,
 ) -> Result<PathBuf, PackError> {
-    let linked = model(model_identifier)
+    let entry = contact_system::fmu(model_identifier)
         .ok_or_else(|| PackError(format!("no FMU of the registry is '{model_identifier}'")))?;
-    let fmu = FmuSpec::of(linked)?;
-    if build {
-        build_libraries(std::slice::from_ref(&fmu))?;
-    }
-    let library = fs::read(library_path(&fmu))
-        .map_err(|e| PackError(format!("{}: {e}", library_path(&fmu).display())))?;
+    let fmu = FmuSpec::of(entry)?;
+    let libraries = if build {
+        Libraries::Build
+    } else {
+        Libraries::Released
+    };
+    let library = &library_paths(std::slice::from_ref(&fmu), &libraries)?[0];
+    let library =
+        fs::read(library).map_err(|e| PackError(format!("{}: {e}", library.display())))?;
     fs::create_dir_all(out_dir)?;
     let path = out_dir.join(format!("{model_identifier}.fmu"));
     write_fmu(&path, &fmu, &[("linux64".to_owned(), library, "so")])?;
@@ -372,26 +334,28 @@ mod tests {
     use super::*;
     use contact_system::{FMUS, Role};
 
-    /// The generated table links every registry entry to the model it names: the same
-    /// modelIdentifier and modelName, and a declaration the generator accepts.
+    /// Every registry entry's model declares the modelIdentifier and modelName the entry
+    /// gives, and the generator accepts its declaration.
     #[test]
-    fn every_registry_entry_is_linked_to_its_model() {
-        assert_eq!(MODELS.len(), FMUS.len());
-        for (m, f) in MODELS.iter().zip(FMUS) {
-            assert_eq!(m.entry, f);
-            assert_eq!(m.info.model_identifier, f.model_identifier, "{}", f.model);
-            assert_eq!(m.info.model_name, f.name, "{}", f.model);
-            let spec = FmuSpec::of(m).unwrap();
-            assert_eq!(spec.package, f.package);
+    fn every_registry_entry_generates_its_model_description() {
+        for f in FMUS {
+            let spec = FmuSpec::of(f).unwrap();
+            assert_eq!(spec.model_identifier, f.model_identifier());
             assert!(
                 spec.model_description
-                    .contains(&format!("modelIdentifier=\"{}\"", f.model_identifier))
+                    .contains(&format!("modelIdentifier=\"{}\"", f.model_identifier()))
+            );
+            assert!(
+                spec.model_description
+                    .contains(&format!("modelName=\"{}\"", f.name()))
             );
         }
         // The fault FMU is registered as a test-only FMU and linked like the others.
-        let fault = model("fault").expect("the test-only fault FMU is in the registry");
-        assert_eq!(fault.entry.role, Role::TestOnly);
-        assert!(model("nonesuch").is_none());
+        assert_eq!(
+            contact_system::fmu("fault").map(|f| f.role),
+            Some(Role::TestOnly)
+        );
+        assert!(model("fault").is_some() && model("nonesuch").is_none());
     }
 
     /// dist/ gets the paper's FMUs only, and fmus.json lists exactly those.
@@ -405,9 +369,11 @@ mod tests {
         assert_eq!(packed, ["robot", "controller", "environment"]);
         let json = fmus_json();
         for f in FMUS {
-            let listed =
-                json.contains(&format!("\"model_identifier\": \"{}\"", f.model_identifier));
-            assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier);
+            let listed = json.contains(&format!(
+                "\"model_identifier\": \"{}\"",
+                f.model_identifier()
+            ));
+            assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier());
         }
         assert_eq!(json_string("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\"");
     }

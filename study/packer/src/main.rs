@@ -2,14 +2,14 @@
 //!
 //! Builds the release libraries and writes one `.fmu` per model into DIR (default `dist`).
 
-use fmu_packer::{ExtraBinary, PackOptions, package, workspace_root};
+use fmu_packer::{ExtraBinary, Libraries, PackOptions, package, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut options = PackOptions {
         out_dir: workspace_root().join("dist"),
-        build: true,
+        libraries: Libraries::Build,
         extra_binaries: Vec::new(),
     };
     let mut args = std::env::args().skip(1);
@@ -20,7 +20,7 @@ fn main() -> ExitCode {
                 .map(|d| options.out_dir = PathBuf::from(d))
                 .ok_or("--out needs a directory".to_owned()),
             "--no-build" => {
-                options.build = false;
+                options.libraries = Libraries::Released;
                 Ok(())
             }
             "--binary" => match args.next().map(|s| s.parse::<ExtraBinary>()) {

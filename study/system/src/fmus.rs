@@ -1,9 +1,13 @@
 //! The registry of the project's FMUs: the one list that the packer, the master, the Rust
 //! test suites and the Python tests read to know which FMUs there are.
 //!
-//! Adding an FMU is one entry here plus its crate (a workspace member, and a dependency of
-//! the crates that link the models: `study/packer/Cargo.toml`, which generates its table of
-//! linked models from this list at build time, see `study/packer/build.rs`).
+//! Adding an FMU is one entry here plus its crates: the model (an rlib, a dependency of
+//! this crate, which links it here) and its shared library (a cdylib named by the
+//! modelIdentifier that exports the model, `fmi_export::export_fmu!`), both workspace
+//! members. The packer reads the entry's package to build the library; a test checks the
+//! entry against cargo's view of the workspace (study/packer/src/cargo.rs).
+
+use fmi_export::{LinkedModel, Model};
 
 /// What an FMU is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,17 +29,14 @@ impl Role {
 }
 
 /// One FMU the project builds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug)]
 pub struct FmuEntry {
-    /// Its modelName (a test checks it against the model's own `ModelInfo`).
-    pub name: &'static str,
-    /// Its modelIdentifier: the name of its `.fmu` and of its shared library.
-    pub model_identifier: &'static str,
-    /// The cargo package that builds it.
+    /// The cargo package of its shared library: a cdylib whose library is named by the
+    /// modelIdentifier and exports [`FmuEntry::model`].
     pub package: &'static str,
-    /// The Rust path of the type implementing `fmi_export::Model` (`<lib>::<Type>`), from
-    /// which the packer's build script generates the table of linked models.
-    pub model: &'static str,
+    /// The model, linked: its `ModelInfo` (modelIdentifier, modelName), declaration and
+    /// checks.
+    pub model: LinkedModel,
     pub role: Role,
     /// Parameters that make the FMU fail on purpose (the fault FMU's `fault.kind`): the
     /// call-sequence fuzzer leaves them at their start values, since no model of FMI 2.0
@@ -44,6 +45,29 @@ pub struct FmuEntry {
 }
 
 impl FmuEntry {
+    const fn of<M: Model>(
+        package: &'static str,
+        role: Role,
+        failure_switches: &'static [&'static str],
+    ) -> FmuEntry {
+        FmuEntry {
+            package,
+            model: LinkedModel::of::<M>(),
+            role,
+            failure_switches,
+        }
+    }
+
+    /// Its modelIdentifier: the name of its `.fmu` and of its shared library.
+    pub const fn model_identifier(&self) -> &'static str {
+        self.model.info.model_identifier
+    }
+
+    /// Its modelName.
+    pub const fn name(&self) -> &'static str {
+        self.model.info.model_name
+    }
+
     pub fn is_paper(&self) -> bool {
         self.role == Role::Paper
     }
@@ -51,39 +75,11 @@ impl FmuEntry {
 
 /// Every FMU of the project, the paper's first (in the packer's build order), then the
 /// test-only ones.
-pub const FMUS: &[FmuEntry] = &[
-    FmuEntry {
-        name: "Two-link robot arm with passive compliant tool",
-        model_identifier: "robot",
-        package: "fmu-robot",
-        model: "robot::Robot",
-        role: Role::Paper,
-        failure_switches: &[],
-    },
-    FmuEntry {
-        name: "Hybrid force/position controller",
-        model_identifier: "controller",
-        package: "fmu-controller",
-        model: "controller::Controller",
-        role: Role::Paper,
-        failure_switches: &[],
-    },
-    FmuEntry {
-        name: "Contact environment",
-        model_identifier: "environment",
-        package: "fmu-environment",
-        model: "environment::Environment",
-        role: Role::Paper,
-        failure_switches: &[],
-    },
-    FmuEntry {
-        name: "Fault injection (test only)",
-        model_identifier: "fault",
-        package: "fmu-fault",
-        model: "fault::Fault",
-        role: Role::TestOnly,
-        failure_switches: &["fault.kind"],
-    },
+pub static FMUS: &[FmuEntry] = &[
+    FmuEntry::of::<fmu_robot::Robot>("fmu-robot-export", Role::Paper, &[]),
+    FmuEntry::of::<fmu_controller::Controller>("fmu-controller-export", Role::Paper, &[]),
+    FmuEntry::of::<fmu_environment::Environment>("fmu-environment-export", Role::Paper, &[]),
+    FmuEntry::of::<fmu_fault::Fault>("fmu-fault-export", Role::TestOnly, &["fault.kind"]),
 ];
 
 /// The paper's FMUs, in registry order.
@@ -93,7 +89,8 @@ pub fn paper_fmus() -> impl Iterator<Item = &'static FmuEntry> {
 
 /// The FMU whose modelIdentifier is `model_identifier`.
 pub fn fmu(model_identifier: &str) -> Option<&'static FmuEntry> {
-    FMUS.iter().find(|f| f.model_identifier == model_identifier)
+    FMUS.iter()
+        .find(|f| f.model_identifier() == model_identifier)
 }
 
 #[cfg(test)]
@@ -103,7 +100,7 @@ mod tests {
 
     #[test]
     fn identifiers_and_packages_are_unique_and_every_component_is_a_paper_fmu() {
-        let ids: BTreeSet<&str> = FMUS.iter().map(|f| f.model_identifier).collect();
+        let ids: BTreeSet<&str> = FMUS.iter().map(|f| f.model_identifier()).collect();
         let packages: BTreeSet<&str> = FMUS.iter().map(|f| f.package).collect();
         assert_eq!(ids.len(), FMUS.len());
         assert_eq!(packages.len(), FMUS.len());
@@ -118,19 +115,18 @@ mod tests {
             .iter()
             .map(|c| c.model_identifier)
             .collect();
-        let paper: BTreeSet<&str> = paper_fmus().map(|f| f.model_identifier).collect();
+        let paper: BTreeSet<&str> = paper_fmus().map(|f| f.model_identifier()).collect();
         assert_eq!(components, paper);
     }
 
+    /// Each entry's model is the one its modelIdentifier names, and the lookup finds it.
     #[test]
-    fn model_paths_name_a_type_of_a_crate() {
+    fn entries_are_found_by_their_model_identifier() {
         for f in FMUS {
-            let (lib, ty) = f.model.split_once("::").expect("<lib>::<Type>");
-            assert!(
-                !lib.is_empty() && ty.starts_with(char::is_uppercase),
-                "{}",
-                f.model
-            );
+            assert!(std::ptr::eq(fmu(f.model_identifier()).unwrap(), f));
+            assert!(!f.name().is_empty());
         }
+        assert_eq!(fmu("fault").map(|f| f.role), Some(Role::TestOnly));
+        assert!(fmu("nonesuch").is_none());
     }
 }

@@ -8,6 +8,7 @@
 mod fmus;
 mod scenarios;
 
+use fmu_interface::{normal_law, torque_model};
 use ssp_format::Connection;
 
 pub use fmus::{FMUS, FmuEntry, Role, fmu, paper_fmus};
@@ -59,37 +60,32 @@ pub static SIGNALS: &[Connection] = &[
     wire("controller", "tau2", "robot", "tau2"),
 ];
 
-/// The interface models of MODEL.md §11 (same names on both sides): a master that
-/// leaves these out runs the FMUs with held inputs.
-pub static INTERFACE_MODELS: &[Connection] = &[
-    model("environment", "law.valid"),
-    model("environment", "law.x"),
-    model("environment", "law.c0"),
-    model("environment", "law.k"),
-    model("environment", "law.d"),
-    model("environment", "law.offset"),
-    model("environment", "law.offsetRate"),
-    model("environment", "law.offsetGated"),
-    model("environment", "law.mu"),
-    model("environment", "law.vEps"),
-    model("controller", "torqueModel.valid"),
-    model("controller", "tau1.c0"),
-    model("controller", "dtau1.dq1"),
-    model("controller", "dtau1.dq2"),
-    model("controller", "dtau1.dqd1"),
-    model("controller", "dtau1.dqd2"),
-    model("controller", "dtau1.dfx"),
-    model("controller", "dtau1.dfy"),
-    model("controller", "dtau1.dt"),
-    model("controller", "tau2.c0"),
-    model("controller", "dtau2.dq1"),
-    model("controller", "dtau2.dq2"),
-    model("controller", "dtau2.dqd1"),
-    model("controller", "dtau2.dqd2"),
-    model("controller", "dtau2.dfx"),
-    model("controller", "dtau2.dfy"),
-    model("controller", "dtau2.dt"),
-];
+/// The interface models of MODEL.md §11, from the models' port tables (same names on both
+/// sides): the environment's normal law, then the controller's torque model, each to the
+/// robot. A master that leaves these out runs the FMUs with held inputs.
+pub static INTERFACE_MODELS: &[Connection] = &interface_models();
+
+const INTERFACE_PORTS: usize = normal_law::PORTS.len() + torque_model::PORTS.len();
+
+const fn interface_models() -> [Connection; INTERFACE_PORTS] {
+    let mut out = [const { wire("", "", "", "") }; INTERFACE_PORTS];
+    let mut i = 0;
+    while i < INTERFACE_PORTS {
+        let connection = if i < normal_law::PORTS.len() {
+            model("environment", normal_law::PORTS[i])
+        } else {
+            model(
+                "controller",
+                torque_model::PORTS[i - normal_law::PORTS.len()],
+            )
+        };
+        // `mem::replace`, not an assignment: a const fn cannot drop the placeholder (nothing
+        // to drop: its names are borrowed), so it is forgotten.
+        std::mem::forget(std::mem::replace(&mut out[i], connection));
+        i += 1;
+    }
+    out
+}
 
 /// Every connection of the paper's system: [`SIGNALS`], then [`INTERFACE_MODELS`].
 pub fn connections() -> impl Iterator<Item = &'static Connection> + Clone {

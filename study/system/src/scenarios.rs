@@ -1,8 +1,12 @@
 //! The paper's scenarios (MODEL.md §7), each built from named blocks: the wall law, the
 //! disturbance, the gain set and the tool. A scenario's parameter settings are derived from
-//! its blocks, so each fact (the tool kind above all) is stated once.
+//! its blocks, so each fact (the tool kind above all) is stated once; the gains, the tool
+//! kinds, the wall laws and the disturbance's gating are the models' own types.
 
-use fmi_values::Value;
+pub use contact_physics::controller::Gains;
+use contact_physics::environment::{DisturbanceGating, WallModel};
+pub use contact_physics::plant::ToolKind;
+use fmi_values::{Choice, Value};
 
 /// One parameter assignment of a scenario.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,7 +51,7 @@ pub enum Family {
 /// The wall law of the environment (MODEL.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Wall {
-    /// Kelvin-Voigt spring-damper wall (`wall.model` 2).
+    /// Kelvin-Voigt spring-damper wall ([`WallModel::KelvinVoigt`]).
     KelvinVoigt { k: f64, d: f64 },
 }
 
@@ -75,35 +79,7 @@ pub struct Disturbance {
     pub b: f64,
     pub t: f64,
     pub phi: f64,
-    pub gating: i32,
-}
-
-/// The controller's gains (MODEL.md §5).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gains {
-    pub k_tp: f64,
-    pub k_tv: f64,
-    pub k_np: f64,
-    pub k_nv: f64,
-}
-
-/// The kind of the robot's passive tool: the robot's `tool.kind` parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ToolKind {
-    Rigid,
-    Spring,
-    SpringDamper,
-}
-
-impl ToolKind {
-    /// The value of `tool.kind`: 0 rigid, 1 spring, 2 spring-damper.
-    pub const fn code(self) -> i32 {
-        match self {
-            ToolKind::Rigid => 0,
-            ToolKind::Spring => 1,
-            ToolKind::SpringDamper => 2,
-        }
-    }
+    pub gating: DisturbanceGating,
 }
 
 /// The robot's passive tool (MODEL.md §2.3).
@@ -189,7 +165,7 @@ impl<'a> IntoIterator for &'a Settings {
 impl Scenario {
     /// The value of the robot's `tool.kind` in this scenario.
     pub const fn tool_kind(&self) -> i32 {
-        self.tool.kind().code()
+        self.tool.kind() as i32
     }
 
     /// The parameter settings the scenario's blocks make, in the order the parameter sets
@@ -201,7 +177,11 @@ impl Scenario {
         };
         match self.wall {
             Wall::KelvinVoigt { k, d } => {
-                s.push(integer("environment", "wall.model", 2));
+                s.push(integer(
+                    "environment",
+                    "wall.model",
+                    WallModel::KelvinVoigt.value(),
+                ));
                 s.push(real("environment", "wall.k", k));
                 s.push(real("environment", "wall.d", d));
             }
@@ -216,7 +196,11 @@ impl Scenario {
                 s.push(real("environment", "disturbance.B", d.b));
                 s.push(real("environment", "disturbance.T", d.t));
                 s.push(real("environment", "disturbance.phi", d.phi));
-                s.push(integer("environment", "disturbance.gating", d.gating));
+                s.push(integer(
+                    "environment",
+                    "disturbance.gating",
+                    d.gating.value(),
+                ));
             }
         }
         let g = self.gains;
@@ -255,23 +239,7 @@ const DISTURBANCE: Disturbance = Disturbance {
     b: 50.0,
     t: 22.0,
     phi: 0.0,
-    gating: 0,
-};
-
-/// The fixed gains (both families' reproduction).
-const FIXED_GAINS: Gains = Gains {
-    k_tp: 1e3,
-    k_tv: 1e2,
-    k_np: 1e7,
-    k_nv: 1e3,
-};
-
-/// The gains the paper publishes for the variable family.
-const PUBLISHED_VARIABLE_GAINS: Gains = Gains {
-    k_tp: 1e3,
-    k_tv: 1e2,
-    k_np: 1e1,
-    k_nv: 1e-2,
+    gating: DisturbanceGating::Contact,
 };
 
 const fn fixed(name: &'static str, tool: Tool) -> Scenario {
@@ -282,7 +250,7 @@ const fn fixed(name: &'static str, tool: Tool) -> Scenario {
         wall: KELVIN_VOIGT,
         wall_position: PAPER_WALL_POSITION,
         disturbance: None,
-        gains: FIXED_GAINS,
+        gains: Gains::FIXED,
         tool,
     }
 }
@@ -308,35 +276,40 @@ pub const SCENARIOS: &[Scenario] = &[
         "fixed-spring-damper",
         Tool::SpringDamper { k: 1e3, d: 75.0 },
     ),
-    variable("variable-rigid", Family::Variable, FIXED_GAINS, Tool::Rigid),
+    variable(
+        "variable-rigid",
+        Family::Variable,
+        Gains::FIXED,
+        Tool::Rigid,
+    ),
     variable(
         "variable-spring",
         Family::Variable,
-        FIXED_GAINS,
+        Gains::FIXED,
         Tool::Spring { k: 1e4 },
     ),
     variable(
         "variable-spring-damper",
         Family::Variable,
-        FIXED_GAINS,
+        Gains::FIXED,
         Tool::SpringDamper { k: 1e4, d: 1e3 },
     ),
     variable(
         "variable-published-gains-rigid",
         Family::VariablePublishedGains,
-        PUBLISHED_VARIABLE_GAINS,
+        Gains::PUBLISHED_VARIABLE,
         Tool::Rigid,
     ),
     variable(
         "variable-published-gains-spring",
         Family::VariablePublishedGains,
-        PUBLISHED_VARIABLE_GAINS,
+        Gains::PUBLISHED_VARIABLE,
         Tool::Spring { k: 1e4 },
     ),
     variable(
         "variable-published-gains-spring-damper",
         Family::VariablePublishedGains,
-        PUBLISHED_VARIABLE_GAINS,
+        Gains::PUBLISHED_VARIABLE,
         Tool::SpringDamper { k: 1e4, d: 1e3 },
     ),
 ];
@@ -386,11 +359,8 @@ mod tests {
                 .filter(|x| x.component == "robot" && x.name == "tool.kind")
                 .collect();
             assert_eq!(set.len(), 1, "{}", s.name);
-            assert_eq!(set[0].value, Value::Integer(s.tool.kind().code()));
+            assert_eq!(set[0].value, Value::Integer(s.tool.kind().value()));
+            assert_eq!(s.tool_kind(), s.tool.kind().value());
         }
-        assert_eq!(
-            [ToolKind::Rigid, ToolKind::Spring, ToolKind::SpringDamper].map(ToolKind::code),
-            [0, 1, 2]
-        );
     }
 }

@@ -11,7 +11,7 @@
 //! | 1 | the model refuses the step | `fmi2DoStep` returns `fmi2Discard`, step failed state |
 //! | 2 | the model panics inside the step | `fmi2DoStep` returns `fmi2Error`, error state |
 //! | 3 | computing the outputs at or after `fault.time` panics | `fmi2GetReal` returns `fmi2Error` |
-#![deny(unsafe_op_in_unsafe_fn)]
+#![forbid(unsafe_code)]
 
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
@@ -61,6 +61,7 @@ impl Model for Fault {
         default_stop_time: 1.0,
         default_step_size: 1e-5,
         can_interpolate_inputs: false,
+        producer: fmi_export::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<Variable> {
@@ -116,6 +117,3 @@ impl Model for Fault {
         include_str!("equations.html")
     }
 }
-
-#[cfg(feature = "export")]
-fmi_export::export_fmu!(Fault);

@@ -25,7 +25,7 @@ pub use fmu_tests::target_dir;
 /// `dist/`, with the paper's packaged FMUs in it, or a panic that says how to make them.
 pub fn dist() -> PathBuf {
     let dir = workspace_root().join("dist");
-    for id in contact_system::paper_fmus().map(|f| f.model_identifier) {
+    for id in contact_system::paper_fmus().map(|f| f.model_identifier()) {
         let _ = fmu_tests::fmu_file(id);
     }
     dir

@@ -20,17 +20,17 @@ fn outputs(vars: Vec<Variable>) -> Vec<&'static str> {
 pub fn columns() -> Vec<(&'static str, &'static str)> {
     let mut all = Vec::new();
     all.extend(
-        outputs(robot::variables())
+        outputs(fmu_robot::variables())
             .into_iter()
             .map(|n| ("robot", n)),
     );
     all.extend(
-        outputs(environment::variables())
+        outputs(fmu_environment::variables())
             .into_iter()
             .map(|n| ("environment", n)),
     );
     all.extend(
-        outputs(controller::variables())
+        outputs(fmu_controller::variables())
             .into_iter()
             .map(|n| ("controller", n)),
     );
