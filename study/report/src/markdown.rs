@@ -414,7 +414,8 @@ fn family_section(o: &mut String, fd: &FamilyData) {
     }
 }
 
-pub(super) fn capitalize(s: &str) -> String {
+/// `s` with its first letter upper case (a title or a sentence made from a lower-case name).
+pub(crate) fn capitalize(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
         Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),

@@ -6,8 +6,9 @@
 //! use; no sentence says what the numbers do not.
 
 use super::summary::{Level, levels, median, paired};
-use super::text::{SAME_BAND, capitalize, no_effect, num};
+use super::text::{SAME_BAND, no_effect, num};
 use super::{Status, Study, TOOLS};
+use crate::markdown::capitalize;
 use std::fmt::Write;
 
 /// The metric the claim is judged on first, and the ones the paper also names.

@@ -5,6 +5,7 @@
 
 use super::summary::{Level, levels, median, paired};
 use super::{FIGURE_METRICS, Status, Study, Sweep, TOOLS};
+use crate::markdown::capitalize;
 use std::fmt::Write;
 
 /// A compliant tool's metric within ±10 % of the rigid tool's counts as "no difference";
@@ -303,14 +304,6 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
         if let Some((name, title)) = figures.iter().find(|(n, _)| *n == file) {
             let _ = writeln!(out, "![{title}](figures/{name})\n");
         }
-    }
-}
-
-pub(super) fn capitalize(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(first) => first.to_uppercase().chain(c).collect(),
-        None => String::new(),
     }
 }
 
