@@ -288,3 +288,37 @@ pub fn rows_json(rows: &[Row]) -> String {
     out.push_str("  ]");
     out
 }
+
+pub(crate) fn row(
+    section: &'static str,
+    name: impl Into<String>,
+    unit: &'static str,
+    stats: Stats,
+    budget: Option<Budget>,
+    note: impl Into<String>,
+) -> Row {
+    let row = Row {
+        section,
+        name: name.into(),
+        unit,
+        stats,
+        budget,
+        note: note.into(),
+    };
+    eprintln!(
+        "  {:<64} {:>10} {:<8} (min {})",
+        row.name,
+        num(row.stats.median),
+        row.unit,
+        num(row.stats.min)
+    );
+    row
+}
+
+/// Asserts inside a timed loop without branching per call: `bad` collects failures.
+pub(crate) fn all_ok(bad: bool, what: &str) {
+    assert!(
+        !bad,
+        "{what}: a call in the timed loop did not return fmi2OK"
+    );
+}

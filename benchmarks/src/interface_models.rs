@@ -9,8 +9,8 @@
 //! with every input held and the contact events located, at three tolerances, with its
 //! rejected steps, rollbacks and fmi2DoStep calls and the error of its contact onset.
 
-use crate::harness::{Row, Stats, timed};
-use crate::{Config, Res, row};
+use crate::harness::{Row, Stats, row, timed};
+use crate::{Config, Res};
 use contact_system::{Scenario, scenario};
 use cosim_engine::run::{RunOptions, System};
 use cosim_engine::step_control::{Event, StepControl};
