@@ -171,17 +171,7 @@ fmi_export::declare_variables! {
 }
 
 /// The torque model the controller publishes (MODEL.md §11.2).
-const TORQUE_MODEL: torque_model::Variables = torque_model::Variables {
-    valid: TORQUE_MODEL_VALID,
-    rows: [
-        [
-            TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
-        ],
-        [
-            TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
-        ],
-    ],
-};
+const TORQUE_MODEL: torque_model::Variables = fmu_interface::torque_model_variables!();
 
 /// The controller's model of the arm (MODEL.md §10, the `model.` parameters).
 const ARM: arm::Variables = arm::Variables {

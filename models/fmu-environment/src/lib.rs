@@ -107,18 +107,7 @@ fmi_export::declare_variables! {
 }
 
 /// The normal law the environment publishes (MODEL.md §11.1).
-const LAW: normal_law::Variables = normal_law::Variables {
-    valid: LAW_VALID,
-    x: LAW_X,
-    c0: LAW_C0,
-    k: LAW_K,
-    d: LAW_D,
-    offset: LAW_OFFSET,
-    offset_rate: LAW_OFFSET_RATE,
-    offset_gated: LAW_OFFSET_GATED,
-    mu: LAW_MU,
-    v_eps: LAW_V_EPS,
-};
+const LAW: normal_law::Variables = fmu_interface::normal_law_variables!();
 
 /// The environment model: its parameters, checked once (by the layer, against the
 /// declaration); it has no state of its own.

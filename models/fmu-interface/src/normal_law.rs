@@ -23,6 +23,27 @@ pub const FRICTION: [&str; 2] = [MU, V_EPS];
 /// study's connections.
 pub const PORTS: [&str; 10] = crate::concat(&[&NORMAL, &FRICTION]);
 
+/// The [`Variables`] of an FMU that declares the ports with `declare_variables!` under the
+/// handle names `LAW_VALID`, `LAW_X`, ... (the port's name in upper snake case): both FMUs of
+/// the law do, and their tests check each handle against [`PORTS`].
+#[macro_export]
+macro_rules! normal_law_variables {
+    () => {
+        $crate::normal_law::Variables {
+            valid: LAW_VALID,
+            x: LAW_X,
+            c0: LAW_C0,
+            k: LAW_K,
+            d: LAW_D,
+            offset: LAW_OFFSET,
+            offset_rate: LAW_OFFSET_RATE,
+            offset_gated: LAW_OFFSET_GATED,
+            mu: LAW_MU,
+            v_eps: LAW_V_EPS,
+        }
+    };
+}
+
 /// Where one FMU's values hold the law's ports.
 #[derive(Clone, Copy, Debug)]
 pub struct Variables {

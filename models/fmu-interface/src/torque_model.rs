@@ -33,6 +33,29 @@ pub const ROWS: [[&str; 8]; 2] = [
 /// study's connections.
 pub const PORTS: [&str; 17] = crate::concat(&[&[VALID], &ROWS[0], &ROWS[1]]);
 
+/// The [`Variables`] of an FMU that declares the ports with `declare_variables!` under the
+/// handle names `TORQUE_MODEL_VALID`, `TAU1_C0`, `DTAU1_DQ1`, ... (the port's name in upper
+/// snake case): both FMUs of the model do, and their tests check each handle against
+/// [`PORTS`].
+#[macro_export]
+macro_rules! torque_model_variables {
+    () => {
+        $crate::torque_model::Variables {
+            valid: TORQUE_MODEL_VALID,
+            rows: [
+                [
+                    TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY,
+                    DTAU1_DT,
+                ],
+                [
+                    TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY,
+                    DTAU2_DT,
+                ],
+            ],
+        }
+    };
+}
+
 /// Where one FMU's values hold the model's ports.
 #[derive(Clone, Copy, Debug)]
 pub struct Variables {

@@ -341,29 +341,8 @@ fn inputs_of(v: &Values) -> PlantInputs {
 }
 
 /// The interface models the robot reads (MODEL.md §11).
-const LAW: normal_law::Variables = normal_law::Variables {
-    valid: LAW_VALID,
-    x: LAW_X,
-    c0: LAW_C0,
-    k: LAW_K,
-    d: LAW_D,
-    offset: LAW_OFFSET,
-    offset_rate: LAW_OFFSET_RATE,
-    offset_gated: LAW_OFFSET_GATED,
-    mu: LAW_MU,
-    v_eps: LAW_V_EPS,
-};
-const TORQUE_MODEL: torque_model::Variables = torque_model::Variables {
-    valid: TORQUE_MODEL_VALID,
-    rows: [
-        [
-            TAU1_C0, DTAU1_DQ1, DTAU1_DQ2, DTAU1_DQD1, DTAU1_DQD2, DTAU1_DFX, DTAU1_DFY, DTAU1_DT,
-        ],
-        [
-            TAU2_C0, DTAU2_DQ1, DTAU2_DQ2, DTAU2_DQD1, DTAU2_DQD2, DTAU2_DFX, DTAU2_DFY, DTAU2_DT,
-        ],
-    ],
-};
+const LAW: normal_law::Variables = fmu_interface::normal_law_variables!();
+const TORQUE_MODEL: torque_model::Variables = fmu_interface::torque_model_variables!();
 
 /// The arm's parameters (MODEL.md §10).
 const ARM: arm::Variables = arm::Variables {
