@@ -170,7 +170,7 @@ fn main() -> ExitCode {
         dist: root.join("dist"),
         root: root.clone(),
     };
-    if let Err(e) = cosim::paper::ensure_fmus(&cfg.dist) {
+    if let Err(e) = cosim::paper::ensure_fmus(&cfg.dist, env!("CARGO_PKG_NAME")) {
         eprintln!("benchmarks: {e}");
         return ExitCode::FAILURE;
     }

@@ -738,7 +738,9 @@ fn master_run(
 ) -> Counts {
     static FRESH: std::sync::Once = std::sync::Once::new();
     let dist = fmu_packer::workspace_root().join("dist");
-    FRESH.call_once(|| cosim::paper::ensure_fmus(&dist).expect("FMUs in dist/"));
+    FRESH.call_once(|| {
+        cosim::paper::ensure_fmus(&dist, env!("CARGO_PKG_NAME")).expect("FMUs in dist/")
+    });
     let mut system = System::load(&cosim::paper::system(&dist)).expect("load");
     let assignments = cosim::paper::scenario_assignments(sc);
     let h = COMMUNICATION_STEP;

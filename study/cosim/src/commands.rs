@@ -79,7 +79,7 @@ fn fmus_ready(o: &Options) -> Result<(), MasterError> {
     if o.fmu_dir_given {
         Ok(())
     } else {
-        paper::ensure_fmus(&o.fmu_dir)
+        paper::ensure_fmus(&o.fmu_dir, env!("CARGO_PKG_NAME"))
     }
 }
 

@@ -3,7 +3,7 @@
 
 use contact_physics::environment::WallModel;
 use contact_report::{ReferenceRunner, ReferenceWall, Table};
-use contact_system::{COMPONENTS, FmuEntry, INTERFACE_MODELS, SIGNALS, Scenario};
+use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::run::{RunOptions, RunSummary};
 use cosim_engine::ssp::{
@@ -12,7 +12,6 @@ use cosim_engine::ssp::{
 };
 use cosim_engine::system::{Assignment, ParamValue, SystemSpec};
 use fmi_values::{Choice, Value};
-use fmu_packer::BuiltLibrary;
 use fmu_packer::ssp::SSP_FILE;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
@@ -27,44 +26,63 @@ fn modified(path: &Path) -> Option<SystemTime> {
     std::fs::metadata(path).and_then(|m| m.modified()).ok()
 }
 
-/// Whether the packaged FMUs in `fmu_dir` are missing or older than what they are made of:
-/// each `.fmu` than its library as cargo just left it (`libraries`, which cargo rebuilt if
-/// any source of the generic layer or the models changed), and every `.fmu` and the SSP than
-/// this program, whose code (the registry, the scenarios, the packer) writes the archives.
-/// The files are the registry's paper FMUs and the SSP.
-pub fn fmus_stale(fmu_dir: &Path, libraries: &[BuiltLibrary]) -> bool {
-    let program = std::env::current_exe().ok().and_then(|p| modified(&p));
-    let Some(program) = program else {
-        return true;
+/// The newest time a file under `dir` was modified.
+fn newest_file(dir: &Path, newest: &mut SystemTime) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
     };
-    let packaged = |file: &str| modified(&fmu_dir.join(file));
-    let fmus_fresh = contact_system::paper_fmus().all(|f| {
-        let built = libraries
-            .iter()
-            .find(|l| l.model_identifier == f.model_identifier());
-        match (built, packaged(&format!("{}.fmu", f.model_identifier()))) {
-            (Some(library), Some(fmu)) => {
-                library.fresh && modified(&library.path).is_some_and(|l| l <= fmu) && program <= fmu
-            }
-            _ => false,
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            newest_file(&path, newest);
+        } else if let Some(time) = modified(&path) {
+            *newest = (*newest).max(time);
         }
-    });
-    !(fmus_fresh && packaged(SSP_FILE).is_some_and(|ssp| program <= ssp))
+    }
 }
 
-/// Builds the paper FMUs' libraries (cargo decides what is out of date) and packages them
-/// into `fmu_dir` when [`fmus_stale`] says so.
-pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
-    let paper: Vec<&FmuEntry> = contact_system::paper_fmus().collect();
-    let libraries = fmu_packer::build_libraries(&paper)
-        .map_err(|e| MasterError(format!("building the FMU libraries failed: {e}")))?;
-    if !fmus_stale(fmu_dir, &libraries) {
+/// Whether the packaged FMUs in `fmu_dir` (the registry's paper FMUs and the SSP) are
+/// missing or older than what they are made of: the sources of every workspace crate
+/// their libraries are built from (which cargo says: the libraries' packages and their
+/// dependencies), `Cargo.lock`, and this program, whose code (the registry, the scenarios,
+/// the packer) writes the archives.
+pub fn fmus_stale(fmu_dir: &Path) -> Result<bool, MasterError> {
+    let paper: Vec<&str> = contact_system::paper_fmus().map(|f| f.package).collect();
+    let metadata = fmu_packer::cargo::Metadata::with_dependencies()
+        .map_err(|e| MasterError(format!("asking cargo what the FMUs are built from: {e}")))?;
+    let sources = metadata
+        .member_sources(&paper)
+        .map_err(|e| MasterError(format!("what the FMUs are built from: {e}")))?;
+    let mut newest = SystemTime::UNIX_EPOCH;
+    for dir in &sources {
+        newest_file(dir, &mut newest);
+    }
+    let program = std::env::current_exe().ok().and_then(|p| modified(&p));
+    let lock = modified(&metadata.workspace_root.join("Cargo.lock"));
+    for time in [program, lock].into_iter().flatten() {
+        newest = newest.max(time);
+    }
+    let files = contact_system::paper_fmus()
+        .map(|f| format!("{}.fmu", f.model_identifier()))
+        .chain([SSP_FILE.to_owned()]);
+    Ok(files
+        .map(|f| modified(&fmu_dir.join(f)))
+        .any(|built| built.is_none_or(|built| built < newest)))
+}
+
+/// Builds and packages the paper's FMUs into `fmu_dir` when [`fmus_stale`] says so, the
+/// libraries beside `beside`, the cargo package of the running program, so that cargo
+/// reuses the rlibs its build left ([`fmu_packer::build_libraries`]).
+pub fn ensure_fmus(fmu_dir: &Path, beside: &'static str) -> Result<(), MasterError> {
+    if !fmus_stale(fmu_dir)? {
         return Ok(());
     }
-    eprintln!("packaging the FMUs into {}", fmu_dir.display());
+    eprintln!("building and packaging the FMUs into {}", fmu_dir.display());
     fmu_packer::package(&fmu_packer::PackOptions {
         out_dir: fmu_dir.to_path_buf(),
-        libraries: fmu_packer::Libraries::Built(libraries),
+        libraries: fmu_packer::Libraries::Build {
+            beside: Some(beside),
+        },
         extra_binaries: Vec::new(),
     })
     .map(|_| ())

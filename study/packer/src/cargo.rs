@@ -68,11 +68,22 @@ fn cargo() -> Command {
 }
 
 /// Builds the release shared libraries of `fmus` in the workspace's target directory and
-/// says where each is. Cargo's own messages go to stderr as usual.
-pub fn build_libraries(fmus: &[&FmuEntry]) -> Result<Vec<BuiltLibrary>, PackError> {
+/// says where each is. `beside` is the cargo package of the running program, if any: built
+/// in the same invocation (it is up to date, so nothing happens to it), it makes cargo
+/// resolve the features of the libraries' dependencies as it did for that program, so the
+/// rlibs that program's build left are reused instead of compiled again with other
+/// features. Cargo's own messages go to stderr as usual.
+pub fn build_libraries(
+    fmus: &[&FmuEntry],
+    beside: Option<&str>,
+) -> Result<Vec<BuiltLibrary>, PackError> {
     let builds: Vec<LibraryBuild> = fmus.iter().map(|f| library_build(f)).collect();
+    let mut args = cargo_build_args(&builds);
+    if let Some(package) = beside {
+        args.extend(["-p".to_owned(), package.to_owned()]);
+    }
     let mut child = cargo()
-        .args(cargo_build_args(&builds))
+        .args(args)
         .arg("--message-format=json-render-diagnostics")
         .stdout(Stdio::piped())
         .spawn()
@@ -142,18 +153,49 @@ fn built_library(line: &str, builds: &[LibraryBuild]) -> Option<BuiltLibrary> {
     })
 }
 
-/// The workspace as `cargo metadata --format-version 1 --no-deps` describes it, as far as
-/// the project reads it.
+/// The workspace as `cargo metadata --format-version 1` describes it, as far as the project
+/// reads it.
 #[derive(Clone, Debug, Deserialize)]
 pub struct Metadata {
-    /// The workspace's packages (with `--no-deps`, its members).
+    /// The workspace's packages (with `--no-deps`, its members; else every package).
     pub packages: Vec<Package>,
+    #[serde(default)]
+    pub workspace_members: Vec<String>,
+    /// The resolved dependency graph (absent with `--no-deps`).
+    #[serde(default)]
+    pub resolve: Option<Resolve>,
     pub workspace_root: PathBuf,
     pub target_directory: PathBuf,
 }
 
 #[derive(Clone, Debug, Deserialize)]
+pub struct Resolve {
+    pub nodes: Vec<Node>,
+}
+
+/// A package of the resolved graph and what it depends on.
+#[derive(Clone, Debug, Deserialize)]
+pub struct Node {
+    pub id: String,
+    pub deps: Vec<NodeDep>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct NodeDep {
+    pub pkg: String,
+    pub dep_kinds: Vec<DepKind>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+pub struct DepKind {
+    /// None: a normal dependency; `dev` or `build`.
+    pub kind: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
 pub struct Package {
+    #[serde(default)]
+    pub id: String,
     pub name: String,
     pub manifest_path: PathBuf,
     pub targets: Vec<Target>,
@@ -181,10 +223,20 @@ impl Metadata {
         serde_json::from_str(json).map_err(|e| PackError(format!("cargo metadata's output: {e}")))
     }
 
-    /// Asks cargo about the workspace.
+    /// Asks cargo about the workspace's members.
     pub fn of_workspace() -> Result<Metadata, PackError> {
+        Metadata::ask(&["--no-deps"])
+    }
+
+    /// Asks cargo about the workspace with its resolved dependency graph.
+    pub fn with_dependencies() -> Result<Metadata, PackError> {
+        Metadata::ask(&[])
+    }
+
+    fn ask(options: &[&str]) -> Result<Metadata, PackError> {
         let output = cargo()
-            .args(["metadata", "--format-version", "1", "--no-deps", "--locked"])
+            .args(["metadata", "--format-version", "1", "--locked"])
+            .args(options)
             .stderr(Stdio::inherit())
             .output()
             .map_err(|e| PackError(format!("cannot run cargo metadata: {e}")))?;
@@ -195,6 +247,47 @@ impl Metadata {
             )));
         }
         Metadata::parse(&String::from_utf8_lossy(&output.stdout))
+    }
+
+    /// The folders of the workspace members that `packages` are built from: they and their
+    /// normal and build dependencies, transitively (from the resolved graph).
+    pub fn member_sources(&self, packages: &[&str]) -> Result<Vec<PathBuf>, PackError> {
+        let resolve = self
+            .resolve
+            .as_ref()
+            .ok_or_else(|| PackError("cargo metadata gave no dependency graph".to_owned()))?;
+        let mut todo: Vec<&str> = Vec::new();
+        for name in packages {
+            let package = self
+                .packages
+                .iter()
+                .find(|p| p.name == *name && self.workspace_members.contains(&p.id))
+                .ok_or_else(|| PackError(format!("no workspace package is called {name}")))?;
+            todo.push(&package.id);
+        }
+        let mut seen: Vec<&str> = Vec::new();
+        while let Some(id) = todo.pop() {
+            if seen.contains(&id) {
+                continue;
+            }
+            seen.push(id);
+            let node = resolve.nodes.iter().find(|n| n.id == id);
+            for dep in node.map_or(&[][..], |n| &n.deps) {
+                if dep
+                    .dep_kinds
+                    .iter()
+                    .any(|k| k.kind.as_deref() != Some("dev"))
+                {
+                    todo.push(&dep.pkg);
+                }
+            }
+        }
+        Ok(self
+            .packages
+            .iter()
+            .filter(|p| seen.contains(&p.id.as_str()) && self.workspace_members.contains(&p.id))
+            .filter_map(|p| p.manifest_path.parent().map(PathBuf::from))
+            .collect())
     }
 
     /// The package called `name`.

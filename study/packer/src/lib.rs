@@ -122,8 +122,9 @@ pub struct PackOptions {
 /// Where the FMUs' shared libraries come from.
 #[derive(Clone, Debug)]
 pub enum Libraries {
-    /// Built first (`cargo build --release` of their packages).
-    Build,
+    /// Built first (`cargo build --release` of their packages), beside the running program's
+    /// package if one is named ([`build_libraries`]).
+    Build { beside: Option<&'static str> },
     /// Where a release build of the workspace left them ([`release_library`]).
     Released,
     /// Built already, as cargo said ([`build_libraries`]).
@@ -144,9 +145,9 @@ pub fn release_library(model_identifier: &str) -> Result<PathBuf, PackError> {
 /// The shared library of each of `fmus`, from `libraries`.
 fn library_paths(fmus: &[FmuSpec], libraries: &Libraries) -> Result<Vec<PathBuf>, PackError> {
     let built = match libraries {
-        Libraries::Build => {
+        Libraries::Build { beside } => {
             let entries: Vec<&FmuEntry> = fmus.iter().map(|f| f.entry).collect();
-            build_libraries(&entries)?
+            build_libraries(&entries, *beside)?
         }
         Libraries::Built(built) => built.clone(),
         Libraries::Released => {
@@ -288,7 +289,7 @@ pub fn package_test_fmu(
         .ok_or_else(|| PackError(format!("no FMU of the registry is '{model_identifier}'")))?;
     let fmu = FmuSpec::of(entry)?;
     let libraries = if build {
-        Libraries::Build
+        Libraries::Build { beside: None }
     } else {
         Libraries::Released
     };

@@ -9,7 +9,10 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let mut options = PackOptions {
         out_dir: workspace_root().join("dist"),
-        libraries: Libraries::Build,
+        // Built beside the packer itself, so cargo reuses the rlibs its build left.
+        libraries: Libraries::Build {
+            beside: Some(env!("CARGO_PKG_NAME")),
+        },
         extra_binaries: Vec::new(),
     };
     let mut args = std::env::args().skip(1);

@@ -94,3 +94,36 @@ fn each_entry_names_the_package_that_exports_its_model() {
         );
     }
 }
+
+/// What the robot's library is built from, as cargo resolves it: the model, the layers
+/// below it, and nothing of the study.
+#[test]
+fn the_sources_of_a_library_are_its_crates_and_the_layers_below() {
+    let metadata = Metadata::with_dependencies().unwrap();
+    let root = metadata.workspace_root.clone();
+    let sources = metadata.member_sources(&["fmu-robot-export"]).unwrap();
+    let relative: Vec<String> = sources
+        .iter()
+        .map(|d| d.strip_prefix(&root).unwrap().display().to_string())
+        .collect();
+    for dir in [
+        "models/fmu-robot/export",
+        "models/fmu-robot",
+        "models/fmu-interface",
+        "models/physics",
+        "generic/fmi-export",
+        "generic/values",
+    ] {
+        assert!(
+            relative.iter().any(|r| r == dir),
+            "{dir} not in {relative:?}"
+        );
+    }
+    assert!(
+        relative
+            .iter()
+            .all(|r| r.starts_with("models/") || r.starts_with("generic/")),
+        "{relative:?}"
+    );
+    assert!(metadata.member_sources(&["nonesuch"]).is_err());
+}
