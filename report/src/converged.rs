@@ -12,7 +12,7 @@ use super::stats::fmt_value;
 use super::step_study::{
     closest_to_limit, event_counts, first_onset, largest_moment_change, left_out_list,
 };
-use super::svg::{self, BUCKETS, Figure, Line, Panel, Style};
+use super::svg::{self, Axis, BUCKETS, Figure, Line, Panel, Style};
 use crate::ReferenceRunner;
 use contact_system::{Family, Scenario, scenario};
 use std::fmt::Write;
@@ -246,20 +246,19 @@ pub(crate) fn hunt_crossley_figure(refs: &References) -> Option<Figure> {
             },
         ),
     ];
-    Some(Figure {
-        title: capitalize("fixed-rigid, Hunt–Crossley wall: measured force at the impact"),
-        columns: 1,
-        panels: vec![Panel {
-            title: String::new(),
-            x_label: "t (s)".to_owned(),
-            y_label: "fx (N)".to_owned(),
+    Some(Figure::new(
+        capitalize("fixed-rigid, Hunt–Crossley wall: measured force at the impact"),
+        1,
+        vec![Panel {
+            x: Axis::linear("t (s)"),
+            y: Axis::linear("fx (N)"),
             lines: vec![
                 window(reference, styles[0].1),
                 window(models, styles[1].1),
                 window(held, styles[2].1),
             ],
-            note: None,
+            ..Panel::default()
         }],
-        legend: styles.iter().map(|(n, s)| ((*n).to_owned(), *s)).collect(),
-    })
+        svg::line_keys(&styles),
+    ))
 }

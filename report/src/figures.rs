@@ -4,7 +4,7 @@
 use super::data::{Col, Run};
 use super::markdown::capitalize;
 use super::metrics::{ARM_NAMES, Axis, ForceSource, Quantity, Signal};
-use super::svg::{self, BUCKETS, Figure, Line, Panel, Style};
+use super::svg::{self, BUCKETS, Figure, Key, Line, Panel, Style};
 
 const ACTUAL: Style = Style {
     color: "#1f5fbf",
@@ -69,7 +69,7 @@ fn series(time: &[f64], values: &[f64], style: Style) -> Line {
 /// of one panel and the row's axis label.
 fn grid(
     title: String,
-    legend: Vec<(String, Style)>,
+    legend: Vec<(String, Key)>,
     family: &FamilyRuns,
     rows: &[(&str, &str)],
     x_label: &str,
@@ -86,27 +86,21 @@ fn grid(
             };
             panels.push(Panel {
                 title,
-                x_label: x_label.to_owned(),
-                y_label: (*y_label).to_owned(),
+                x: svg::Axis::linear(x_label),
+                y: svg::Axis::linear(*y_label),
                 lines: run.map(|r| fill(r, row)).unwrap_or_default(),
                 note: Some("scenario not run".to_owned()),
+                ..Panel::default()
             });
         }
     }
-    Figure {
-        title,
-        columns: 3,
-        panels,
-        legend,
-    }
+    Figure::new(title, 3, panels, legend)
 }
 
 fn build(kind: &str, title: String, family: &FamilyRuns) -> Figure {
     let t = "t (s)";
     let axes = [Axis::Normal, Axis::Tangential];
-    let legend = |entries: &[(&str, Style)]| -> Vec<(String, Style)> {
-        entries.iter().map(|(l, s)| ((*l).to_owned(), *s)).collect()
-    };
+    let legend = svg::line_keys;
     let tracking = |q: Quantity, unit: &str, title: String, family: &FamilyRuns| {
         let rows = [
             ("normal x", format!("x ({unit})")),

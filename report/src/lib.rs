@@ -45,6 +45,10 @@ use std::path::{Path, PathBuf};
 
 pub use converged::{HuntCrossleyRuns, ReferenceWall, hunt_crossley_scenario};
 pub use stats::Stats;
+/// The figure check: what makes an SVG figure hard to read (overlapping or clipped
+/// text, a log axis without two labelled decades), for the tests of every figure the
+/// commands write.
+pub use svg::check as figure_check;
 pub use table::Table;
 
 /// What runs the converged references the report compares runs with (MODEL.md §8).

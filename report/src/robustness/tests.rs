@@ -154,8 +154,29 @@ fn the_text_states_what_the_numbers_show() {
         "{names:?}"
     );
     assert!(report.contains("](figures/kenv-fixed.svg)"));
-    let map = std::fs::read_to_string(dir.path().join("figures/map-kenv-mass-fixed.svg")).unwrap();
-    assert!(map.contains("rigid: 1 of 6 diverged") && map.contains("#d62728"));
+    // The map: one panel per compliant tool, its points against rigid's at the same
+    // point; the spring-damper's force error is half of rigid's at the five points where
+    // both complete (blue), rigid diverges at the sixth.
+    let all = figures::all(&study());
+    let (_, _, map) = all
+        .iter()
+        .find(|(n, _, _)| n == "map-kenv-mass-fixed.svg")
+        .unwrap();
+    let titles: Vec<&str> = map.panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(
+        titles,
+        [
+            "Spring vs rigid: lower by over 10 % at 0, higher at 0 of 5 points; diverged at 0, rigid at 1",
+            "Spring-damper vs rigid: lower by over 10 % at 5, higher at 0 of 5 points; diverged at 0, rigid at 1",
+        ]
+    );
+    let half = map.colour_bar.as_ref().unwrap().scale.colour(0.5);
+    let svg = std::fs::read_to_string(dir.path().join("figures/map-kenv-mass-fixed.svg")).unwrap();
+    assert_eq!(svg.matches(&format!(r#"fill="{half}""#)).count(), 5);
+    assert!(
+        svg.contains(r##"stroke="#08306b""##),
+        "rigid's divergence is marked"
+    );
 }
 
 #[test]
