@@ -295,6 +295,7 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
                 Family::Variable => Some(11),
                 Family::VariablePublishedGains => None,
             },
+            regulation: family == Family::Variable,
             runs: fd.runs.map(|l| l.map(|l| &l.run)),
         };
         let mut list = Vec::new();
