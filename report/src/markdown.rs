@@ -45,13 +45,12 @@ pub(crate) fn report(
     runs_section(o, inputs, loaded, out_dir);
     signals_section(o);
     for family in [Family::Fixed, Family::Variable] {
-        family_section(o, &runs.family(family));
+        family_section(o, &runs.family(family), figures);
     }
     table_xiii_section(o, runs);
-    published_gains_section(o, &runs.family(Family::VariablePublishedGains));
+    published_gains_section(o, &runs.family(Family::VariablePublishedGains), figures);
     converged::section(o, loaded, references);
     step_study::section(o, loaded);
-    figures_section(o, figures);
     paper_notes_section(o);
     out
 }
@@ -166,8 +165,99 @@ fn signals_section(o: &mut String) {
            paper's tangential \"force\" is evidently (b): a frictionless wall carries no \
            tangential force, so (a) is identically zero there, while the paper's tangential \
            force has a mean of about 10 N, the weight the controller holds up.\n\
-         - Torques: the commanded `controller.tau1` (FJT) and `controller.tau2` (SJT).\n"
+         - Torques: the commanded `controller.tau1` (FJT) and `controller.tau2` (SJT).\n\n\
+         Each figure beside a table has the three tools side by side ((a) rigid, (b) \
+         spring, (c) spring-damper); time series with many samples are thinned by keeping \
+         each bucket's minimum and maximum, so spikes stay visible.\n"
     );
+}
+
+/// The figure kinds that illustrate a quantity's table, in the order they follow it.
+fn figure_kinds(q: Quantity) -> &'static [&'static str] {
+    match q {
+        Quantity::Position => &["position", "position-error"],
+        Quantity::Velocity => &["velocity", "velocity-error"],
+        Quantity::Force => &["force", "force-error"],
+        Quantity::Torque => &["torque"],
+    }
+}
+
+/// What to see in a figure of `fd`'s family, in one line.
+fn caption(fd: &FamilyData, kind: &str) -> String {
+    let contact = per_arm(fd, |l| {
+        l.facts
+            .first_contact
+            .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s"))
+    });
+    let zoom = if fd.family == Family::Variable {
+        "the rows below zoom on the first contact and on the regulation after it"
+    } else {
+        "the row below zooms on the first contact"
+    };
+    let touches = fd
+        .runs
+        .iter()
+        .flatten()
+        .any(|l| l.facts.first_contact.is_some());
+    match kind {
+        "xy-path" => "Where each tool's tip went (solid) against the desired path (dashed): the \
+                      approach along x to the wall and the tangential motion along it."
+            .to_owned(),
+        "position" => format!(
+            "Tip position against the desired one: the approach to the wall along x (first \
+             contact at {contact}, rigid / spring / spring-damper), the tangential snap to \
+             y_D and its tracking along y."
+        ),
+        "position-error" => format!(
+            "Position errors (desired − actual), the error rows of the table above; the \
+             tangential error settles below {} mm at {}.",
+            SETTLE_TOLERANCE * 1e3,
+            per_arm(fd, |l| l
+                .facts
+                .tangential_settle
+                .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s")))
+        ),
+        "velocity" => format!(
+            "Tip velocity against the desired one: the approach (largest normal speed \
+             before contact {} m/s) and the tangential snap (fastest vy {} m/s).",
+            per_arm(fd, |l| format!("{:.4}", l.facts.approach_speed)),
+            per_arm(fd, |l| format!("{:.4}", l.facts.snap_speed))
+        ),
+        "velocity-error" => {
+            "Velocity errors (desired − actual), the error rows of the table above.".to_owned()
+        }
+        "force" if touches => format!(
+            "Measured contact force f (blue) and task-space force J⁻ᵀτ (orange) against f_D: \
+             the top row is the whole run; {zoom}, where f's impact and settling show."
+        ),
+        "force" => "Measured contact force f (blue) and task-space force J⁻ᵀτ (orange) against \
+                    f_D: no tip touches the wall, so f stays zero."
+            .to_owned(),
+        "force-error" if touches => format!(
+            "Force errors f_D − f and f_D − J⁻ᵀτ, the error rows of the table above; {zoom}."
+        ),
+        "force-error" => "Force errors f_D − f and f_D − J⁻ᵀτ: without contact f_D − f is f_D \
+                          throughout."
+            .to_owned(),
+        "torque" => "Commanded joint torques τ1 and τ2, the signals of the table above: its \
+                     max and min are the highest and lowest points here."
+            .to_owned(),
+        other => format!("Figure {other}."),
+    }
+}
+
+/// Writes `fd`'s figure of `kind` inline with its caption, if it was drawn.
+fn figure(o: &mut String, fd: &FamilyData, figures: &FigureList, kind: &str) {
+    let file = format!("figures/{}-{kind}.svg", family_slug(fd.family));
+    let Some((path, title)) = figures
+        .iter()
+        .filter(|(f, _)| *f == fd.family)
+        .flat_map(|(_, list)| list)
+        .find(|(p, _)| *p == file)
+    else {
+        return;
+    };
+    let _ = writeln!(o, "![{title}]({path})\n\n*{}*\n", caption(fd, kind));
 }
 
 fn cell(stats: Option<Stats>, i: usize) -> String {
@@ -348,7 +438,7 @@ pub(super) fn v4(s: Option<Stats>, f: impl Fn(&Stats) -> f64) -> String {
         .unwrap_or_else(|| "—".to_owned())
 }
 
-fn family_section(o: &mut String, fd: &FamilyData) {
+fn family_section(o: &mut String, fd: &FamilyData, figures: &FigureList) {
     let family = fd.family;
     let numbers: Vec<&str> = Quantity::ALL
         .iter()
@@ -381,6 +471,7 @@ fn family_section(o: &mut String, fd: &FamilyData) {
          drives ẋ towards k_NP f_D / (k_NV K̂_env) = {bound:.4} m/s: that is the approach \
          speed bound in the table above.\n"
     );
+    figure(o, fd, figures, "xy-path");
     for q in Quantity::ALL {
         let p = paper::table(family, q);
         let number = p.map(|t| t.number).unwrap_or("?");
@@ -410,6 +501,9 @@ fn family_section(o: &mut String, fd: &FamilyData) {
                 if q == Quantity::Force { " of (b)" } else { "" },
                 agreement(fd, q, source, p)
             );
+        }
+        for kind in figure_kinds(q) {
+            figure(o, fd, figures, kind);
         }
     }
 }
@@ -542,7 +636,7 @@ fn table_xiii_section(o: &mut String, runs: &Runs) {
     }
 }
 
-fn published_gains_section(o: &mut String, fd: &FamilyData) {
+fn published_gains_section(o: &mut String, fd: &FamilyData, figures: &FigureList) {
     let _ = writeln!(
         o,
         "## Variable environment with the published variable-case gains\n"
@@ -586,6 +680,7 @@ fn published_gains_section(o: &mut String, fd: &FamilyData) {
         per_arm(fd, |l| format!("{:.1} %", 100.0 * l.facts.contact_fraction)),
     );
     facts_table(o, fd);
+    figure(o, fd, figures, "xy-path");
     for q in Quantity::ALL {
         let cf = paper::table(Family::Variable, q)
             .map(|t| format!(" (cf. Table {})", t.number))
@@ -599,26 +694,8 @@ fn published_gains_section(o: &mut String, fd: &FamilyData) {
             let _ = writeln!(o, "### {}{cf}\n", capitalize(q.plural()));
             stats_table(o, fd, q, ForceSource::Measured, None);
         }
-    }
-}
-
-/// One statistic's change between a run and its half-step run.
-fn figures_section(o: &mut String, figures: &FigureList) {
-    let _ = writeln!(
-        o,
-        "## Figures\n\n\
-         Each figure has the three tools side by side ((a) rigid, (b) spring, (c) \
-         spring-damper); time series with many samples are thinned by keeping each \
-         bucket's minimum and maximum, so spikes stay visible.\n"
-    );
-    for (family, list) in figures {
-        let _ = writeln!(o, "### {}\n", capitalize(family_title(*family)));
-        for (path, title) in list {
-            let _ = writeln!(o, "- [{title}]({path})");
-        }
-        o.push('\n');
-        if let Some((path, title)) = list.first() {
-            let _ = writeln!(o, "![{title}]({path})\n");
+        for kind in figure_kinds(q) {
+            figure(o, fd, figures, kind);
         }
     }
 }

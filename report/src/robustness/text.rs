@@ -301,7 +301,14 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
         let _ = writeln!(out);
         let file = format!("{}-{}.svg", factor.key, environment.key);
         if let Some((name, title)) = figures.iter().find(|(n, _)| *n == file) {
-            let _ = writeln!(out, "![{title}](figures/{name})\n");
+            let _ = writeln!(
+                out,
+                "![{title}](figures/{name})\n\n*Medians per level, one line per tool (rigid \
+                 black, spring blue dashed, spring-damper orange): below the black line the \
+                 passive DOF lowers the metric; log axes where a metric spans over {}×; last, \
+                 the share of runs that diverged.*\n",
+                num(super::figures::LOG_SPAN)
+            );
         }
     }
 }
@@ -446,7 +453,20 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
         for (name, title) in figures.iter().filter(|(n, _)| {
             n.starts_with("map-") && n.ends_with(&format!("-{}.svg", environment.key))
         }) {
-            let _ = writeln!(out, "![{title}](figures/{name})\n");
+            let _ = writeln!(
+                out,
+                "![{title}](figures/{name})\n\n*Every hypercube point, one panel per compliant \
+                 tool: a dot blue where that tool's {} is below rigid's at the same point, red \
+                 where it is above (the colour bar gives the ratio); crosses and pluses where \
+                 one of them diverged, diamonds where a tip never reached the wall. The \
+                 headings count the points lower or higher by more than {:.0} %.*\n",
+                study
+                    .metrics
+                    .iter()
+                    .find(|m| m.name == super::figures::MAP_METRIC)
+                    .map_or("force-error std", |m| m.label.as_str()),
+                SAME_BAND * 100.0
+            );
         }
     }
 }
