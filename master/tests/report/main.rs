@@ -195,6 +195,9 @@ fn report_from_short_synthetic_runs() {
             let path = out.join("figures").join(&name);
             assert!(written.contains(&path), "{name} not written");
             parse_xml(&path);
+            let problems =
+                contact_report::figure_check::problems(&std::fs::read_to_string(&path).unwrap());
+            assert!(problems.is_empty(), "{name}: {problems:#?}");
             assert!(
                 text.contains(&format!("](figures/{name})")),
                 "{name} not linked"
