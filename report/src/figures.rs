@@ -253,8 +253,9 @@ fn grid(
                 match run.map(|r| window_panel(r, row, signals(r, row.signal))) {
                     // A zoomed panel that cuts a signal says so in its heading.
                     Some(Some((panel, true))) => {
+                        // No-break spaces keep "(… cut)" whole when the heading wraps.
                         let others = row.range_from.map_or("", |z| z.others);
-                        // A no-break space keeps "(… cut)" whole when the heading wraps.
+                        let others = others.replace(' ', "\u{a0}");
                         (panel, format!("{title} ({others}\u{a0}cut)"), None)
                     }
                     Some(Some((panel, false))) => (panel, title, None),

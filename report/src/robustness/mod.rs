@@ -69,7 +69,7 @@ pub struct Factor {
     /// What the level is (an axis label).
     pub axis: String,
     pub display: Display,
-    /// Levels spaced in the logarithm (a figure's axis is then log10 of the level).
+    /// Levels spaced in the logarithm (a figure then puts the level on a log axis).
     pub log: bool,
     /// What each level sets, in words (`controller.kEnv = level × environment.wall.k`).
     pub sets: Vec<String>,
