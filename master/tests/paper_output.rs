@@ -110,13 +110,6 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     );
     // Every figure written is readable: no text over another or off the canvas, two
     // labelled decades on every log axis (contact_report::figure_check).
-    let mut checked = 0;
-    for entry in std::fs::read_dir(results.join("figures")).unwrap() {
-        let path = entry.unwrap().path();
-        let svg = std::fs::read_to_string(&path).unwrap();
-        let problems = contact_report::figure_check::problems(&svg);
-        assert!(problems.is_empty(), "{}: {problems:#?}", path.display());
-        checked += 1;
-    }
+    let checked = common::check_figures(&results.join("figures"));
     assert_eq!(checked, figures, "a figure written but not in the report");
 }

@@ -134,14 +134,7 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
     }
     // Every figure written is readable: no text over another or off the canvas, two
     // labelled decades on every log axis (contact_report::figure_check).
-    let mut checked = 0;
-    for entry in std::fs::read_dir(out.join("figures")).unwrap() {
-        let path = entry.unwrap().path();
-        let svg = std::fs::read_to_string(&path).unwrap();
-        let problems = contact_report::figure_check::problems(&svg);
-        assert!(problems.is_empty(), "{}: {problems:#?}", path.display());
-        checked += 1;
-    }
+    let checked = common::check_figures(&out.join("figures"));
     assert!(checked >= 11, "{checked} figures checked");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let sections: Vec<&str> = report.split("\n### ").skip(1).collect();

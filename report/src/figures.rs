@@ -452,3 +452,6 @@ fn build(kind: &str, title: String, family: &FamilyRuns) -> Figure {
         other => unreachable!("unknown figure kind {other}"),
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -59,3 +59,21 @@ pub fn robot_and_controller() -> SystemSpec {
         .retain(|c| c.from.0 != "environment" && c.to.0 != "environment");
     spec
 }
+
+/// Runs the figure check (`contact_report::figure_check`) over every SVG in `dir`:
+/// panics with the problems of the first figure a reader could not read cleanly;
+/// returns how many were checked.
+pub fn check_figures(dir: &std::path::Path) -> usize {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let problems = contact_report::figure_check::problems(&svg);
+        assert!(problems.is_empty(), "{}: {problems:#?}", path.display());
+        checked += 1;
+    }
+    checked
+}

@@ -742,6 +742,15 @@ fn axis_group(out: &mut String, span: &Span, which: &str) {
     let _ = writeln!(out, r#"<g class="{class}" data-axis="{which}">"#);
 }
 
+/// A labelled tick is longer, its grid line darker, than an unlabelled one.
+fn tick_style(tick: &Tick) -> (f64, &'static str) {
+    if tick.label.is_some() {
+        (TICK_LENGTH, "#e4e4e4")
+    } else {
+        (0.6 * TICK_LENGTH, "#f1f1f1")
+    }
+}
+
 fn tick_class(tick: &Tick) -> Option<&'static str> {
     tick.decade.then_some("decade")
 }
@@ -750,16 +759,7 @@ fn x_axis(out: &mut String, l: &Layout, span: &Span, sx: &dyn Fn(f64) -> f64) {
     axis_group(out, span, "x");
     for t in &l.x_ticks {
         let px = sx(t.value);
-        let length = if t.label.is_some() {
-            TICK_LENGTH
-        } else {
-            0.6 * TICK_LENGTH
-        };
-        let grid = if t.label.is_some() {
-            "#e4e4e4"
-        } else {
-            "#f1f1f1"
-        };
+        let (length, grid) = tick_style(t);
         let _ = writeln!(
             out,
             r##"<line x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="{grid}"/><line x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="#444"/>"##,
@@ -789,16 +789,7 @@ fn y_axis(out: &mut String, l: &Layout, span: &Span, sy: &dyn Fn(f64) -> f64) {
     axis_group(out, span, "y");
     for t in &l.y_ticks {
         let py = sy(t.value);
-        let length = if t.label.is_some() {
-            TICK_LENGTH
-        } else {
-            0.6 * TICK_LENGTH
-        };
-        let grid = if t.label.is_some() {
-            "#e4e4e4"
-        } else {
-            "#f1f1f1"
-        };
+        let (length, grid) = tick_style(t);
         let _ = writeln!(
             out,
             r##"<line x1="{:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="{grid}"/><line x1="{:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#444"/>"##,
