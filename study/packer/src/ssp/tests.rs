@@ -1,0 +1,252 @@
+use super::structure::connectors_of;
+use super::*;
+use contact_system::{COMPONENTS, SCENARIOS, connections};
+use fmi_export::{Causality, VarType};
+use ssp_format::Document;
+use ssp_format::names::{SSB_NAMESPACE, SSC_NAMESPACE, SSD_FILE, SSD_NAMESPACE, SSV_NAMESPACE};
+use ssp_format::ssd::{ConnectorType, SystemStructure};
+use std::collections::{BTreeSet, HashMap};
+use std::fs;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// A fresh directory for one test.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fmu-packer-ssp-{}-{test}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Stand-ins for the FMUs: write_ssp only copies their bytes.
+fn fake_fmus(dir: &Path) -> PathBuf {
+    let fmus = dir.join("fmus");
+    fs::create_dir_all(&fmus).unwrap();
+    for c in COMPONENTS {
+        fs::write(
+            fmus.join(format!("{}.fmu", c.model_identifier)),
+            format!("fake {}", c.model_identifier),
+        )
+        .unwrap();
+    }
+    fmus
+}
+
+fn written(test: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(test);
+    let fmus = fake_fmus(&dir);
+    let ssp = dir.join(SSP_FILE);
+    write_ssp(&ssp, &fmus, DEFAULT_SCENARIO).unwrap();
+    (dir, ssp)
+}
+
+fn ssd_text(ssp: &Path) -> String {
+    let mut text = String::new();
+    zip::ZipArchive::new(fs::File::open(ssp).unwrap())
+        .unwrap()
+        .by_name(SSD_FILE)
+        .unwrap()
+        .read_to_string(&mut text)
+        .unwrap();
+    text
+}
+
+/// The SSD of the archive, read back by `ssp_format`'s reader.
+fn ssd_of(ssp: &Path) -> SystemStructure {
+    SystemStructure::from_xml(SSD_FILE, &ssd_text(ssp)).unwrap()
+}
+
+#[test]
+fn connectors_and_parameters_match_the_fmu_declarations() {
+    let (dir, ssp) = written("declarations");
+    let ssd = ssd_of(&ssp);
+    let mut kinds = HashMap::new();
+    for c in &ssd.system.components {
+        let declarations = declarations(component(&c.name).model_identifier).unwrap();
+        assert!(!c.connectors.is_empty());
+        for k in &c.connectors {
+            let v = declarations.iter().find(|v| v.name == k.name).unwrap();
+            assert_eq!(
+                k.kind.as_str(),
+                v.causality.as_str(),
+                "{}.{}",
+                c.name,
+                k.name
+            );
+            assert!(matches!(
+                v.causality,
+                Causality::Input | Causality::Output | Causality::Parameter
+            ));
+            let ty = match k.connector_type {
+                Some(ConnectorType::Real) => VarType::Real,
+                Some(ConnectorType::Integer) => VarType::Integer,
+                Some(ConnectorType::Boolean) => VarType::Boolean,
+                other => panic!("{}.{}: type {other:?}", c.name, k.name),
+            };
+            assert_eq!(ty, v.var_type, "{}.{}", c.name, k.name);
+            if ty == VarType::Real {
+                assert_eq!(k.unit.as_deref(), v.unit, "{}.{}", c.name, k.name);
+            } else {
+                assert_eq!(k.unit, None, "{}.{}", c.name, k.name);
+            }
+            kinds.insert((c.name.clone(), k.name.clone()), v.causality);
+        }
+    }
+    for c in &ssd.system.connections {
+        assert_eq!(kinds[&c.start], Causality::Output, "{:?}", c.start);
+        assert_eq!(kinds[&c.end], Causality::Input, "{:?}", c.end);
+    }
+    // Every connected input is a connector, and no unconnected input is (FMPy needs a
+    // connection for each input connector).
+    let inputs = kinds.values().filter(|k| **k == Causality::Input).count();
+    assert_eq!(inputs, connections().count());
+    // Every parameter a scenario's set writes is a parameter of its FMU, of its type,
+    // and a parameter connector.
+    for p in SCENARIOS.iter().flat_map(|s| s.settings()) {
+        let declarations = declarations(component(p.component).model_identifier).unwrap();
+        let v = declarations.iter().find(|v| v.name == p.name).unwrap();
+        let at = format!("{}.{}", p.component, p.name);
+        assert_eq!(v.causality, Causality::Parameter, "{at}");
+        assert_eq!(p.value.ty(), v.var_type, "{at}");
+        assert_eq!(
+            kinds.get(&(p.component.to_owned(), p.name.to_owned())),
+            Some(&Causality::Parameter),
+            "{at} is not a parameter connector",
+        );
+    }
+    fs::remove_dir_all(dir).unwrap();
+}
+
+/// The component of the system named `name`.
+fn component(name: &str) -> &'static contact_system::Component {
+    COMPONENTS.iter().find(|c| c.name == name).unwrap()
+}
+
+#[test]
+fn the_ssd_has_the_ssp_namespaces_and_units() {
+    let (dir, ssp) = written("namespaces");
+    let text = ssd_text(&ssp);
+    assert!(text.contains(&format!(
+        "<ssd:SystemStructureDescription xmlns:ssd=\"{SSD_NAMESPACE}\""
+    )));
+    for (prefix, ns) in [
+        ("ssd", SSD_NAMESPACE),
+        ("ssc", SSC_NAMESPACE),
+        ("ssv", SSV_NAMESPACE),
+        ("ssb", SSB_NAMESPACE),
+    ] {
+        assert!(
+            text.contains(&format!("xmlns:{prefix}=\"{ns}\"")),
+            "{prefix}"
+        );
+    }
+    assert!(text.contains("<ssc:Unit name=\"N.m\">"));
+    assert!(text.contains(
+        "<ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" \
+         source=\"resources/fixed-spring-damper.ssv\"/>"
+    ));
+    let ssd = ssd_of(&ssp);
+    let defined: BTreeSet<&str> = ssd.units.iter().map(|u| u.name.as_str()).collect();
+    for c in &ssd.system.components {
+        for unit in c.connectors.iter().filter_map(|k| k.unit.as_deref()) {
+            assert!(defined.contains(unit), "unit {unit} is not defined");
+        }
+    }
+    // The connections resolve: every unit is declared, and none needs a conversion.
+    let resolved = ssd.connections().unwrap();
+    assert_eq!(resolved.len(), connections().count());
+    assert!(resolved.iter().all(|c| c.conversion.is_identity()));
+    fs::remove_dir_all(dir).unwrap();
+}
+
+/// `^[a-zA-Z][a-zA-Z0-9_]*$`, the identifiers OMSimulator accepts as model, system
+/// and component names.
+fn is_plain_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+#[test]
+fn every_name_a_tool_takes_as_an_identifier_is_plain() {
+    assert!(is_plain_identifier("robot_contact") && is_plain_identifier("a1"));
+    for bad in ["robot-contact", "1robot", "", "_x", "a.b", "a b"] {
+        assert!(!is_plain_identifier(bad), "{bad}");
+    }
+    for scenario in SCENARIOS {
+        let ssd = system_structure(scenario.name).unwrap();
+        let mut names = vec![ssd.name.clone(), ssd.system.name.clone()];
+        names.extend(ssd.system.components.iter().map(|c| c.name.clone()));
+        for c in &ssd.system.connections {
+            names.push(c.start.0.clone());
+            names.push(c.end.0.clone());
+        }
+        assert!(names.len() > 2 + COMPONENTS.len());
+        for name in names {
+            assert!(
+                is_plain_identifier(&name),
+                "'{name}' in the .ssd binding {} is not a plain identifier",
+                scenario.name
+            );
+        }
+    }
+}
+
+#[test]
+fn the_default_experiment_carries_the_omsimulator_annotation() {
+    let text = system_structure(DEFAULT_SCENARIO).unwrap().to_xml();
+    let ssd = SystemStructure::from_xml(SSD_FILE, &text).unwrap();
+    let experiment = ssd.default_experiment.expect("a DefaultExperiment");
+    let info = experiment
+        .simulation_information
+        .expect("oms:SimulationInformation");
+    assert_eq!(info.result_file.as_deref(), Some("robot_contact_res.mat"));
+    assert_eq!(info.logging_interval, Some(1e-3));
+    assert!(
+        text.contains("<ssc:Annotation type=\"org.openmodelica\">"),
+        "{text}"
+    );
+    assert!(
+        text.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\">"),
+        "{text}"
+    );
+}
+
+/// The SSD writer describes a component from any FMU of the registry: the test-only
+/// fault FMU in the environment's place has the environment's tip inputs and force
+/// outputs as connectors; an FMU the registry lacks is refused.
+#[test]
+fn a_test_only_fmu_can_take_a_components_place() {
+    let stand_in = contact_system::Component {
+        name: "environment",
+        model_identifier: "fault",
+    };
+    let names: Vec<String> = connectors_of(&stand_in)
+        .unwrap()
+        .into_iter()
+        .map(|c| format!("{} {}", c.kind, c.name))
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "input tip.x",
+            "input tip.y",
+            "input tip.vx",
+            "input tip.vy",
+            "output force.fx",
+            "output force.fy",
+            "output steps",
+            "output armed",
+        ]
+    );
+    let unknown = contact_system::Component {
+        name: "environment",
+        model_identifier: "nonesuch",
+    };
+    assert!(connectors_of(&unknown).is_err());
+}
+
+#[test]
+fn the_system_tables_match_the_declarations() {
+    check_system().unwrap();
+}
