@@ -68,7 +68,7 @@ fn an_ssp_holding_an_entry_twice_is_refused() {
     let mut text = String::new();
     zip::ZipArchive::new(fs::File::open(&ssp).unwrap())
         .unwrap()
-        .by_name(fmu_packer::ssp::SSD_FILE)
+        .by_name(ssp_format::names::SSD_FILE)
         .unwrap()
         .read_to_string(&mut text)
         .unwrap();
@@ -81,7 +81,7 @@ fn an_ssp_holding_an_entry_twice_is_refused() {
         &[(decoy, b"<not-the-system/>", SimpleFileOptions::default())],
     );
     let mut bytes = fs::read(&copy).unwrap();
-    let (from, to) = (decoy.as_bytes(), fmu_packer::ssp::SSD_FILE.as_bytes());
+    let (from, to) = (decoy.as_bytes(), ssp_format::names::SSD_FILE.as_bytes());
     let mut i = 0;
     while i + from.len() <= bytes.len() {
         if &bytes[i..i + from.len()] == from {

@@ -1,11 +1,12 @@
-//! The packer's SSP read back by the master's reader (`cosim_engine::ssp`), the one reader of the
-//! project: the declared system, every scenario's parameter set, the binding, the step,
-//! and what a broken SSD is refused for. The FMUs are stand-ins: reading an SSP does not
+//! The packer's SSP read back by the master (`cosim_engine::ssp`, which reads each document
+//! with `ssp_format`'s reader, the one reader of the project): the declared system, every
+//! scenario's parameter set, the binding, the step, and what a broken SSD is refused for. The FMUs are stand-ins: reading an SSP does not
 //! open its FMUs.
 
 use contact_system::{COMMUNICATION_STEP, COMPONENTS, SCENARIOS, scenario};
 use cosim_engine::ssp::Ssp;
-use fmu_packer::ssp::{DEFAULT_SCENARIO, SSD_FILE, SSD_NAMESPACE, SSP_FILE, write_ssp};
+use fmu_packer::ssp::{DEFAULT_SCENARIO, SSP_FILE, write_ssp};
+use ssp_format::names::{SSD_FILE, SSD_NAMESPACE};
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};

@@ -1,8 +1,7 @@
 //! An SSP made runnable: its FMUs extracted (or replaced with `--fmu`), checked against
 //! their modelDescriptions, its parameter bindings turned into assignments.
 
-use super::parameters::RawSet;
-use super::{ConnectorType, Ssp, read_set_from_disk};
+use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
 use crate::loops::Loops;
@@ -10,6 +9,8 @@ use crate::run::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
 use fmu_archive::{Archive, Limits};
+use ssp_format::ssd::ConnectorType;
+use ssp_format::ssv::ParameterSet;
 use std::path::{Path, PathBuf};
 
 /// Which parameter set a run applies at the system level.
@@ -145,8 +146,8 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
     check_connectors(&ssp, &system.fmus, &unused)
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let mut assignments = Vec::new();
-    for c in &ssp.components {
-        for set in &c.bindings {
+    for (c, sets) in ssp.components.iter().zip(&ssp.component_bindings) {
+        for set in sets {
             assignments.extend(set.parameters.iter().map(|p| Assignment {
                 component: c.name.clone(),
                 variable: p.name.clone(),
@@ -154,7 +155,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
             }));
         }
     }
-    let system_sets: Vec<RawSet> = match &options.parameter_set {
+    let system_sets: Vec<ParameterSet> = match &options.parameter_set {
         ParameterSetChoice::Bound => ssp.system_bindings.clone(),
         ParameterSetChoice::Named(name) => vec![ssp.parameter_set(name)?],
         ParameterSetChoice::File(file) => vec![read_set_from_disk(file)?],
