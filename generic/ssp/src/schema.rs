@@ -13,30 +13,16 @@ pub struct Namespace {
     pub uri: &'static str,
 }
 
-pub const SSD: Namespace = Namespace {
-    prefix: "ssd",
-    uri: SSD_NAMESPACE,
-};
-pub const SSC: Namespace = Namespace {
-    prefix: "ssc",
-    uri: SSC_NAMESPACE,
-};
-pub const SSV: Namespace = Namespace {
-    prefix: "ssv",
-    uri: SSV_NAMESPACE,
-};
-pub const SSM: Namespace = Namespace {
-    prefix: "ssm",
-    uri: SSM_NAMESPACE,
-};
-pub const SSB: Namespace = Namespace {
-    prefix: "ssb",
-    uri: SSB_NAMESPACE,
-};
-pub const OMS: Namespace = Namespace {
-    prefix: "oms",
-    uri: OMS_NAMESPACE,
-};
+const fn namespace(prefix: &'static str, uri: &'static str) -> Namespace {
+    Namespace { prefix, uri }
+}
+
+pub const SSD: Namespace = namespace("ssd", SSD_NAMESPACE);
+pub const SSC: Namespace = namespace("ssc", SSC_NAMESPACE);
+pub const SSV: Namespace = namespace("ssv", SSV_NAMESPACE);
+pub const SSM: Namespace = namespace("ssm", SSM_NAMESPACE);
+pub const SSB: Namespace = namespace("ssb", SSB_NAMESPACE);
+pub const OMS: Namespace = namespace("oms", OMS_NAMESPACE);
 
 /// An element: its namespace and its local name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

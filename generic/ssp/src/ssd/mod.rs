@@ -219,8 +219,7 @@ impl SystemStructure {
 
 impl Document for SystemStructure {
     fn from_xml(file: &str, text: &str) -> Result<SystemStructure, SspError> {
-        let document = xml::parse(file, text)?;
-        read::read_ssd(&xml::Element::root(&document, file))
+        xml::read_root(file, text, read::read_ssd)
     }
 
     fn to_xml(&self) -> String {

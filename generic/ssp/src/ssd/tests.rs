@@ -243,12 +243,12 @@ fn bindings_are_read_by_file_or_inline_and_the_unsupported_refused() {
         matches!(&binding.mapping, Some(Source::File { path, .. }) if path == "resources/a.ssm")
     );
     assert_eq!(binding.prefix.as_deref(), Some("left."));
-    let structure = read(&bindings(&format!(
+    let structure = read(&bindings(
         "<ssd:ParameterBinding><ssd:ParameterValues>\
          <ssv:ParameterSet version=\"1.0\" name=\"inline\"><ssv:Parameters>\
          <ssv:Parameter name=\"k\"><ssv:Real value=\"3\"/></ssv:Parameter>\
-         </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>"
-    )))
+         </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>",
+    ))
     .unwrap();
     let Source::Inline(set) = &structure.system.parameter_bindings[0].values else {
         panic!("not inline");
@@ -351,7 +351,7 @@ fn connections_that_cannot_run_are_refused() {
     ] {
         let e = connection_refusal(&connection);
         assert!(e.starts_with("SystemStructure.ssd line "), "{e}");
-        assert!(e.contains(&expected), "{connection}: {e}");
+        assert!(e.contains(expected), "{connection}: {e}");
     }
     // A unit no Units element declares.
     let text = ssd("    <ssd:Connections><ssd:Connection startElement=\"left\" startConnector=\"x\" endElement=\"right\" endConnector=\"x\"/></ssd:Connections>\n")

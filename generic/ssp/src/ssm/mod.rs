@@ -64,8 +64,7 @@ impl ParameterMapping {
 
 impl Document for ParameterMapping {
     fn from_xml(file: &str, text: &str) -> Result<ParameterMapping, SspError> {
-        let document = xml::parse(file, text)?;
-        read_mapping(&xml::Element::root(&document, file))
+        xml::read_root(file, text, read_mapping)
     }
 
     fn to_xml(&self) -> String {

@@ -48,8 +48,7 @@ pub struct Parameter {
 
 impl Document for ParameterSet {
     fn from_xml(file: &str, text: &str) -> Result<ParameterSet, SspError> {
-        let document = xml::parse(file, text)?;
-        read_set(&xml::Element::root(&document, file))
+        xml::read_root(file, text, read_set)
     }
 
     fn to_xml(&self) -> String {

@@ -1,4 +1,4 @@
-//! XML in and out: the one parser every document of an SSP goes through ([`parse`]), the
+//! XML in and out: the one parser every document of an SSP goes through (`parse`), the
 //! element reader that names the file, element and line of every refusal ([`Element`]),
 //! and the element tree the writer turns into text ([`Node`]).
 
@@ -7,7 +7,8 @@ mod parse;
 mod write;
 
 pub use element::Element;
-pub use parse::{MAX_DOCUMENT_BYTES, parse};
+pub use parse::MAX_DOCUMENT_BYTES;
+pub(crate) use parse::read_root;
 pub(crate) use write::{Node, document};
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! The one place an SSP's XML is parsed, so that what a stranger's archive may hold is
 //! bounded here for every document alike.
 
+use super::Element;
 use crate::SspError;
 use roxmltree::{Document, ParsingOptions};
 
@@ -20,4 +21,14 @@ pub fn parse<'input>(file: &str, text: &'input str) -> Result<Document<'input>, 
     }
     Document::parse_with_options(text, ParsingOptions::default())
         .map_err(|e| SspError(format!("{file}: not well-formed XML: {e}")))
+}
+
+/// Parses `text`, the document `file`, and reads its root element with `read`.
+pub(crate) fn read_root<T>(
+    file: &str,
+    text: &str,
+    read: impl FnOnce(&Element) -> Result<T, SspError>,
+) -> Result<T, SspError> {
+    let document = parse(file, text)?;
+    read(&Element::root(&document, file))
 }

@@ -1,3 +1,4 @@
+use super::parse::parse;
 use super::*;
 use crate::schema::{Namespace, Tag};
 

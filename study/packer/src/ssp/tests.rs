@@ -1,3 +1,4 @@
+use super::declarations::component;
 use super::structure::connectors_of;
 use super::*;
 use contact_system::{COMPONENTS, SCENARIOS, connections};
@@ -8,7 +9,52 @@ use ssp_format::ssd::{ConnectorType, SystemStructure};
 use std::collections::{BTreeSet, HashMap};
 use std::fs;
 use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+
+/// The SSD binding the default scenario, as written and read back by `ssp_format`'s
+/// reader.
+fn written_ssd() -> (String, SystemStructure) {
+    let text = system_structure(DEFAULT_SCENARIO).unwrap().to_xml();
+    let read = SystemStructure::from_xml(SSD_FILE, &text).unwrap();
+    (text, read)
+}
+
+/// The archive holds exactly the SSD, the FMUs (copied as they are) and one parameter set
+/// per scenario, each document the text of its model.
+#[test]
+fn the_archive_holds_the_documents_as_written() {
+    let dir = scratch("archive");
+    let fmus = dir.join("fmus");
+    fs::create_dir_all(&fmus).unwrap();
+    let mut expected = vec![(
+        SSD_FILE.to_owned(),
+        system_structure(DEFAULT_SCENARIO).unwrap().to_xml(),
+    )];
+    for c in COMPONENTS {
+        let bytes = format!("fake {}", c.model_identifier);
+        fs::write(fmus.join(format!("{}.fmu", c.model_identifier)), &bytes).unwrap();
+        expected.push((component_source(c), bytes));
+    }
+    for s in SCENARIOS {
+        expected.push((
+            parameter_set_path(s.name),
+            parameter_set(s).unwrap().to_xml(),
+        ));
+    }
+    let ssp = dir.join(SSP_FILE);
+    write_ssp(&ssp, &fmus, DEFAULT_SCENARIO).unwrap();
+    let mut archive = zip::ZipArchive::new(fs::File::open(&ssp).unwrap()).unwrap();
+    let mut entries = Vec::new();
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i).unwrap();
+        let mut text = String::new();
+        entry.read_to_string(&mut text).unwrap();
+        entries.push((entry.name().unwrap().to_string(), text));
+    }
+    assert_eq!(entries, expected);
+    assert!(!ssp.with_extension("ssp.partial").exists());
+    fs::remove_dir_all(dir).unwrap();
+}
 
 /// A fresh directory for one test.
 fn scratch(test: &str) -> PathBuf {
@@ -18,51 +64,12 @@ fn scratch(test: &str) -> PathBuf {
     dir
 }
 
-/// Stand-ins for the FMUs: write_ssp only copies their bytes.
-fn fake_fmus(dir: &Path) -> PathBuf {
-    let fmus = dir.join("fmus");
-    fs::create_dir_all(&fmus).unwrap();
-    for c in COMPONENTS {
-        fs::write(
-            fmus.join(format!("{}.fmu", c.model_identifier)),
-            format!("fake {}", c.model_identifier),
-        )
-        .unwrap();
-    }
-    fmus
-}
-
-fn written(test: &str) -> (PathBuf, PathBuf) {
-    let dir = scratch(test);
-    let fmus = fake_fmus(&dir);
-    let ssp = dir.join(SSP_FILE);
-    write_ssp(&ssp, &fmus, DEFAULT_SCENARIO).unwrap();
-    (dir, ssp)
-}
-
-fn ssd_text(ssp: &Path) -> String {
-    let mut text = String::new();
-    zip::ZipArchive::new(fs::File::open(ssp).unwrap())
-        .unwrap()
-        .by_name(SSD_FILE)
-        .unwrap()
-        .read_to_string(&mut text)
-        .unwrap();
-    text
-}
-
-/// The SSD of the archive, read back by `ssp_format`'s reader.
-fn ssd_of(ssp: &Path) -> SystemStructure {
-    SystemStructure::from_xml(SSD_FILE, &ssd_text(ssp)).unwrap()
-}
-
 #[test]
 fn connectors_and_parameters_match_the_fmu_declarations() {
-    let (dir, ssp) = written("declarations");
-    let ssd = ssd_of(&ssp);
+    let (_, ssd) = written_ssd();
     let mut kinds = HashMap::new();
     for c in &ssd.system.components {
-        let declarations = declarations(component(&c.name).model_identifier).unwrap();
+        let declarations = declarations(component(&c.name).unwrap().model_identifier).unwrap();
         assert!(!c.connectors.is_empty());
         for k in &c.connectors {
             let v = declarations.iter().find(|v| v.name == k.name).unwrap();
@@ -103,7 +110,7 @@ fn connectors_and_parameters_match_the_fmu_declarations() {
     // Every parameter a scenario's set writes is a parameter of its FMU, of its type,
     // and a parameter connector.
     for p in SCENARIOS.iter().flat_map(|s| s.settings()) {
-        let declarations = declarations(component(p.component).model_identifier).unwrap();
+        let declarations = declarations(component(p.component).unwrap().model_identifier).unwrap();
         let v = declarations.iter().find(|v| v.name == p.name).unwrap();
         let at = format!("{}.{}", p.component, p.name);
         assert_eq!(v.causality, Causality::Parameter, "{at}");
@@ -114,18 +121,11 @@ fn connectors_and_parameters_match_the_fmu_declarations() {
             "{at} is not a parameter connector",
         );
     }
-    fs::remove_dir_all(dir).unwrap();
-}
-
-/// The component of the system named `name`.
-fn component(name: &str) -> &'static contact_system::Component {
-    COMPONENTS.iter().find(|c| c.name == name).unwrap()
 }
 
 #[test]
 fn the_ssd_has_the_ssp_namespaces_and_units() {
-    let (dir, ssp) = written("namespaces");
-    let text = ssd_text(&ssp);
+    let (text, ssd) = written_ssd();
     assert!(text.contains(&format!(
         "<ssd:SystemStructureDescription xmlns:ssd=\"{SSD_NAMESPACE}\""
     )));
@@ -145,7 +145,6 @@ fn the_ssd_has_the_ssp_namespaces_and_units() {
         "<ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" \
          source=\"resources/fixed-spring-damper.ssv\"/>"
     ));
-    let ssd = ssd_of(&ssp);
     let defined: BTreeSet<&str> = ssd.units.iter().map(|u| u.name.as_str()).collect();
     for c in &ssd.system.components {
         for unit in c.connectors.iter().filter_map(|k| k.unit.as_deref()) {
@@ -156,7 +155,6 @@ fn the_ssd_has_the_ssp_namespaces_and_units() {
     let resolved = ssd.connections().unwrap();
     assert_eq!(resolved.len(), connections().count());
     assert!(resolved.iter().all(|c| c.conversion.is_identity()));
-    fs::remove_dir_all(dir).unwrap();
 }
 
 /// `^[a-zA-Z][a-zA-Z0-9_]*$`, the identifiers OMSimulator accepts as model, system
@@ -194,8 +192,7 @@ fn every_name_a_tool_takes_as_an_identifier_is_plain() {
 
 #[test]
 fn the_default_experiment_carries_the_omsimulator_annotation() {
-    let text = system_structure(DEFAULT_SCENARIO).unwrap().to_xml();
-    let ssd = SystemStructure::from_xml(SSD_FILE, &text).unwrap();
+    let (text, ssd) = written_ssd();
     let experiment = ssd.default_experiment.expect("a DefaultExperiment");
     let info = experiment
         .simulation_information
