@@ -12,6 +12,8 @@ use cosim_engine::run::{RunOptions, System};
 use cosim_engine::step_control::StepControl;
 use cosim_engine::system::{Assignment, SystemSpec};
 use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
+use ssp_format::ssv::ParameterSet;
+use ssp_format::{Document, Origin};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -208,12 +210,14 @@ fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
 /// bound set names the environment's wall parameters, which the fault FMU lacks.
 fn empty_parameter_set(dir: &Path) -> PathBuf {
     let path = dir.join("defaults.ssv");
-    std::fs::write(
-        &path,
-        "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
-         version=\"1.0\" name=\"defaults\"><ssv:Parameters/></ssv:ParameterSet>",
-    )
-    .expect("write the set");
+    let defaults = ParameterSet {
+        name: "defaults".to_owned(),
+        description: None,
+        parameters: Vec::new(),
+        units: Vec::new(),
+        at: Origin::default(),
+    };
+    std::fs::write(&path, defaults.to_xml()).expect("write the set");
     path
 }
 
