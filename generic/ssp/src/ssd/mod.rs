@@ -108,6 +108,9 @@ pub enum ConnectorType {
     Integer,
     Boolean,
     String,
+    /// The enumeration it names (`ssc:Enumeration/@name`) is not kept: a master runs such
+    /// a connector as an Integer. So the writer writes it without the name SSP 1.0 requires;
+    /// a writer that needs Enumeration connectors has to model the name first.
     Enumeration,
     Binary,
 }

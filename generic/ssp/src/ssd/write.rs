@@ -1,7 +1,9 @@
 //! Writing a system structure description. The root declares the namespaces an SSD's
 //! elements use (`ssm:` excepted: an inline mapping declares it itself).
 
-use super::{Component, Connection, Connector, ParameterBinding, Source, SystemStructure};
+use super::{
+    Component, Connection, Connector, ConnectorType, ParameterBinding, Source, SystemStructure,
+};
 use crate::names::{FMU_MIME_TYPE, PARAMETER_MAPPING_MIME_TYPE, PARAMETER_SET_MIME_TYPE};
 use crate::schema::{OMS, SSB, SSC, SSD, SSV, VERSION, attr, ssd};
 use crate::ssc::{linear_node, units_node};
@@ -71,7 +73,7 @@ fn connector_node(connector: &Connector) -> Node {
                 connector
                     .unit
                     .as_ref()
-                    .filter(|_| ty == super::ConnectorType::Real),
+                    .filter(|_| ty == ConnectorType::Real),
             )
         }))
 }
