@@ -176,22 +176,28 @@ pub fn export_target_dir() -> PathBuf {
         .join("fmu-export")
 }
 
+/// The arguments of the `cargo` command that builds the release shared libraries of `fmus`
+/// with their C symbols exported (run in the workspace root, in [`export_target_dir`]).
+pub fn cargo_build_args(fmus: &[FmuSpec]) -> Vec<String> {
+    let mut args: Vec<String> = ["build", "--release", "--locked"].map(String::from).into();
+    let mut features = Vec::new();
+    for fmu in fmus {
+        args.extend(["-p".to_owned(), fmu.package.to_owned()]);
+        features.push(format!("{}/export", fmu.package));
+    }
+    args.extend(["--features".to_owned(), features.join(",")]);
+    args
+}
+
 /// Builds the release shared libraries of `fmus` with their C symbols exported, in
 /// [`export_target_dir`].
 pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
-    let mut command = Command::new(cargo);
-    command
+    let status = Command::new(cargo)
         .current_dir(workspace_root())
         .env("CARGO_TARGET_DIR", export_target_dir())
-        .args(["build", "--release", "--locked"]);
-    let mut features = Vec::new();
-    for fmu in fmus {
-        command.args(["-p", fmu.package]);
-        features.push(format!("{}/export", fmu.package));
-    }
-    command.args(["--features", &features.join(",")]);
-    let status = command.status()?;
+        .args(cargo_build_args(fmus))
+        .status()?;
     if status.success() {
         Ok(())
     } else {
@@ -199,6 +205,97 @@ pub fn build_libraries(fmus: &[FmuSpec]) -> Result<(), PackError> {
             "cargo build of the FMU libraries failed ({status})"
         )))
     }
+}
+
+/// A cargo target triple an FMU's library can be built for, with the FMI 2.0 platform folder
+/// and the file name its library has there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CrossTarget {
+    pub triple: &'static str,
+    /// The folder under `binaries/` (FMI 2.0, section 2.1: win32, win64, linux32, linux64,
+    /// darwin32, darwin64).
+    pub platform: &'static str,
+    prefix: &'static str,
+    extension: &'static str,
+}
+
+/// The targets of the FMI 2.0 platforms the packer can name a library for.
+pub const CROSS_TARGETS: &[CrossTarget] = &[
+    CrossTarget::of("x86_64-pc-windows-gnu", "win64", "", "dll"),
+    CrossTarget::of("x86_64-pc-windows-msvc", "win64", "", "dll"),
+    CrossTarget::of("i686-pc-windows-gnu", "win32", "", "dll"),
+    CrossTarget::of("i686-pc-windows-msvc", "win32", "", "dll"),
+    CrossTarget::of("x86_64-unknown-linux-gnu", "linux64", "lib", "so"),
+    CrossTarget::of("i686-unknown-linux-gnu", "linux32", "lib", "so"),
+    CrossTarget::of("x86_64-apple-darwin", "darwin64", "lib", "dylib"),
+];
+
+impl CrossTarget {
+    const fn of(
+        triple: &'static str,
+        platform: &'static str,
+        prefix: &'static str,
+        extension: &'static str,
+    ) -> CrossTarget {
+        CrossTarget {
+            triple,
+            platform,
+            prefix,
+            extension,
+        }
+    }
+
+    /// The target of `triple`, or an error listing those known.
+    pub fn named(triple: &str) -> Result<CrossTarget, PackError> {
+        CROSS_TARGETS
+            .iter()
+            .find(|t| t.triple == triple)
+            .copied()
+            .ok_or_else(|| {
+                let known: Vec<&str> = CROSS_TARGETS.iter().map(|t| t.triple).collect();
+                PackError(format!(
+                    "no FMI 2.0 platform is known for the target '{triple}' (known: {})",
+                    known.join(", ")
+                ))
+            })
+    }
+
+    /// Where cargo leaves the release library of `fmu` for this target, relative to its
+    /// target directory.
+    pub fn library(&self, fmu: &FmuSpec) -> PathBuf {
+        Path::new(self.triple).join("release").join(format!(
+            "{}{}.{}",
+            self.prefix, fmu.model_identifier, self.extension
+        ))
+    }
+}
+
+/// How to build the paper FMUs' libraries for `triple` elsewhere (a cross toolchain, a
+/// chroot: `packer/cross/win64.sh`), as lines a script reads: `cargo-args ARG...`, the
+/// arguments of the `cargo` command (none holds a space), then one `binary
+/// MODEL:PLATFORM=PATH` per FMU, PATH relative to that build's target directory, to pass to
+/// `fmu-packer --binary` with the directory put before it. Only the packer knows the
+/// packages, features and library names, so a change of the build layout changes it alone.
+pub fn cross_build_plan(triple: &str) -> Result<String, PackError> {
+    let target = CrossTarget::named(triple)?;
+    let fmus = paper_fmus()?;
+    let mut args = cargo_build_args(&fmus);
+    args.extend(["--target".to_owned(), target.triple.to_owned()]);
+    if let Some(arg) = args.iter().find(|a| a.contains(char::is_whitespace)) {
+        return Err(PackError(format!(
+            "the cargo argument '{arg}' holds a space, which the plan's line cannot carry"
+        )));
+    }
+    let mut plan = format!("cargo-args {}\n", args.join(" "));
+    for fmu in &fmus {
+        plan.push_str(&format!(
+            "binary {}:{}={}\n",
+            fmu.model_identifier,
+            target.platform,
+            target.library(fmu).display()
+        ));
+    }
+    Ok(plan)
 }
 
 /// The release shared library of `fmu`, as [`build_libraries`] leaves it.
@@ -409,5 +506,41 @@ mod tests {
             assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier);
         }
         assert_eq!(json_string("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\"");
+    }
+
+    /// The cross-build plan names each paper FMU's library where cargo leaves it for the
+    /// target, under the target's FMI platform, with the arguments the native build uses.
+    #[test]
+    fn the_cross_build_plan_names_each_library_and_its_platform() {
+        let plan = cross_build_plan("x86_64-pc-windows-gnu").unwrap();
+        let lines: Vec<&str> = plan.lines().collect();
+        let fmus = paper_fmus().unwrap();
+        assert_eq!(lines.len(), 1 + fmus.len(), "{plan}");
+        let mut expected = cargo_build_args(&fmus);
+        expected.extend(["--target".to_owned(), "x86_64-pc-windows-gnu".to_owned()]);
+        assert_eq!(lines[0], format!("cargo-args {}", expected.join(" ")));
+        for (line, fmu) in lines[1..].iter().zip(&fmus) {
+            let id = fmu.model_identifier;
+            assert_eq!(
+                *line,
+                format!("binary {id}:win64=x86_64-pc-windows-gnu/release/{id}.dll")
+            );
+            // What the line says parses as the packer's own --binary argument.
+            let binary: ExtraBinary = line["binary ".len()..].parse().unwrap();
+            assert_eq!(binary.platform, "win64");
+        }
+        let linux = CrossTarget::named("x86_64-unknown-linux-gnu").unwrap();
+        assert_eq!(linux.platform, "linux64");
+        assert_eq!(
+            linux.library(&fmus[0]),
+            Path::new("x86_64-unknown-linux-gnu/release/librobot.so")
+        );
+        let e = cross_build_plan("riscv64gc-unknown-linux-gnu")
+            .unwrap_err()
+            .0;
+        assert!(
+            e.contains("riscv64gc-unknown-linux-gnu") && e.contains("known: x86_64-pc-windows-gnu"),
+            "{e}"
+        );
     }
 }

@@ -1,8 +1,11 @@
 //! `fmu-packer [--out DIR] [--no-build] [--binary MODEL:PLATFORM=PATH]...`
 //!
 //! Builds the release libraries and writes one `.fmu` per model into DIR (default `dist`).
+//!
+//! `fmu-packer --print-cross-build TRIPLE` prints how to build the libraries for another
+//! target instead (`fmu_packer::cross_build_plan`; `packer/cross/win64.sh` reads it).
 
-use fmu_packer::{ExtraBinary, PackOptions, package, workspace_root};
+use fmu_packer::{ExtraBinary, PackOptions, cross_build_plan, package, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -31,9 +34,17 @@ fn main() -> ExitCode {
                 Some(Err(e)) => Err(e.to_string()),
                 None => Err("--binary needs MODEL:PLATFORM=PATH".to_owned()),
             },
+            "--print-cross-build" => match args.next().map(|t| cross_build_plan(&t)) {
+                Some(Ok(plan)) => {
+                    print!("{plan}");
+                    return ExitCode::SUCCESS;
+                }
+                Some(Err(e)) => Err(e.to_string()),
+                None => Err("--print-cross-build needs a target triple".to_owned()),
+            },
             "-h" | "--help" => {
                 println!(
-                    "usage: fmu-packer [--out DIR] [--no-build] [--binary MODEL:PLATFORM=PATH]..."
+                    "usage: fmu-packer [--out DIR] [--no-build] [--binary MODEL:PLATFORM=PATH]...\n       fmu-packer --print-cross-build TRIPLE   (the cargo arguments and libraries of a cross build)"
                 );
                 return ExitCode::SUCCESS;
             }
