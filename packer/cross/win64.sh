@@ -75,8 +75,8 @@ chroot_ready() {
   [ -f "$CHROOT/etc/fmu-win64-ready" ] && [ "$(cat "$CHROOT/etc/fmu-win64-ready")" = "$STAMP" ]
 }
 
-# Takes the cache's lock on file descriptor 9: exclusive while the chroot is made, shared
-# while it is used, so a run does not remove a chroot another run is building in.
+# Takes the cache's lock on file descriptor 9: shared while the chroot is used, exclusive
+# while it is made, so a run does not remove a chroot another run is building in.
 lock() {
   mkdir -p "$CACHE"
   exec 9>"$CACHE/lock"
@@ -87,7 +87,11 @@ make_chroot() {
   local why
   why="$(missing)"
   [ -z "$why" ] || die "$why"
-  lock -x
+  lock -s
+  if chroot_ready; then
+    return
+  fi
+  flock -x 9
   if chroot_ready; then
     flock -s 9
     return
