@@ -261,10 +261,10 @@ fn an_fmu_without_a_binary_for_this_platform_is_named() {
     let dir = tempfile::tempdir().expect("tempdir");
     let robot = dir.path().join("robot.fmu");
     // The linux64 library moved to another platform's folder: the archive is otherwise
-    // complete.
+    // complete (a win64 DLL that dist/ may already hold is left out, replaced below).
     repackage(&fmu_tests::fmu_file("robot"), &robot, |name, bytes| {
         Some(match name {
-            "binaries/linux64/robot.so" => return None,
+            "binaries/linux64/robot.so" | "binaries/win64/robot.dll" => return None,
             _ => bytes,
         })
     });
