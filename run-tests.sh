@@ -18,9 +18,9 @@ cargo run --release --locked -q -p fmu-packer -- --out dist
 # check below runs on the two-platform FMUs; the Wine tests come last.
 echo "== win64: cross build of the FMUs, packaged beside linux64"
 win64_started=$SECONDS
-win64_missing=$(packer/cross/win64.sh check) || true
+win64_missing=$(study/packer/cross/win64.sh check) || true
 if [ -z "$win64_missing" ]; then
-  packer/cross/win64.sh fmus --out dist
+  study/packer/cross/win64.sh fmus --out dist
   echo "win64 cross build of the FMUs: $((SECONDS - win64_started)) s"
 else
   echo "SKIPPED: the win64 build and the Wine tests: $win64_missing"

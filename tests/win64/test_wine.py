@@ -1,7 +1,7 @@
 """The win64 build of the FMUs and of the master, run under Wine and compared with the Linux
 build (issue 26; docs/windows.md).
 
-Needs dist/ packaged with the win64 DLLs (``packer/cross/win64.sh fmus --out dist``) and
+Needs dist/ packaged with the win64 DLLs (``study/packer/cross/win64.sh fmus --out dist``) and
 the chroot that script makes (root and debootstrap); without them every test here skips
 and says why (run-tests.sh skips the whole block with a visible line first).
 
@@ -45,7 +45,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 DIST = ROOT / "dist"
-SCRIPT = ROOT / "packer" / "cross" / "win64.sh"
+SCRIPT = ROOT / "study" / "packer" / "cross" / "win64.sh"
 # Under the repository, so that the chroot sees it at /src (Wine at Z:/src).
 WORK = ROOT / "target" / "win64-tests"
 WINE = "/usr/lib/wine/wine64"
@@ -119,7 +119,7 @@ def chroot():
     if check.returncode != 0:
         pytest.skip(f"win64 tests skipped: {check.stdout.strip() or check.stderr.strip()}")
     if not FMUS:
-        pytest.fail(f"{DIST / 'fmus.json'} is missing: run `packer/cross/win64.sh fmus --out dist`")
+        pytest.fail(f"{DIST / 'fmus.json'} is missing: run `study/packer/cross/win64.sh fmus --out dist`")
     WORK.mkdir(parents=True, exist_ok=True)
     return True
 
@@ -165,7 +165,7 @@ def harnesses(chroot):
 
 def unpack(model_id):
     fmu = DIST / f"{model_id}.fmu"
-    assert fmu.is_file(), f"{fmu} is missing: run `packer/cross/win64.sh fmus --out dist`"
+    assert fmu.is_file(), f"{fmu} is missing: run `study/packer/cross/win64.sh fmus --out dist`"
     target = WORK / model_id / "fmu"
     shutil.rmtree(target, ignore_errors=True)
     target.mkdir(parents=True)
@@ -475,10 +475,10 @@ def test_cosim_exe_under_wine_matches_the_linux_master(chroot):
         for model_id in FMUS:
             with zipfile.ZipFile(z.open(f"resources/{model_id}.fmu")) as fmu:
                 assert f"binaries/win64/{model_id}.dll" in fmu.namelist(), (
-                    f"{ssp}: {model_id}.fmu has no win64 DLL: run `packer/cross/win64.sh fmus --out dist`"
+                    f"{ssp}: {model_id}.fmu has no win64 DLL: run `study/packer/cross/win64.sh fmus --out dist`"
                 )
     run(["cargo", "build", "--release", "--locked", "-q", "-p", "cosim"], "cargo build -p cosim", cwd=ROOT)
-    exe_result, t_build = run([str(SCRIPT), "master"], "packer/cross/win64.sh master", timeout=3600)
+    exe_result, t_build = run([str(SCRIPT), "master"], "study/packer/cross/win64.sh master", timeout=3600)
     exe = Path(exe_result.stdout.strip().splitlines()[-1])
     assert exe.is_file(), exe_result.stdout
     staged = WORK / "cosim.exe"
@@ -514,6 +514,6 @@ def test_cosim_exe_under_wine_matches_the_linux_master(chroot):
         f"\ncosim run {SCENARIO} at 1 ms: {len(linux_rows)} rows x {len(header)} columns, cosim (Linux) "
         f"against cosim.exe under Wine: {everything.summary()}; without the {SOLVER}* columns: "
         f"{compared.summary()}; run {t_linux:.1f} s native, {t_windows:.1f} s under Wine "
-        f"(Wine's start included); packer/cross/win64.sh master took {t_build:.0f} s"
+        f"(Wine's start included); study/packer/cross/win64.sh master took {t_build:.0f} s"
     )
     judge("cosim.exe", compared, integrated=True)

@@ -272,7 +272,7 @@ impl CrossTarget {
 }
 
 /// How to build the paper FMUs' libraries for `triple` elsewhere (a cross toolchain, a
-/// chroot: `packer/cross/win64.sh`), as lines a script reads: `cargo-args ARG...`, the
+/// chroot: `study/packer/cross/win64.sh`), as lines a script reads: `cargo-args ARG...`, the
 /// arguments of the `cargo` command (none holds a space), then one `binary
 /// MODEL:PLATFORM=PATH` per FMU, PATH relative to that build's target directory, to pass to
 /// `fmu-packer --binary` with the directory put before it. Only the packer knows the

@@ -3,7 +3,7 @@
 //! Builds the release libraries and writes one `.fmu` per model into DIR (default `dist`).
 //!
 //! `fmu-packer --print-cross-build TRIPLE` prints how to build the libraries for another
-//! target instead (`fmu_packer::cross_build_plan`; `packer/cross/win64.sh` reads it).
+//! target instead (`fmu_packer::cross_build_plan`; `study/packer/cross/win64.sh` reads it).
 
 use fmu_packer::{ExtraBinary, PackOptions, cross_build_plan, package, workspace_root};
 use std::path::PathBuf;

@@ -2,12 +2,12 @@
 # The FMUs' win64 DLLs (and the master's cosim.exe) built on this Linux machine, and packed
 # beside linux64 into the .fmu files: docs/windows.md says what it needs and how long it takes.
 #
-#   packer/cross/win64.sh check            say whether this machine can run the rest (exit 0) or why not (exit 3)
-#   packer/cross/win64.sh chroot           make the build chroot, or reuse the one made before
-#   packer/cross/win64.sh fmus [--out DIR] build the three FMUs' DLLs and package every .fmu (and the
+#   study/packer/cross/win64.sh check            say whether this machine can run the rest (exit 0) or why not (exit 3)
+#   study/packer/cross/win64.sh chroot           make the build chroot, or reuse the one made before
+#   study/packer/cross/win64.sh fmus [--out DIR] build the three FMUs' DLLs and package every .fmu (and the
 #                                          .ssp) into DIR (default dist) with binaries/win64 beside linux64
-#   packer/cross/win64.sh master           build cosim.exe; prints its path
-#   packer/cross/win64.sh exec CMD ARG...  run CMD inside the chroot, the repository mounted at /src
+#   study/packer/cross/win64.sh master           build cosim.exe; prints its path
+#   study/packer/cross/win64.sh exec CMD ARG...  run CMD inside the chroot, the repository mounted at /src
 #                                          (the Wine tests compile and run their harness this way)
 #
 # Why a chroot: the Rust toolchain here has the Linux target only and no other toolchain
@@ -35,7 +35,7 @@
 # debootstrap uses (default: debootstrap's own).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
+ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
 CACHE="${FMU_WIN64_CACHE:-/var/cache/fmu-win64}"
 CHROOT="$CACHE/trixie"
 SUITE=trixie
