@@ -6,7 +6,7 @@ use super::{ConnectorType, Ssp, read_set_from_disk};
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
 use crate::loops::Loops;
-use crate::run::System;
+use crate::system::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
 use fmu_archive::{Archive, Limits};

@@ -1,21 +1,11 @@
-//! A system to co-simulate: which FMUs, how they are connected, which parameters they get.
+//! Parameter assignments `component.variable = value`: read from the command line or a
+//! parameter set, checked against the FMUs, set before initialization.
 
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::model_description::fmi2::Causality;
 use fmi_values::Value;
-use std::path::PathBuf;
-
-/// The FMUs and connections of a system, by name.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SystemSpec {
-    /// (instance name, FMU file).
-    pub components: Vec<(String, PathBuf)>,
-    pub connections: Vec<Connection>,
-}
-
-pub use ssp_format::{Affine, Connection};
 
 /// A parameter value before it meets the variable's declared type. Not a second value
 /// type: a `--set` text cannot be read until the FMU says the variable's type, so it is

@@ -1,8 +1,8 @@
 //! The values a system runs with, by `component.variable`: the bases of the maps a sweep
-//! file writes without `base`, and of `cosim robustness`'s factors.
+//! file writes without `base`, and of a front end's factors relative to a system.
 
-use cosim_engine::ssp::load::LoadedSsp;
-use cosim_engine::system::ParamValue;
+use crate::ssp::load::LoadedSsp;
+use crate::system::ParamValue;
 use fmi_rs::model_description::fmi2::VariableType;
 use fmi_values::Value;
 use std::collections::BTreeMap;

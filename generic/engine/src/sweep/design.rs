@@ -1,11 +1,25 @@
 //! The runs of a sweep: its points (a grid of the factors' levels, or a Latin hypercube
 //! over their ranges), each repeated over the noise seeds.
 //!
-//! The placement is a pure function of the sweep file, so every machine (and every Dask
-//! worker, which runs a share of the runs by index) computes the same runs.
+//! The placement is a pure function of the sweep file, so every machine (and every worker
+//! of a cluster, which runs a share of the runs by index) computes the same runs.
 
-use super::spec::{DesignKind, Factor, Level, Levels, Scale, Sweep};
-use contact_physics::signal::noise::uniform;
+use super::model::{DesignKind, Factor, Level, Levels, Scale, Sweep};
+use rand_xoshiro::SplitMix64;
+use rand_xoshiro::rand_core::{Rng, SeedableRng};
+
+/// SplitMix64's mix of `z`: the first number of the generator seeded with it.
+fn mix(z: u64) -> u64 {
+    SplitMix64::seed_from_u64(z).next_u64()
+}
+
+/// The k-th uniform number in (0, 1) of stream `stream` of the design's seed: a pure
+/// function of the three (a counter-based generator: SplitMix64 over the seed, the stream
+/// and k), from 53 random bits, never 0 or 1.
+fn uniform(seed: u64, stream: u64, k: u64) -> f64 {
+    let bits = mix(mix(mix(seed ^ mix(stream)) ^ k));
+    ((bits >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+}
 
 /// One run: a point of the design with one seed.
 #[derive(Clone, Debug, PartialEq)]
@@ -147,75 +161,4 @@ pub fn runs(sweep: &Sweep) -> Vec<Run> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::path::Path;
-
-    fn sweep(text: &str) -> Sweep {
-        Sweep::parse(Path::new("s.toml"), text).unwrap()
-    }
-
-    fn number(l: Level) -> f64 {
-        match l {
-            Level::Number(x) => x,
-            Level::Boolean(_) => panic!("not a number"),
-        }
-    }
-
-    #[test]
-    fn a_grid_is_every_combination_first_factor_slowest() {
-        let s = sweep(
-            "scenario = \"x\"\n[[factor]]\nname = \"a.p\"\nlevels = [1, 2]\n\
-             [[factor]]\nname = \"b.q\"\nrange = [0.1, 10]\ncount = 3\nscale = \"log\"\n\
-             [repeats]\nparameter = \"a.seed\"\nseeds = [5, 6]",
-        );
-        let runs = runs(&s);
-        assert_eq!(runs.len(), 12);
-        let p: Vec<(f64, f64)> = points(&s)
-            .iter()
-            .map(|p| (number(p[0]), number(p[1])))
-            .collect();
-        assert_eq!(p[0], (1.0, 0.1));
-        assert!((p[1].1 - 1.0).abs() < 1e-15);
-        assert_eq!(p[2], (1.0, 10.0));
-        assert_eq!(p[3], (2.0, 0.1));
-        assert_eq!((runs[0].point, runs[0].seed), (0, Some(5)));
-        assert_eq!((runs[1].point, runs[1].seed), (0, Some(6)));
-        assert_eq!((runs[11].index, runs[11].point), (11, 5));
-    }
-
-    #[test]
-    fn a_latin_hypercube_puts_one_point_in_every_stratum_of_every_factor() {
-        let s = sweep(
-            "scenario = \"x\"\ndesign = \"latin-hypercube\"\npoints = 50\nseed = 3\n\
-             [[factor]]\nname = \"a.p\"\nrange = [-5, 5]\n\
-             [[factor]]\nname = \"b.q\"\nrange = [0.1, 10]\nscale = \"log\"",
-        );
-        let p = points(&s);
-        assert_eq!(p.len(), 50);
-        let mut strata_a: Vec<usize> = p
-            .iter()
-            .map(|q| ((number(q[0]) + 5.0) / 10.0 * 50.0) as usize)
-            .collect();
-        let mut strata_b: Vec<usize> = p
-            .iter()
-            .map(|q| {
-                ((number(q[1]).ln() - 0.1f64.ln()) / (10f64.ln() - 0.1f64.ln()) * 50.0) as usize
-            })
-            .collect();
-        strata_a.sort();
-        strata_b.sort();
-        assert_eq!(strata_a, (0..50).collect::<Vec<_>>());
-        assert_eq!(strata_b, (0..50).collect::<Vec<_>>());
-        // The two factors are not paired in order.
-        assert_ne!(
-            p.iter().map(|q| number(q[0]) < 0.0).collect::<Vec<_>>(),
-            p.iter().map(|q| number(q[1]) < 1.0).collect::<Vec<_>>()
-        );
-        // Same file, same points; another seed, other points.
-        assert_eq!(points(&s), p);
-        let mut other = s.clone();
-        other.seed = 4;
-        assert_ne!(points(&other), p);
-    }
-}
+mod tests;

@@ -3,8 +3,8 @@
 //! table runs only what is missing.
 
 use super::design::Run;
-use super::spec::{Level, Sweep};
-use cosim_engine::MasterError;
+use super::model::{Level, Sweep};
+use crate::MasterError;
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -42,7 +42,7 @@ pub fn header(sweep: &Sweep) -> Vec<String> {
         h.push(format!("{}.{}", r.component, r.variable));
     }
     h.extend(sweep.factors.iter().flat_map(|f| f.columns()));
-    h.extend(sweep.metrics.iter().map(|m| m.name().to_owned()));
+    h.extend(sweep.metrics.iter().map(|m| m.name.clone()));
     h.extend(["status", "diverged_at", "reason", "wall_seconds"].map(String::from));
     h
 }

@@ -1,0 +1,25 @@
+//! Sweeps: many runs of one system over a design of parameter values (a grid, or a Latin
+//! hypercube), repeated over seeds, in parallel on the local cores, into one table with a
+//! row per run and the metrics its file names. A sweep file names an SSP, or a system of
+//! the front end's [`Catalogue`]; its step and stop default to the SSP's.
+
+mod catalogue;
+mod check;
+pub mod design;
+mod file;
+mod metric;
+mod model;
+mod parse;
+mod run;
+mod table;
+pub mod values;
+mod write;
+
+pub use catalogue::{Catalogue, NamedSystem, NoCatalogue};
+pub use metric::{After, Metric, Statistic};
+pub use model::{
+    Base, DesignKind, Factor, Level, Levels, Map, MapKind, Repeats, Scale, Sweep, Target,
+};
+pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
+pub use table::{Outcome, Row};
+pub use write::to_toml;
