@@ -12,8 +12,10 @@
 use crate::harness::{Row, Stats, timed};
 use crate::{Config, Res, row};
 use contact_system::{Scenario, scenario};
-use cosim_engine::run::{RunOptions, System};
-use cosim_engine::step_control::{Event, StepControl};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::algorithm::step_control::{Event, StepControl};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use std::path::Path;
 use std::process::Command;
 
@@ -100,10 +102,9 @@ fn ours(cfg: &Config, sc: &Scenario, h: f64, models: bool, dir: &Path) -> Res<Ou
                     stop_time: sc.stop_time,
                     step: h,
                     output_interval: INTERVAL,
-                    csv: Some(csv.clone()),
-                    progress: None,
                     step_control: None,
                 },
+                &mut [&mut CsvFile::new(&csv)],
             )
             .map_err(|e| e.0)
     });
@@ -129,13 +130,12 @@ fn controlled(cfg: &Config, sc: &Scenario, tolerance: f64, dir: &Path) -> Res<Ou
                     stop_time: sc.stop_time,
                     step: 1e-3,
                     output_interval: INTERVAL,
-                    csv: Some(csv.clone()),
-                    progress: None,
                     step_control: Some(StepControl {
                         event: Some(Event::parse("environment.penetration").map_err(|e| e.0)?),
                         ..StepControl::new(tolerance)
                     }),
                 },
+                &mut [&mut CsvFile::new(&csv)],
             )
             .map_err(|e| e.0)
     });

@@ -20,8 +20,10 @@ mod interface_models;
 
 use contact_physics::system::Monolithic;
 use contact_system::{SCENARIOS, Scenario, scenario};
+use cosim_engine::algorithm::{RunOptions, RunSummary};
 use cosim_engine::fmu::Fmu;
-use cosim_engine::run::{RunOptions, RunSummary, System};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, apply};
 use fmi_rs::fmi2::types::fmi2Status;
 use harness::{Budget, Row, Stats, per_op, timed};
@@ -451,16 +453,28 @@ fn controller(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     Ok(())
 }
 
-/// The scenario's settings and a run without CSV from 0 to `stop` at step `h`.
-fn run_options(stop: f64, h: f64, csv: Option<PathBuf>) -> RunOptions {
+/// A run from 0 to `stop` at step `h`, rows at the paper's output interval.
+fn run_options(stop: f64, h: f64) -> RunOptions {
     RunOptions {
         start_time: 0.0,
         stop_time: stop,
         step: h,
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
-        csv,
-        progress: None,
         step_control: None,
+    }
+}
+
+/// Runs `system` with `options`, writing the CSV `csv` if one is given (else no observer:
+/// the run records nothing).
+fn run_into(
+    system: &mut System,
+    assignments: &[cosim_engine::system::Assignment],
+    options: &RunOptions,
+    csv: Option<PathBuf>,
+) -> Result<RunSummary, cosim_engine::MasterError> {
+    match csv {
+        Some(path) => system.run(assignments, options, &mut [&mut CsvFile::new(&path)]),
+        None => system.run(assignments, options, &mut []),
     }
 }
 
@@ -481,7 +495,7 @@ fn cosim_run(
     };
     let mut system = System::load(&spec).map_err(|e| e.0)?;
     let assignments = cosim::paper::scenario_assignments(sc);
-    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
+    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h), &mut []));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 
@@ -503,7 +517,7 @@ fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, Ru
         },
     )
     .map_err(|e| e.0)?;
-    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
+    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h), &mut []));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 
@@ -648,12 +662,13 @@ fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
             let mut system = System::load(&cosim::paper::system(&cfg.dist)).map_err(|e| e.0)?;
-            system
-                .run(
-                    &cosim::paper::scenario_assignments(sc),
-                    &run_options(stop, h, Some(csv.clone())),
-                )
-                .map_err(|e| e.0)
+            run_into(
+                &mut system,
+                &cosim::paper::scenario_assignments(sc),
+                &run_options(stop, h),
+                Some(csv.clone()),
+            )
+            .map_err(|e| e.0)
         });
         let summary = summary?;
         let bytes = std::fs::metadata(&csv).map(|m| m.len()).unwrap_or(0);
@@ -1011,16 +1026,13 @@ fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool) -> Res<()
             let out = tempfile::tempdir().map_err(|e| e.to_string())?;
             let mut system =
                 System::load(&cosim::paper::held_system(&cfg.dist)).map_err(|e| e.0)?;
-            let summary = system
-                .run(
-                    &cosim::paper::scenario_assignments(sc),
-                    &run_options(
-                        steps as f64 * h,
-                        h,
-                        csv.then(|| out.path().join("probe.csv")),
-                    ),
-                )
-                .map_err(|e| e.0)?;
+            let summary = run_into(
+                &mut system,
+                &cosim::paper::scenario_assignments(sc),
+                &run_options(steps as f64 * h, h),
+                csv.then(|| out.path().join("probe.csv")),
+            )
+            .map_err(|e| e.0)?;
             println!(
                 "cosim {name}: {} steps, {} rows in {:.3} s ({:.0} ns/step)",
                 summary.steps,

@@ -27,7 +27,9 @@
 //! Run: `cargo test --release -p benchmarks --test no_allocation -- --nocapture`
 
 use contact_system::{COMMUNICATION_STEP, Scenario, connections, scenario};
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use fmi_export::ffi::{self, CallbackFunctions, Fmi2Component};
 use fmi_export::{Causality, Model, VarType, Variable};
 use fmi_rs::fmi2::log::Logger;
@@ -735,11 +737,13 @@ fn master_run(
         stop_time: steps as f64 * h,
         step: h,
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
-        csv: csv.map(|p| p.to_path_buf()),
-        progress: None,
         step_control: None,
     };
-    let (counts, summary) = counted(capture_after, || system.run(&assignments, &options));
+    let mut file = csv.map(CsvFile::new);
+    let (counts, summary) = counted(capture_after, || match file.as_mut() {
+        Some(file) => system.run(&assignments, &options, &mut [file]),
+        None => system.run(&assignments, &options, &mut []),
+    });
     let summary = summary.expect("run");
     assert_eq!(summary.steps, steps);
     counts

@@ -8,8 +8,10 @@
 //!
 //! None of them may end in a crash, an abort, a hang or a NaN output.
 
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::observer::CsvFile;
 use cosim_engine::system::Assignment;
+use cosim_engine::system::System;
 use fmi_rs::model_description::fmi2::{Causality, Variability};
 use fmu_tests::raw::{FMI2_CO_SIMULATION, RawInstance, RawLib, status};
 use fmu_tests::{Fmu, Logged, Ty, assert_logged, assert_refused, fmi2Status, real_start, ty};
@@ -1658,10 +1660,9 @@ fn singular_arm_configuration() {
             stop_time: 0.05,
             step: 1e-5,
             output_interval: 1e-3,
-            csv: Some(csv.clone()),
-            progress: None,
             step_control: None,
         },
+        &mut [&mut CsvFile::new(&csv)],
     );
     // The closed loop cannot hold the stretched arm (its commands through the damped
     // inverse drive the plant out of the floating-point range within a fraction of a
@@ -1752,10 +1753,9 @@ fn tip_far_inside_the_wall() {
             stop_time: 0.02,
             step: 1e-6,
             output_interval: 1e-3,
-            csv: Some(csv.clone()),
-            progress: None,
             step_control: None,
         },
+        &mut [&mut CsvFile::new(&csv)],
     );
     let table = cosim_engine::csv::read(&csv).expect("the CSV");
     assert!(
@@ -1784,8 +1784,6 @@ fn master_refuses_non_finite_options_and_values() {
         stop_time: 0.001,
         step: 1e-5,
         output_interval: 1e-3,
-        csv: None,
-        progress: None,
         step_control: None,
     };
     for step in [f64::NAN, f64::INFINITY, 0.0, -1e-5] {
@@ -1796,6 +1794,7 @@ fn master_refuses_non_finite_options_and_values() {
                     step,
                     ..base.clone()
                 },
+                &mut [],
             )
             .expect_err("refused");
         assert!(
@@ -1813,6 +1812,7 @@ fn master_refuses_non_finite_options_and_values() {
                     stop_time: stop,
                     ..base.clone()
                 },
+                &mut [],
             )
             .expect_err("refused");
         assert!(
@@ -1825,7 +1825,7 @@ fn master_refuses_non_finite_options_and_values() {
     for text in ["nan", "inf", "-inf", "1e400"] {
         let mut system = System::load(&spec).expect("loads");
         let a = Assignment::parse(&format!("robot.tool.k={text}")).expect("parses");
-        let e = system.run(&[a], &base).expect_err("refused");
+        let e = system.run(&[a], &base, &mut []).expect_err("refused");
         assert!(
             e.0.contains(&format!(
                 "`robot.tool.k` is Real: '{text}' is not a finite number"
@@ -1854,7 +1854,7 @@ fn master_refuses_non_finite_options_and_values() {
     // Huge but finite parameter values go to the FMU, which judges them.
     let mut system = System::load(&spec).expect("loads");
     let a = Assignment::parse("robot.L1=1e300").expect("parses");
-    match system.run(&[a], &base) {
+    match system.run(&[a], &base, &mut []) {
         Ok(_) => {}
         Err(e) => assert!(e.0.contains("robot"), "{e}"),
     }

@@ -8,8 +8,10 @@
 //! packaged by the test, in the environment's place: it has the environment's interface
 //! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
-use cosim_engine::run::{RunOptions, System};
-use cosim_engine::step_control::StepControl;
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::algorithm::step_control::StepControl;
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, SystemSpec};
 use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
 use std::path::{Path, PathBuf};
@@ -43,14 +45,12 @@ fn fault(kind: i32) -> Vec<Assignment> {
     .collect()
 }
 
-fn options(csv: &Path) -> RunOptions {
+fn options() -> RunOptions {
     RunOptions {
         start_time: 0.0,
         stop_time: 0.05,
         step: STEP,
         output_interval: INTERVAL,
-        csv: Some(csv.to_path_buf()),
-        progress: None,
         step_control: None,
     }
 }
@@ -83,7 +83,7 @@ fn assert_rows_kept(csv: &Path, rows: usize) {
 #[track_caller]
 fn run_error(kind: i32, csv: &Path) -> String {
     let mut system = System::load(&faulty_system()).expect("the system loads");
-    match system.run(&fault(kind), &options(csv)) {
+    match system.run(&fault(kind), &options(), &mut [&mut CsvFile::new(csv)]) {
         Ok(summary) => panic!("the run went through: {summary:?}"),
         Err(e) => e.0,
     }
@@ -155,14 +155,16 @@ fn the_fault_fmu_runs_clean_without_a_fault() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("clean.csv");
     let mut system = System::load(&faulty_system()).expect("the system loads");
-    let mut o = options(&csv);
+    let mut o = options();
     o.stop_time = 0.02;
-    let summary = system.run(&fault(0), &o).expect("no fault, no failure");
+    let summary = system
+        .run(&fault(0), &o, &mut [&mut CsvFile::new(&csv)])
+        .expect("no fault, no failure");
     assert_eq!(summary.rows, 21);
     assert_rows_kept(&csv, 21);
 }
 
-/// Under step control (`cosim_engine::step_control`) a discarded step is rolled back (the fault
+/// Under step control (`cosim_engine::algorithm::step_control`) a discarded step is rolled back (the fault
 /// FMU out of its step-failed state through fmi2SetFMUstate) and retried at half its
 /// length: the run closes in on fault.time from below and stops only when the step would
 /// be shorter than the minimum, naming the FMU and keeping the rows before.
@@ -178,9 +180,9 @@ fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
             min_step,
             ..StepControl::new(1e-4)
         }),
-        ..options(&csv)
+        ..options()
     };
-    let e = match system.run(&fault(1), &o) {
+    let e = match system.run(&fault(1), &o, &mut [&mut CsvFile::new(&csv)]) {
         Ok(summary) => panic!("the run went through: {summary:?}"),
         Err(e) => e.0,
     };

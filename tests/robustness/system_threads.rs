@@ -4,7 +4,9 @@
 //! thread.
 
 use contact_system::{COMMUNICATION_STEP, scenario};
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::SystemSpec;
 use std::path::Path;
 
@@ -23,10 +25,9 @@ fn run(spec: &SystemSpec, csv: &Path) -> u64 {
                 stop_time: STOP,
                 step: COMMUNICATION_STEP,
                 output_interval: 1e-3,
-                csv: Some(csv.to_path_buf()),
-                progress: None,
                 step_control: None,
             },
+            &mut [&mut CsvFile::new(csv)],
         )
         .unwrap_or_else(|e| panic!("{}: {e}", csv.display()));
     summary.steps

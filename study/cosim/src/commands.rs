@@ -5,11 +5,10 @@ use crate::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
 use contact_report::{HuntCrossleyRuns, ReportInputs, ScenarioResult, write_report};
 use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
+use cosim_engine::algorithm::step_control::StepControl;
 use cosim_engine::check::{Tolerance, compare};
 use cosim_engine::loops::Loops;
-use cosim_engine::run::{Recording, RunOptions};
-use cosim_engine::step_control::StepControl;
-use cosim_engine::system::Assignment;
+use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -28,7 +27,9 @@ pub struct Options {
     /// Communication step override; by default [`DEFAULT_STEP`].
     pub step: Option<f64>,
     pub stop: Option<f64>,
-    pub output_interval: f64,
+    /// The interval of the CSV rows; by default [`DEFAULT_OUTPUT_INTERVAL`] for the
+    /// paper's runs, the step for any other system.
+    pub output_interval: Option<f64>,
     pub sets: Vec<Assignment>,
     pub out: Option<PathBuf>,
     pub event_tolerance: f64,
@@ -58,7 +59,7 @@ impl Options {
             results: root.join("results"),
             step: None,
             stop: None,
-            output_interval: DEFAULT_OUTPUT_INTERVAL,
+            output_interval: None,
             sets: Vec::new(),
             out: None,
             event_tolerance: contact_report::convergence::EVENT_BETWEEN_MASTERS,
@@ -95,122 +96,68 @@ fn step_of(o: &Options) -> f64 {
     o.step.unwrap_or(DEFAULT_STEP)
 }
 
+/// The rows' interval of the paper's runs: `--output-interval` if given, else the
+/// paper's.
+fn paper_interval(o: &Options) -> f64 {
+    o.output_interval.unwrap_or(DEFAULT_OUTPUT_INTERVAL)
+}
+
+/// `run`: any SSP or FMU through the engine, as it is (nothing is built); without one,
+/// the paper's system (packaged again first when stale), with a scenario's parameter set
+/// and stop time, and the paper's output interval.
 pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
-    use cosim_engine::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
-    let ssp = match &o.ssp {
+    use cosim_engine::command::{self, RunRequest};
+    use cosim_engine::ssp::load::ParameterSetChoice;
+    let system = match &o.ssp {
         Some(path) => path.clone(),
         None => {
             fmus_ready(o)?;
             o.fmu_dir.join(fmu_packer::ssp::SSP_FILE)
         }
     };
+    let one_fmu = system
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
+    if one_fmu && o.scenario.is_some() {
+        return Err(MasterError(format!(
+            "{}: a single FMU has no parameter sets (--scenario is for SSP systems); use --set",
+            system.display()
+        )));
+    }
     let parameter_set = match (&o.parameter_set, o.scenario) {
         (Some(text), _) => ParameterSetChoice::parse(text),
         (None, Some(s)) => ParameterSetChoice::Named(s.name.to_owned()),
         (None, None) => ParameterSetChoice::Bound,
     };
-    let one_fmu = ssp
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
-    let (mut system, mut assignments, experiment) = if one_fmu {
-        if o.parameter_set.is_some() || !o.fmu_overrides.is_empty() || o.scenario.is_some() {
-            return Err(MasterError(format!(
-                "{}: a single FMU has no parameter sets or components to replace \
-                 (--parameter-set, --fmu and --scenario are for SSP systems); use --set",
-                ssp.display()
-            )));
-        }
-        let f = cosim_engine::ssp::load::load_fmu(&ssp, o.loops)?;
-        (
-            f.system,
-            Vec::new(),
-            (f.start_time, f.stop_time, f.step_size),
-        )
-    } else {
-        let LoadedSsp {
-            system,
-            assignments,
-            ssp: read,
-        } = load(
-            &ssp,
-            &SspOptions {
-                parameter_set: parameter_set.clone(),
-                fmus: o.fmu_overrides.clone(),
-                leave_out: if o.interface_models {
-                    Vec::new()
-                } else {
-                    paper::interface_model_inputs()
-                },
-                loops: o.loops,
-            },
-        )?;
-        (
-            system,
-            assignments,
-            (read.start_time, read.stop_time, read.step_size),
-        )
-    };
-    assignments.extend(o.sets.iter().cloned());
-    system.set_recording(o.recording);
-    let start = experiment.0.unwrap_or(0.0);
-    let stop = o
-        .stop
-        .or(o.scenario.map(|s| s.stop_time))
-        .or(experiment.1)
-        .unwrap_or(2.0);
-    let label = match (o.scenario, &parameter_set) {
-        (Some(s), _) => s.name.to_owned(),
-        (None, ParameterSetChoice::Named(name)) => name.clone(),
-        (None, ParameterSetChoice::File(file)) => file
-            .file_stem()
-            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
-        (None, ParameterSetChoice::Bound) => ssp
-            .file_stem()
-            .map_or("run".to_owned(), |s| s.to_string_lossy().into_owned()),
-    };
-    let out = o
-        .out
-        .clone()
-        .unwrap_or_else(|| o.results.join(format!("{label}.csv")));
-    let summary = system.run(
-        &assignments,
-        &RunOptions {
-            start_time: start,
-            stop_time: stop,
-            step: o.step.or(experiment.2).unwrap_or(DEFAULT_STEP),
-            output_interval: o.output_interval,
-            csv: Some(out.clone()),
-            progress: (!o.quiet).then(|| cosim_engine::progress::bar(&label, None)),
-            step_control: o.step_control.clone(),
+    // The paper's defaults for the paper's own system and for its scenarios.
+    let papers = o.ssp.is_none() || o.scenario.is_some();
+    let label = command::default_label(&system, &parameter_set);
+    let request = RunRequest {
+        system,
+        parameter_set,
+        fmus: o.fmu_overrides.clone(),
+        leave_out: if o.interface_models {
+            Vec::new()
+        } else {
+            paper::interface_model_inputs()
         },
-    )?;
-    let control = o.step_control.as_ref().map_or(String::new(), |c| {
-        format!(
-            " ({} rejected, {} discarded; {} rollbacks, {} fmi2DoStep calls{})",
-            summary.rejected,
-            summary.discarded,
-            summary.rollbacks,
-            summary.do_steps,
-            c.event.as_ref().map_or(String::new(), |e| format!(
-                "; {} zero crossings of {}.{}{}",
-                summary.events.len(),
-                e.component,
-                e.output,
-                summary
-                    .events
-                    .first()
-                    .map_or(String::new(), |t| format!(", the first at t = {t} s"))
-            ))
-        )
-    });
-    eprintln!(
-        "{} steps{control}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
-        summary.steps,
-        summary.rows,
-        summary.wall.as_secs_f64(),
-        (stop - start) / summary.wall.as_secs_f64(),
-        out.display()
-    );
+        loops: o.loops,
+        recording: o.recording,
+        sets: o.sets.clone(),
+        step: o.step,
+        stop: o.stop.or(o.scenario.map(|s| s.stop_time)),
+        output_interval: o
+            .output_interval
+            .or(papers.then_some(DEFAULT_OUTPUT_INTERVAL)),
+        step_control: o.step_control.clone(),
+        out: o
+            .out
+            .clone()
+            .unwrap_or_else(|| o.results.join(format!("{label}.csv"))),
+        progress: (!o.quiet).then_some(label),
+    };
+    let (summary, start, _) = command::run(&request)?;
+    eprintln!("{}", command::summary(&request, &summary, start));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -222,7 +169,7 @@ pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
         .map(|s| Job {
             scenario: s,
             step: step_of(o),
-            output_interval: o.output_interval,
+            output_interval: paper_interval(o),
             csv: o.results.join(format!("{}.csv", s.name)),
             overrides: o.sets.clone(),
             progress: !o.quiet,
@@ -234,7 +181,7 @@ pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
             Job {
                 scenario: s,
                 step: step_of(o) / 2.0,
-                output_interval: o.output_interval,
+                output_interval: paper_interval(o),
                 csv: o
                     .results
                     .join("halved-step")
@@ -253,7 +200,7 @@ pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
         jobs.push(Job {
             scenario: contact_report::hunt_crossley_scenario(),
             step: step_of(o),
-            output_interval: o.output_interval,
+            output_interval: paper_interval(o),
             csv,
             overrides,
             progress: !o.quiet,
@@ -313,7 +260,7 @@ pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
     let written = write_report(
         &o.results,
         &ReportInputs {
-            output_interval: o.output_interval,
+            output_interval: paper_interval(o),
             results,
             wall_seconds,
             hunt_crossley: {
@@ -418,7 +365,7 @@ pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, 
         &Job {
             scenario,
             step: step_of(o),
-            output_interval: o.output_interval,
+            output_interval: paper_interval(o),
             csv: out.clone(),
             overrides: o.sets.clone(),
             progress: !o.quiet,
@@ -527,6 +474,14 @@ pub fn list_fmus(json: bool) {
     }
 }
 
+/// The study's names for a sweep over the FMU directory of `o`.
+fn catalogue(o: &Options) -> crate::catalogue::Scenarios {
+    crate::catalogue::Scenarios {
+        fmu_dir: o.fmu_dir.clone(),
+        package_when_stale: !o.fmu_dir_given,
+    }
+}
+
 /// `sweep`: the sweep file's runs (or `runs` of them) into its table; `count` only prints
 /// how many runs it has (what a cluster driver shares out).
 pub fn sweep(
@@ -536,14 +491,12 @@ pub fn sweep(
     count: bool,
     restart: bool,
 ) -> Result<ExitCode, MasterError> {
-    use crate::sweep::{Sweep, SweepOptions, design, run_sweep};
-    let sweep = Sweep::read(file)?;
+    use cosim_engine::command;
+    use cosim_engine::sweep::SweepOptions;
+    let names = catalogue(o);
     if count {
-        println!("{}", design::runs(&sweep).len());
+        println!("{}", command::count_runs(file, &names)?);
         return Ok(ExitCode::SUCCESS);
-    }
-    if matches!(sweep.base, crate::sweep::spec::Base::Scenario(_)) {
-        fmus_ready(o)?;
     }
     let stem = file
         .file_stem()
@@ -552,28 +505,18 @@ pub fn sweep(
         .out
         .clone()
         .unwrap_or_else(|| o.results.join(format!("{stem}.csv")));
-    let summary = run_sweep(
-        &sweep,
+    let line = command::sweep(
+        file,
+        &names,
         &SweepOptions {
-            out: out.clone(),
+            out,
             jobs: o.jobs,
             runs,
             restart,
             quiet: o.quiet,
-            fmu_dir: o.fmu_dir.clone(),
         },
     )?;
-    let wall = summary.wall.as_secs_f64();
-    eprintln!(
-        "{} runs ({} now: {} completed, {} diverged, {} failed) in {wall:.2} s ({:.1} runs/s) -> {}",
-        summary.runs,
-        summary.ran,
-        summary.completed,
-        summary.diverged,
-        summary.failed,
-        summary.ran as f64 / wall,
-        out.display()
-    );
+    eprintln!("{line}");
     Ok(ExitCode::SUCCESS)
 }
 

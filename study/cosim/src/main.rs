@@ -4,11 +4,10 @@ use clap::{Args, Parser, Subcommand};
 use contact_system::{SCENARIOS, Scenario, scenario};
 use cosim::commands::{self, Options};
 use cosim_engine::MasterError;
+use cosim_engine::algorithm::step_control::{Event, StepControl};
 use cosim_engine::check::Tolerance;
 use cosim_engine::loops::{LoopSettings, Loops};
-use cosim_engine::run::Recording;
-use cosim_engine::step_control::{Event, StepControl};
-use cosim_engine::system::Assignment;
+use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -51,7 +50,7 @@ enum Command {
         system: SystemArgs,
         #[command(flatten)]
         timing: Timing,
-        /// Stop time in s (default: the scenario's, else 2)
+        /// Stop time in s (default: the scenario's, else the system's DefaultExperiment)
         #[arg(long, value_name = "T", value_parser = positive, allow_hyphen_values = true)]
         stop: Option<f64>,
         #[command(flatten)]
@@ -263,10 +262,12 @@ struct SystemArgs {
 
 #[derive(Args)]
 struct Timing {
-    /// Communication step in s (default: 1e-3)
+    /// Communication step in s (default: the paper's 1e-3; `run` of a given system: its
+    /// own, from the SSD's fixed-step annotation or the FMU's DefaultExperiment)
     #[arg(long, value_name = "H", value_parser = positive, allow_hyphen_values = true)]
     step: Option<f64>,
-    /// Interval of the CSV rows in s (default: 1e-3)
+    /// Interval of the CSV rows in s (default: the paper's 1e-3; `run` of a given system:
+    /// the step)
     #[arg(long, value_name = "DT", value_parser = positive, allow_hyphen_values = true)]
     output_interval: Option<f64>,
 }
@@ -445,8 +446,8 @@ impl FromArgs for Options {
 
     fn timing(mut self, t: Timing) -> Self {
         self.step = t.step;
-        if let Some(dt) = t.output_interval {
-            self.output_interval = dt;
+        if t.output_interval.is_some() {
+            self.output_interval = t.output_interval;
         }
         self
     }

@@ -121,8 +121,7 @@ mod tests {
         let m = paper_metrics();
         let std = |x: &[f64]| {
             let mean = x.iter().sum::<f64>() / x.len() as f64;
-            (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (x.len() - 1) as f64)
-                .sqrt()
+            (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (x.len() - 1) as f64).sqrt()
         };
         assert_eq!(m[0].of(&table), std(&[-20.0, 4.0, 0.5, 0.2]));
         assert_eq!(m[1].of(&table), 200.0);

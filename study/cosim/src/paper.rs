@@ -4,7 +4,8 @@
 use contact_report::{ReferenceRunner, ReferenceWall, Table};
 use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
 use cosim_engine::MasterError;
-use cosim_engine::run::{RunOptions, RunSummary};
+use cosim_engine::algorithm::{RunOptions, RunSummary};
+use cosim_engine::observer::{CsvFile, Observer, Progress, bar};
 use cosim_engine::ssp::{
     self,
     load::{LoadedSsp, ParameterSetChoice, SspOptions},
@@ -174,6 +175,12 @@ fn run_job_in(
         },
     )?;
     assignments.extend(job.overrides.iter().cloned());
+    let mut csv = CsvFile::new(&job.csv);
+    let mut progress = job.progress.then(|| Progress::new(bar(&label(job), group)));
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
+    if let Some(p) = progress.as_mut() {
+        observers.push(p);
+    }
     system
         .run(
             &assignments,
@@ -182,12 +189,9 @@ fn run_job_in(
                 stop_time: job.scenario.stop_time,
                 step: job.step,
                 output_interval: job.output_interval,
-                csv: Some(job.csv.clone()),
-                progress: job
-                    .progress
-                    .then(|| cosim_engine::progress::bar(&label(job), group)),
                 step_control: None,
             },
+            &mut observers,
         )
         .map_err(|e| MasterError(format!("scenario {}: {e}", job.scenario.name)))
 }

@@ -6,8 +6,8 @@
 mod common;
 
 use common::fmu_dir;
-use cosim_engine::run::System;
 use cosim_engine::ssp::load::{SspOptions, load};
+use cosim_engine::system::System;
 use cosim_engine::system::SystemSpec;
 use std::fs;
 use std::io::{Read, Write};

@@ -208,19 +208,18 @@ fn with_the_models_unconnected_the_robot_holds_its_inputs_bit_for_bit() {
         let dir = tempfile::tempdir().unwrap();
         let csv = dir.path().join("held.csv");
         let mut system =
-            cosim_engine::run::System::load(&cosim::paper::held_system(&fmu_dir())).unwrap();
+            cosim_engine::system::System::load(&cosim::paper::held_system(&fmu_dir())).unwrap();
         system
             .run(
                 &cosim::paper::scenario_assignments(s),
-                &cosim_engine::run::RunOptions {
+                &cosim_engine::algorithm::RunOptions {
                     start_time: 0.0,
                     stop_time: 2.0,
                     step: 1e-5,
                     output_interval: 1e-2,
-                    csv: Some(csv.clone()),
-                    progress: None,
                     step_control: None,
                 },
+                &mut [&mut cosim_engine::observer::CsvFile::new(&csv)],
             )
             .unwrap();
         let now = cosim_engine::csv::read(&csv).unwrap();

@@ -10,9 +10,11 @@ mod common;
 
 use common::{fmu_dir, run};
 use contact_system::scenario;
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::algorithm::step_control::StepControl;
 use cosim_engine::loops::{LoopSettings, Loops};
-use cosim_engine::run::{RunOptions, System};
-use cosim_engine::step_control::StepControl;
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
@@ -91,10 +93,9 @@ fn a_declared_loop_is_refused_by_default_and_solved_when_asked() {
                 stop_time: stop,
                 step: 1e-3,
                 output_interval: 1e-3,
-                csv: Some(csv.clone()),
-                progress: None,
                 step_control: None,
             },
+            &mut [&mut CsvFile::new(&csv)],
         )
         .unwrap();
     let looped = cosim_engine::csv::read(&csv).unwrap();
@@ -132,10 +133,9 @@ fn a_solved_loop_runs_under_step_control_too() {
                 stop_time: 0.05,
                 step: 1e-3,
                 output_interval: 1e-3,
-                csv: None,
-                progress: None,
                 step_control: Some(StepControl::new(1e-5)),
             },
+            &mut [],
         )
         .unwrap();
     assert_eq!(summary.rows, 51);

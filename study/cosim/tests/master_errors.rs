@@ -3,7 +3,8 @@
 mod common;
 
 use common::{fmu_dir, set};
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, Connection, SystemSpec};
 
 fn load_error(spec: &SystemSpec) -> String {
@@ -19,8 +20,6 @@ fn options(stop: f64) -> RunOptions {
         stop_time: stop,
         step: 1e-5,
         output_interval: 1e-3,
-        csv: None,
-        progress: None,
         step_control: None,
     }
 }
@@ -88,7 +87,10 @@ fn parameter_errors_name_the_parameter_and_change_nothing() {
     let spec = cosim::paper::system(&fmu_dir());
     let run = |assignments: Vec<Assignment>| {
         let mut system = System::load(&spec).unwrap();
-        system.run(&assignments, &options(0.001)).unwrap_err().0
+        system
+            .run(&assignments, &options(0.001), &mut [])
+            .unwrap_err()
+            .0
     };
     let e = run(vec![set("robot.nope=1")]);
     assert!(e.contains("unknown parameter `robot.nope`"), "{e}");
@@ -134,14 +136,14 @@ fn run_options_are_checked() {
     let mut system = System::load(&spec).unwrap();
     let mut o = options(0.001);
     o.step = 3e-4;
-    let e = system.run(&[], &o).unwrap_err().0;
+    let e = system.run(&[], &o, &mut []).unwrap_err().0;
     assert!(
         e.contains("not a whole number of communication steps"),
         "{e}"
     );
     let mut o = options(0.001);
     o.output_interval = 1.5e-5;
-    let e = system.run(&[], &o).unwrap_err().0;
+    let e = system.run(&[], &o, &mut []).unwrap_err().0;
     assert!(e.contains("whole multiple"), "{e}");
 }
 
@@ -151,7 +153,11 @@ fn scenario_settings_are_valid_for_the_fmus() {
     for s in contact_system::SCENARIOS {
         let mut system = System::load(&spec).unwrap();
         system
-            .run(&cosim::paper::scenario_assignments(s), &options(0.001))
+            .run(
+                &cosim::paper::scenario_assignments(s),
+                &options(0.001),
+                &mut [],
+            )
             .unwrap_or_else(|e| panic!("{}: {e}", s.name));
     }
 }

@@ -11,8 +11,8 @@ use cosim::robustness::factors::{self, FactorDef, LevelsDef, Rule, TargetDef};
 use cosim::robustness::plan::QUICK_POINTS;
 use cosim::robustness::translate::Bases;
 use cosim::robustness::{RobustnessOptions, run_robustness};
-use cosim::sweep::spec::{Level, Levels, Scale};
 use cosim_engine::ssp::load::{ParameterSetChoice, SspOptions, load};
+use cosim_engine::sweep::{Level, Levels, Scale};
 use std::path::Path;
 use std::process::Command;
 

@@ -6,9 +6,11 @@ mod common;
 
 use common::{fmu_dir, set};
 use contact_system::SCENARIOS;
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::observer::CsvFile;
 use cosim_engine::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
 use cosim_engine::system::Assignment;
+use cosim_engine::system::System;
 use fmu_packer::ssp::{SSD_FILE, SSP_FILE};
 use std::fs;
 use std::io::{Read, Write};
@@ -30,10 +32,9 @@ fn csv_of(mut system: System, assignments: &[Assignment], stop: f64, step: f64) 
                 stop_time: stop,
                 step,
                 output_interval: 1e-3,
-                csv: Some(csv.clone()),
-                progress: None,
                 step_control: None,
             },
+            &mut [&mut CsvFile::new(&csv)],
         )
         .unwrap();
     fs::read(csv).unwrap()

@@ -7,9 +7,11 @@ mod common;
 
 use common::fmu_dir;
 use contact_system::scenario;
+use cosim_engine::algorithm::step_control::{Event, StepControl};
+use cosim_engine::algorithm::{RunOptions, RunSummary};
 use cosim_engine::csv::Table;
-use cosim_engine::run::{RunOptions, RunSummary, System};
-use cosim_engine::step_control::{Event, StepControl};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::SystemSpec;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -18,14 +20,12 @@ use std::path::{Path, PathBuf};
 /// fx std 4.078 N against the converged 4.070), the figure to beat.
 const ECCO_STEPS: u64 = 86_042;
 
-fn options(stop: f64, csv: Option<PathBuf>, control: StepControl) -> RunOptions {
+fn options(stop: f64, control: StepControl) -> RunOptions {
     RunOptions {
         start_time: 0.0,
         stop_time: stop,
         step: 1e-3,
         output_interval: 1e-3,
-        csv,
-        progress: None,
         step_control: Some(control),
     }
 }
@@ -45,7 +45,8 @@ fn controlled(spec: &SystemSpec, control: StepControl) -> (RunSummary, Table) {
     let summary = system
         .run(
             &cosim::paper::scenario_assignments(s),
-            &options(s.stop_time, Some(csv.clone()), control),
+            &options(s.stop_time, control),
+            &mut [&mut CsvFile::new(&csv)],
         )
         .unwrap();
     (summary, cosim_engine::csv::read(&csv).unwrap())
@@ -186,7 +187,7 @@ fn an_fmu_that_cannot_roll_back_or_vary_its_step_is_refused_by_name() {
         let fmus = fmus_with(dir.path(), model, attribute);
         let mut system = System::load(&cosim::paper::held_system(&fmus)).unwrap();
         let e = system
-            .run(&[], &options(0.01, None, StepControl::new(1e-5)))
+            .run(&[], &options(0.01, StepControl::new(1e-5)), &mut [])
             .unwrap_err()
             .0;
         assert!(
@@ -194,9 +195,9 @@ fn an_fmu_that_cannot_roll_back_or_vary_its_step_is_refused_by_name() {
             "{e}"
         );
         // At a fixed step the same FMUs run.
-        let mut fixed = options(0.01, None, StepControl::new(1e-5));
+        let mut fixed = options(0.01, StepControl::new(1e-5));
         fixed.step_control = None;
-        system.run(&[], &fixed).unwrap();
+        system.run(&[], &fixed, &mut []).unwrap();
     }
 }
 
@@ -220,7 +221,7 @@ fn a_bad_event_output_is_refused_by_name() {
             ..StepControl::new(1e-5)
         };
         let e = system
-            .run(&[], &options(0.01, None, control))
+            .run(&[], &options(0.01, control), &mut [])
             .unwrap_err()
             .0;
         assert!(e.contains(needle), "{event}: {e}");

@@ -7,14 +7,23 @@
 mod common;
 
 use common::fmu_dir;
-use cosim::sweep::{Sweep, SweepOptions, SweepSummary, run_sweep};
+use cosim::catalogue::Scenarios;
+use cosim_engine::sweep::{Sweep, SweepOptions, SweepSummary, run_sweep};
+
+/// The paper's scenarios in the packaged FMU directory, used as they are.
+fn names() -> Scenarios {
+    Scenarios {
+        fmu_dir: fmu_dir(),
+        package_when_stale: false,
+    }
+}
 use std::path::{Path, PathBuf};
 
 /// Writes `text` as a sweep file in `dir` and reads it.
 fn sweep_file(dir: &Path, text: &str) -> Sweep {
     let path = dir.join("sweep.toml");
     std::fs::write(&path, text).unwrap();
-    Sweep::read(&path).unwrap()
+    Sweep::read(&path, &names()).unwrap()
 }
 
 fn options(out: PathBuf, jobs: usize) -> SweepOptions {
@@ -24,7 +33,6 @@ fn options(out: PathBuf, jobs: usize) -> SweepOptions {
         runs: None,
         restart: false,
         quiet: true,
-        fmu_dir: fmu_dir(),
     }
 }
 
@@ -54,9 +62,9 @@ fn a_grid_sweep_gives_one_row_per_run_whatever_the_workers() {
     let sweep = sweep_file(dir.path(), GRID);
     let one = dir.path().join("one.csv");
     let two = dir.path().join("two.csv");
-    let s = run_sweep(&sweep, &options(one.clone(), 1)).unwrap();
+    let s = run_sweep(&sweep, &names(), &options(one.clone(), 1)).unwrap();
     assert_eq!((s.runs, s.ran, s.completed), (6, 6, 6), "{s:?}");
-    run_sweep(&sweep, &options(two.clone(), 2)).unwrap();
+    run_sweep(&sweep, &names(), &options(two.clone(), 2)).unwrap();
     let table = rows(&one);
     assert_eq!(table, rows(&two));
     assert_eq!(
@@ -101,7 +109,7 @@ fn a_factor_of_several_parameters_sets_each_its_map_of_the_level() {
         "#,
     );
     let out = dir.path().join("mapped.csv");
-    run_sweep(&mapped, &options(out.clone(), 2)).unwrap();
+    run_sweep(&mapped, &names(), &options(out.clone(), 2)).unwrap();
     let table = rows(&out);
     assert!(
         table[0].starts_with("run,point,m2.error,controller.model.m2,controller.kEnv,"),
@@ -133,7 +141,7 @@ fn a_factor_of_several_parameters_sets_each_its_map_of_the_level() {
         "#,
     );
     let out = dir.path().join("plain.csv");
-    run_sweep(&plain, &options(out.clone(), 2)).unwrap();
+    run_sweep(&plain, &names(), &options(out.clone(), 2)).unwrap();
     // Past the factors' columns: 3 of the mapped factor, 2 of the plain ones.
     let metrics =
         |row: &str, skip: usize| row.split(',').skip(2 + skip).collect::<Vec<_>>().join(",");
@@ -162,7 +170,7 @@ fn failing_and_diverging_points_are_rows_with_their_reasons() {
         "#,
     );
     let out = dir.path().join("t.csv");
-    let s = run_sweep(&sweep, &options(out.clone(), 2)).unwrap();
+    let s = run_sweep(&sweep, &names(), &options(out.clone(), 2)).unwrap();
     assert_eq!((s.completed, s.diverged, s.failed), (1, 1, 2), "{s:?}");
     let table = rows(&out);
     let status = |i: usize| table[i + 1].split(',').nth(10).unwrap().to_owned();
@@ -181,11 +189,12 @@ fn an_interrupted_sweep_resumes_with_the_runs_it_lacks() {
     let dir = tempfile::tempdir().unwrap();
     let sweep = sweep_file(dir.path(), GRID);
     let whole = dir.path().join("whole.csv");
-    run_sweep(&sweep, &options(whole.clone(), 2)).unwrap();
+    run_sweep(&sweep, &names(), &options(whole.clone(), 2)).unwrap();
     // A first start that ran runs 0..4, then was cut in the middle of writing a row.
     let resumed = dir.path().join("resumed.csv");
     let first = run_sweep(
         &sweep,
+        &names(),
         &SweepOptions {
             runs: Some(0..4),
             ..options(resumed.clone(), 2)
@@ -198,18 +207,20 @@ fn an_interrupted_sweep_resumes_with_the_runs_it_lacks() {
     let last_start = text.trim_end().rfind('\n').unwrap() + 1;
     text.truncate(last_start + cut);
     std::fs::write(&resumed, &text).unwrap();
-    let again: SweepSummary = run_sweep(&sweep, &options(resumed.clone(), 2)).unwrap();
+    let again: SweepSummary = run_sweep(&sweep, &names(), &options(resumed.clone(), 2)).unwrap();
     // Runs 0..3 were complete; the cut run 3 and runs 4 and 5 are run now.
     assert_eq!((again.runs, again.ran), (6, 3), "{again:?}");
     assert_eq!(rows(&resumed), rows(&whole));
     // Nothing left: a third start runs nothing.
     assert_eq!(
-        run_sweep(&sweep, &options(resumed.clone(), 2)).unwrap().ran,
+        run_sweep(&sweep, &names(), &options(resumed.clone(), 2))
+            .unwrap()
+            .ran,
         0
     );
     // A table of another sweep is refused, not overwritten.
     let other = sweep_file(dir.path(), &GRID.replace("count = 2", "count = 3"));
-    let e = run_sweep(&other, &options(resumed.clone(), 1))
+    let e = run_sweep(&other, &names(), &options(resumed.clone(), 1))
         .unwrap_err()
         .0;
     assert!(e.contains("this table is not of"), "{e}");
@@ -221,7 +232,9 @@ fn unknown_names_and_levels_outside_the_declared_bounds_are_refused_before_any_r
     let out = dir.path().join("never.csv");
     let refused = |text: &str, needle: &str| {
         let sweep = sweep_file(dir.path(), text);
-        let e = run_sweep(&sweep, &options(out.clone(), 1)).unwrap_err().0;
+        let e = run_sweep(&sweep, &names(), &options(out.clone(), 1))
+            .unwrap_err()
+            .0;
         assert!(e.contains(needle), "'{needle}' not in: {e}");
         assert!(e.contains("sweep.toml"), "{e}");
         assert!(!out.exists(), "a refused sweep wrote its table");
@@ -282,8 +295,8 @@ fn the_sweep_files_of_the_workspace_check_and_mass_error_sets_what_the_study_set
     for file in std::fs::read_dir(&dir).unwrap() {
         let path = file.unwrap().path();
         if path.extension().is_some_and(|x| x == "toml") {
-            let sweep = Sweep::read(&path).unwrap();
-            cosim::sweep::check_sweep(&sweep, &fmu_dir())
+            let sweep = Sweep::read(&path, &names()).unwrap();
+            cosim_engine::sweep::check_sweep(&sweep, &names())
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             files += 1;
         }
@@ -301,9 +314,9 @@ fn the_sweep_files_of_the_workspace_check_and_mass_error_sets_what_the_study_set
         },
     )
     .unwrap();
-    let file = Sweep::read(&dir.join("mass-error.toml"))
+    let file = Sweep::read(&dir.join("mass-error.toml"), &names())
         .unwrap()
-        .with_bases(&cosim::sweep::values::of_loaded(&loaded))
+        .with_bases(&cosim_engine::sweep::values::of_loaded(&loaded))
         .unwrap();
     let def = cosim::robustness::factors::factor("mass").unwrap();
     let study = cosim::robustness::translate::Bases::of_loaded("fixed-spring-damper", &loaded)

@@ -34,11 +34,11 @@ impl Plan {
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
         let depends = |c: usize, output: &str| fmus[c].dependencies(output);
         let plan = match loops {
-            Loops::Refuse => order::rounds(&links, &depends, &names)?
+            Loops::Refuse => order::rounds(links, &depends, &names)?
                 .into_iter()
                 .map(order::Stage::Round)
                 .collect(),
-            Loops::Solve(_) => order::stages(&links, &depends),
+            Loops::Solve(_) => order::stages(links, &depends),
         };
         let moves_of = |round: &Vec<usize>| {
             // One read per source and type, then one write per destination.

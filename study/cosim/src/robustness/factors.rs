@@ -3,8 +3,8 @@
 //! translation into parameter values, the tables' columns, the figures' axes and the
 //! report's paragraphs) reads this table, so a parameter's name is written here only.
 
-use crate::sweep::spec::Scale;
 pub use contact_report::robustness::Display;
+use cosim_engine::sweep::Scale;
 
 /// How a factor's level becomes a parameter's value in a scenario.
 #[derive(Clone, Copy, Debug, PartialEq)]

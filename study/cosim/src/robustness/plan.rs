@@ -3,10 +3,9 @@
 
 use super::factors::{FactorDef, NOISE_SEED};
 use super::translate::{Bases, levels, lhs_range};
-use crate::sweep::metrics::Metric;
-use crate::sweep::spec::{Base, DesignKind, Repeats, Sweep};
 use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
+use cosim_engine::sweep::{Base, DesignKind, Repeats, Sweep};
 use std::path::PathBuf;
 
 /// One environment: the scenarios of a family, one per tool, and how long they run.
@@ -110,7 +109,8 @@ fn sweep(name: &str, scenario: &Scenario, stop: f64) -> Sweep {
         seed: 1,
         factors: Vec::new(),
         repeats: None,
-        metrics: Metric::ALL.to_vec(),
+        metrics: crate::metrics::paper_metrics(),
+        step_control: None,
     }
 }
 

@@ -6,16 +6,17 @@
 use super::factors::{APPLIED_TAU1, APPLIED_TAU2, FACTORS, FactorDef, Rule};
 use super::plan::{Planned, Size, plan, scenarios};
 use super::translate::Bases;
-use crate::sweep::metrics::Metric;
-use crate::sweep::spec::Base;
-use crate::sweep::write::to_toml;
-use crate::sweep::{SweepOptions, check_sweep, run_sweep};
+use crate::catalogue::Scenarios;
+use crate::metrics::{PAPER_METRICS, PaperMetric, paper_metrics};
 use contact_report::robustness as report;
 use contact_system::Scenario;
 use cosim_engine::MasterError;
-use cosim_engine::csv::Table;
-use cosim_engine::run::RunOptions;
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::observer::InMemory;
 use cosim_engine::ssp::load::{ParameterSetChoice, SspOptions, load};
+use cosim_engine::sweep::{
+    Base, DesignKind, Scale, SweepOptions, check_sweep, design, run_sweep, to_toml,
+};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -65,6 +66,15 @@ fn sizes(o: &RobustnessOptions) -> String {
     c
 }
 
+/// The scenarios of the study's FMU directory, which it uses as they are (packaged, if
+/// need be, before the study starts).
+fn scenarios_of(o: &RobustnessOptions) -> Scenarios {
+    Scenarios {
+        fmu_dir: o.fmu_dir.clone(),
+        package_when_stale: false,
+    }
+}
+
 /// One scenario's baseline run.
 struct Baseline {
     bases: Bases,
@@ -81,25 +91,12 @@ fn baseline(fmu_dir: &Path, scenario: &Scenario, stop: f64) -> Result<Baseline, 
     )?;
     let mut bases = Bases::of_loaded(scenario.name, &loaded);
     let mut system = loaded.system;
-    let mut kept = Table {
-        headers: Vec::new(),
-        time: Vec::new(),
-        columns: Vec::new(),
-    };
-    let step = crate::paper::DEFAULT_STEP;
+    let mut kept = InMemory::new();
     system
-        .run_kept(
+        .run(
             &loaded.assignments,
-            &RunOptions {
-                start_time: 0.0,
-                stop_time: stop,
-                step,
-                output_interval: step,
-                csv: None,
-                progress: None,
-                step_control: None,
-            },
-            &mut kept,
+            &RunOptions::fixed(stop, crate::paper::DEFAULT_STEP),
+            &mut [&mut kept],
         )
         .map_err(|e| {
             MasterError(format!(
@@ -107,10 +104,10 @@ fn baseline(fmu_dir: &Path, scenario: &Scenario, stop: f64) -> Result<Baseline, 
                 scenario.name
             ))
         })?;
-    bases.add_needs(&kept, &[APPLIED_TAU1, APPLIED_TAU2])?;
+    bases.add_needs(&kept.table, &[APPLIED_TAU1, APPLIED_TAU2])?;
     Ok(Baseline {
         bases,
-        metrics: Metric::ALL.iter().map(|m| m.of(&kept)).collect(),
+        metrics: paper_metrics().iter().map(|m| m.of(&kept.table)).collect(),
     })
 }
 
@@ -138,7 +135,7 @@ fn sets(def: &FactorDef) -> Vec<String> {
 /// Also gives the sum of the runs' wall times.
 fn read_table(
     planned: &Planned,
-    metrics: &[Metric],
+    metrics: &[PaperMetric],
 ) -> Result<(Vec<report::Run>, f64), MasterError> {
     let path = &planned.table;
     let io = |e: csv::Error| MasterError(format!("{}: {e}", path.display()));
@@ -164,7 +161,7 @@ fn read_table(
         .collect::<Result<_, _>>()?;
     let metric_columns: Vec<usize> = metrics
         .iter()
-        .map(|m| column(m.name()))
+        .map(|m| column(m.name))
         .collect::<Result<_, _>>()?;
     let (status, at) = (column("status")?, column("diverged_at")?);
     let wall = column("wall_seconds")?;
@@ -239,17 +236,14 @@ fn prepare(o: &RobustnessOptions) -> Result<Prepared, MasterError> {
     let planned = plan(&o.factors, size, &o.out, find)?;
     // Every sweep checked before any runs: a factor the FMUs do not declare is refused now.
     for p in &planned {
-        check_sweep(&p.sweep, &o.fmu_dir).map_err(|e| {
+        check_sweep(&p.sweep, &scenarios_of(o)).map_err(|e| {
             MasterError(format!(
                 "{e} (run without the factor with --factors; the factors are {})",
                 FACTORS.iter().map(|f| f.key).collect::<Vec<_>>().join(",")
             ))
         })?;
     }
-    let total: usize = planned
-        .iter()
-        .map(|p| crate::sweep::design::runs(&p.sweep).len())
-        .sum();
+    let total: usize = planned.iter().map(|p| design::runs(&p.sweep).len()).sum();
     Ok(Prepared {
         size,
         jobs,
@@ -289,7 +283,7 @@ pub fn write_sweeps(o: &RobustnessOptions, dir: &Path) -> Result<Vec<PathBuf>, M
             dir.display()
         );
         let file = dir.join(format!("{stem}.toml"));
-        std::fs::write(&file, to_toml(&p.sweep, &comment))
+        std::fs::write(&file, to_toml(&p.sweep, &comment)?)
             .map_err(|e| MasterError(format!("{}: {e}", file.display())))?;
         written.push(file);
     }
@@ -315,13 +309,13 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
     for p in &planned {
         let s = run_sweep(
             &p.sweep,
+            &scenarios_of(o),
             &SweepOptions {
                 out: p.table.clone(),
                 jobs: o.jobs,
                 runs: None,
                 restart: o.restart,
                 quiet: o.quiet,
-                fmu_dir: o.fmu_dir.clone(),
             },
         )?;
         if !o.quiet {
@@ -336,12 +330,12 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
         }
     }
     // The report's data.
-    let metrics = Metric::ALL.to_vec();
+    let metrics = &PAPER_METRICS;
     let mut sweeps = Vec::new();
     let mut hypercube = Vec::new();
     let mut run_seconds = 0.0;
     for p in &planned {
-        let (runs, seconds) = read_table(p, &metrics)?;
+        let (runs, seconds) = read_table(p, metrics)?;
         run_seconds += seconds;
         let sweep = report::Sweep {
             environment: p.environment,
@@ -354,7 +348,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
                 .unwrap_or_default(),
             runs,
         };
-        if p.sweep.design == crate::sweep::spec::DesignKind::LatinHypercube {
+        if p.sweep.design == DesignKind::LatinHypercube {
             hypercube.push(sweep);
         } else {
             sweeps.push(sweep);
@@ -369,7 +363,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
                 title: f.title.to_owned(),
                 axis: f.axis.to_owned(),
                 display: f.display,
-                log: f.lhs.2 == crate::sweep::spec::Scale::Log,
+                log: f.lhs.2 == Scale::Log,
                 sets: sets(f),
                 neutral: f.neutral,
             })
@@ -377,9 +371,9 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
         metrics: metrics
             .iter()
             .map(|m| report::Metric {
-                name: m.name().to_owned(),
-                label: m.label().to_owned(),
-                unit: m.unit().to_owned(),
+                name: m.name.to_owned(),
+                label: m.label.to_owned(),
+                unit: m.unit.to_owned(),
             })
             .collect(),
         environments: environments

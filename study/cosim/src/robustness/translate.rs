@@ -2,11 +2,11 @@
 //! of the FMU parameters they set in that scenario.
 
 use super::factors::{FactorDef, LevelsDef, Rule};
-use crate::sweep::spec::{Factor, Level, Levels, Map, Target};
-use crate::sweep::values;
 use cosim_engine::MasterError;
 use cosim_engine::csv::Table;
 use cosim_engine::ssp::load::LoadedSsp;
+use cosim_engine::sweep::values;
+use cosim_engine::sweep::{Factor, Level, Levels, Map, Target};
 use std::collections::BTreeMap;
 
 /// The values a scenario runs with, by `component.variable`: its parameter set over the

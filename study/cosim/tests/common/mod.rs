@@ -1,8 +1,10 @@
 //! Shared by the master's integration tests: the packaged FMUs, and running a system.
 #![allow(dead_code)]
 
+use cosim_engine::algorithm::RunOptions;
 use cosim_engine::csv::Table;
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, SystemSpec};
 use std::path::PathBuf;
 
@@ -42,10 +44,9 @@ pub fn run(
                 stop_time: stop,
                 step,
                 output_interval: interval,
-                csv: Some(csv.clone()),
-                progress: None,
                 step_control: None,
             },
+            &mut [&mut CsvFile::new(&csv)],
         )
         .unwrap();
     cosim_engine::csv::read(&csv).unwrap()
