@@ -10,6 +10,10 @@
   every signal is the number FMPy's run of that container gives.
 - (c) Two masses and a spring split across two FMUs, against the closed form
   (analytical.two_masses) within the bound a Jacobi master reaches at each step.
+- (d) `cosim sweep` over that two-mass system: the metrics its file names ([[metric]]:
+  which output, which statistic, from when), every run under step control
+  ([step_control]), against the closed form on the output grid; the same sweep at the
+  fixed step misses it by far more.
 - An algebraic loop (gain_a, cubic_b) refused with its variables named, and solved with
   `--loops solve` to the closed form (analytical.loop_solution) within 1e-12.
 
@@ -175,3 +179,90 @@ def test_the_algebraic_loop_solved_follows_the_closed_form(foreign, tmp_path):
     assert worst <= analytical.LOOP_TOLERANCE, worst
     # The answer moves with b(t): the loop is solved anew at every point.
     assert rows[-1][ya] - rows[0][ya] > 0.9
+
+
+# A sweep over the two-mass system, which nobody here wrote: its own metrics (which
+# output, which statistic, from when), every run under step control. A fixed step of the
+# output interval (10 ms) misses the closed form by centimetres; step control at 1e-7
+# meets it to a few micrometres, so the metrics show that the steps were controlled.
+MASS_SPRING_SWEEP = """
+ssp = "{ssp}"
+stop = 1.0
+step = 0.01
+
+[step_control]
+tolerance = 1e-7
+
+[[metric]]
+name = "x2_max"
+signal = "spring.x2"
+statistic = "max"
+
+[[metric]]
+name = "v2_min"
+signal = "spring.v2"
+statistic = "min"
+
+[[metric]]
+name = "x1_std_after"
+signal = "mass1.x"
+statistic = "std"
+after = {{ signal = "spring.x2", above = 0.15 }}
+
+[[factor]]
+name = "spring.k"
+levels = [{k1!r}, {k2!r}]
+"""
+
+
+def closed_form_metrics(k, step=0.01, stop=1.0):
+    """The sweep's three metrics of the exact solution on the output grid."""
+    times = [i * step for i in range(round(stop / step) + 1)]
+    states = [analytical.two_masses(t, k=k) for t in times]
+    x1 = [s[0] for s in states]
+    x2 = [s[2] for s in states]
+    v2 = [s[3] for s in states]
+    first = next(i for i, x in enumerate(x2) if x > 0.15)
+    after = x1[first:]
+    mean = sum(after) / len(after)
+    std = (sum((x - mean) ** 2 for x in after) / (len(after) - 1)) ** 0.5
+    return {"x2_max": max(x2), "v2_min": min(v2), "x1_std_after": std}
+
+
+def test_a_sweep_over_a_foreign_system_keeps_its_own_metrics_under_step_control(foreign, tmp_path):
+    import math
+    ks = [3.0 * math.pi ** 2, 2.0 * math.pi ** 2]
+    sweep = tmp_path / "masses.toml"
+    sweep.write_text(MASS_SPRING_SWEEP.format(ssp=foreign / "mass_spring.ssp", k1=ks[0], k2=ks[1]))
+    table = tmp_path / "masses.csv"
+    out = cosim("sweep", sweep, "--out", table, "--jobs", "1", "--quiet", env=python_host_env())
+    assert out.returncode == 0, out.stderr
+    header, rows = read_csv_fields(table)
+    assert header == ["run", "point", "spring.k", "x2_max", "v2_min", "x1_std_after",
+                      "status", "diverged_at", "reason", "wall_seconds"], header
+    assert [r[header.index("status")] for r in rows] == ["completed", "completed"], rows
+    for row, k in zip(rows, ks):
+        assert float(row[header.index("spring.k")]) == k
+        expected = closed_form_metrics(k)
+        for name, value in expected.items():
+            got = float(row[header.index(name)])
+            # Far closer than the fixed step's error at 10 ms (about 3e-2 m).
+            assert abs(got - value) <= 2e-5 * max(1.0, abs(value)), (name, k, got, value)
+    # The same sweep at the fixed step: the same columns, and metrics off by far more.
+    fixed = tmp_path / "fixed.toml"
+    fixed.write_text(sweep.read_text().replace("[step_control]\ntolerance = 1e-7\n", ""))
+    assert "step_control" not in fixed.read_text()
+    out = cosim("sweep", fixed, "--out", tmp_path / "fixed.csv", "--jobs", "1", "--quiet",
+                env=python_host_env())
+    assert out.returncode == 0, out.stderr
+    h, fixed_rows = read_csv_fields(tmp_path / "fixed.csv")
+    assert h == header
+    misses = [abs(float(r[h.index("x2_max")]) - closed_form_metrics(k)["x2_max"])
+              for r, k in zip(fixed_rows, ks)]
+    assert min(misses) > 1e-3, misses
+
+
+def read_csv_fields(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]

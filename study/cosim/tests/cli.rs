@@ -278,3 +278,66 @@ fn run_under_step_control_reports_its_steps_rejections_and_events() {
         assert!(stderr.contains(needle), "missing {needle:?} in {stderr}");
     }
 }
+
+/// `run` of a given system takes its step and stop from the file (the SSD's fixed-step
+/// annotation, the FMU's DefaultExperiment) and writes a row every step unless told
+/// otherwise; a stale workspace `dist/` is not packaged for it.
+#[test]
+fn run_of_a_given_system_takes_its_defaults_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let dist = fmu_packer::workspace_root().join("dist");
+    let rows = |csv: &std::path::Path| std::fs::read_to_string(csv).unwrap().lines().count() - 1;
+    // The SSP's step (1 ms), a row at every step of 0.5 ms when the step is given.
+    let csv = dir.path().join("half.csv");
+    let ssp = dist.join("robot-contact.ssp");
+    let out = cosim(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--parameter-set",
+        "fixed-rigid",
+        "--step",
+        "5e-4",
+        "--stop",
+        "0.01",
+        "--quiet",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = text(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.starts_with("20 steps, 21 rows"), "{stderr}");
+    assert!(!stderr.contains("packaging"), "{stderr}");
+    assert_eq!(rows(&csv), 21);
+    // One FMU: its DefaultExperiment's step (1 ms); the stop given.
+    let csv = dir.path().join("environment.csv");
+    let fmu = dist.join("environment.fmu");
+    let out = cosim(&[
+        "run",
+        fmu.to_str().unwrap(),
+        "--stop",
+        "0.01",
+        "--quiet",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = text(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.starts_with("10 steps, 11 rows"), "{stderr}");
+    // The paper's own system keeps the paper's 1 ms rows at a smaller step.
+    let csv = dir.path().join("paper.csv");
+    let out = cosim(&[
+        "run",
+        "--scenario",
+        "fixed-rigid",
+        "--step",
+        "5e-4",
+        "--stop",
+        "0.01",
+        "--quiet",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = text(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert_eq!(rows(&csv), 11);
+}
