@@ -70,7 +70,7 @@ pub struct LoadedSsp {
 pub fn parse_fmu_override(text: &str) -> Result<(String, PathBuf), MasterError> {
     let (name, file) = text.split_once('=').ok_or_else(|| {
         MasterError(format!(
-            "--fmu '{text}': expected COMPONENT=FILE.fmu, e.g. environment=wall.fmu"
+            "--fmu '{text}': expected COMPONENT=FILE.fmu, e.g. mass=other_mass.fmu"
         ))
     })?;
     if name.trim().is_empty() || file.trim().is_empty() {

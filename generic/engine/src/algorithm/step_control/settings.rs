@@ -3,12 +3,13 @@
 
 use crate::MasterError;
 
-/// The smallest step by default (s): far below any step the robot-contact system needs,
-/// and far above the resolution of its times.
+/// The smallest step by default (s): far below the steps of mechanical systems with
+/// stiff contacts (microseconds), and far above the resolution of times of a few seconds
+/// (about 1e-16 s).
 pub const DEFAULT_MIN_STEP: f64 = 1e-10;
 
-/// How closely a step end follows a zero of the watched output by default (s): a
-/// hundred times closer than MODEL.md §8 asks of an onset between masters.
+/// How closely a step end follows a zero of the watched output by default (s): a tenth
+/// of a microsecond, far closer than two masters' onsets usually agree.
 pub const DEFAULT_EVENT_TOLERANCE: f64 = 1e-7;
 
 /// How the communication step is controlled.
@@ -56,7 +57,7 @@ impl Event {
                 tolerance: DEFAULT_EVENT_TOLERANCE,
             }),
             _ => Err(MasterError(format!(
-                "--event '{text}': expected COMPONENT.OUTPUT, e.g. environment.penetration"
+                "--event '{text}': expected COMPONENT.OUTPUT, e.g. mass.x"
             ))),
         }
     }
