@@ -235,6 +235,9 @@ fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
             "0.05",
             "--step",
             "1e-5",
+            // A given SSP's rows come every step unless told otherwise.
+            "--output-interval",
+            "1e-3",
             "--held-inputs",
             "--quiet",
         ])

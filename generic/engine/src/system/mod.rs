@@ -132,6 +132,7 @@ impl System {
     }
 
     /// Transfers every connected value at `time`, in the plan's order.
+    #[inline(always)]
     pub(crate) fn settle(&mut self, time: f64) -> Result<(), MasterError> {
         self.plan.settle(&self.fmus, time)
     }
