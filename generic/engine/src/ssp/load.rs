@@ -5,7 +5,7 @@ use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
 use crate::loops::Loops;
-use crate::run::System;
+use crate::system::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
 use fmu_archive::{Archive, Limits};
@@ -71,7 +71,7 @@ pub struct LoadedSsp {
 pub fn parse_fmu_override(text: &str) -> Result<(String, PathBuf), MasterError> {
     let (name, file) = text.split_once('=').ok_or_else(|| {
         MasterError(format!(
-            "--fmu '{text}': expected COMPONENT=FILE.fmu, e.g. environment=wall.fmu"
+            "--fmu '{text}': expected COMPONENT=FILE.fmu, e.g. mass=other_mass.fmu"
         ))
     })?;
     if name.trim().is_empty() || file.trim().is_empty() {
