@@ -2,11 +2,14 @@
 //! step in process) and `scenarios` (the paper's scenarios end to end).
 
 use crate::harness::{Budget, Row, Stats, row, timed};
-use crate::runs::{cosim_and_monolithic, cosim_run, cosim_run_ssp, monolithic_run, run_options};
+use crate::runs::{
+    cosim_and_monolithic, cosim_run, cosim_run_ssp, monolithic_run, run_into, run_options,
+};
 use crate::setup::{held_step, scenario_named};
 use crate::{Config, Res};
 use contact_system::{SCENARIOS, Scenario};
-use cosim_engine::run::{RunSummary, System};
+use cosim_engine::algorithm::RunSummary;
+use cosim_engine::system::System;
 
 pub(crate) fn master_step(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
     const S: &str = "master-step";
@@ -95,12 +98,13 @@ pub(crate) fn scenarios(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
         let csv = out.path().join(format!("{}.csv", sc.name));
         let (wall, summary) = timed(|| -> Res<RunSummary> {
             let mut system = System::load(&cosim::paper::system(&cfg.dist)).map_err(|e| e.0)?;
-            system
-                .run(
-                    &cosim::paper::scenario_assignments(sc),
-                    &run_options(stop, h, Some(csv.clone())),
-                )
-                .map_err(|e| e.0)
+            run_into(
+                &mut system,
+                &cosim::paper::scenario_assignments(sc),
+                &run_options(stop, h),
+                Some(csv.clone()),
+            )
+            .map_err(|e| e.0)
         });
         let summary = summary?;
         let bytes = std::fs::metadata(&csv).map(|m| m.len()).unwrap_or(0);

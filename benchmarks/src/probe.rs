@@ -1,10 +1,10 @@
 //! `--probe`: one run of the master or of the monolithic loop and nothing else, the process
 //! to give to valgrind, perf or callgrind.
 
-use crate::runs::{monolithic_run, run_options};
+use crate::runs::{monolithic_run, run_into, run_options};
 use crate::setup::{held_step, scenario_named};
 use crate::{Config, Res};
-use cosim_engine::run::System;
+use cosim_engine::system::System;
 
 /// What `--probe` runs.
 #[derive(Clone, Copy, PartialEq)]
@@ -25,16 +25,13 @@ pub(crate) fn probe(cfg: &Config, what: Probe, steps: u64, name: &str, csv: bool
             let out = tempfile::tempdir().map_err(|e| e.to_string())?;
             let mut system =
                 System::load(&cosim::paper::held_system(&cfg.dist)).map_err(|e| e.0)?;
-            let summary = system
-                .run(
-                    &cosim::paper::scenario_assignments(sc),
-                    &run_options(
-                        steps as f64 * h,
-                        h,
-                        csv.then(|| out.path().join("probe.csv")),
-                    ),
-                )
-                .map_err(|e| e.0)?;
+            let summary = run_into(
+                &mut system,
+                &cosim::paper::scenario_assignments(sc),
+                &run_options(steps as f64 * h, h),
+                csv.then(|| out.path().join("probe.csv")),
+            )
+            .map_err(|e| e.0)?;
             println!(
                 "cosim {name}: {} steps, {} rows in {:.3} s ({:.0} ns/step)",
                 summary.steps,

@@ -5,20 +5,34 @@ use crate::harness::{Stats, timed};
 use crate::{Config, Res};
 use contact_physics::system::Monolithic;
 use contact_system::Scenario;
-use cosim_engine::run::{RunOptions, RunSummary, System};
+use cosim_engine::algorithm::{RunOptions, RunSummary};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use std::hint::black_box;
 use std::path::PathBuf;
 
-/// The scenario's settings and a run without CSV from 0 to `stop` at step `h`.
-pub(crate) fn run_options(stop: f64, h: f64, csv: Option<PathBuf>) -> RunOptions {
+/// A run from 0 to `stop` at step `h`, rows at the paper's output interval.
+pub(crate) fn run_options(stop: f64, h: f64) -> RunOptions {
     RunOptions {
         start_time: 0.0,
         stop_time: stop,
         step: h,
         output_interval: cosim::paper::DEFAULT_OUTPUT_INTERVAL,
-        csv,
-        progress: None,
         step_control: None,
+    }
+}
+
+/// Runs `system` with `options`, writing the CSV `csv` if one is given (else no observer:
+/// the run records nothing).
+pub(crate) fn run_into(
+    system: &mut System,
+    assignments: &[cosim_engine::system::Assignment],
+    options: &RunOptions,
+    csv: Option<PathBuf>,
+) -> Result<RunSummary, cosim_engine::MasterError> {
+    match csv {
+        Some(path) => system.run(assignments, options, &mut [&mut CsvFile::new(&path)]),
+        None => system.run(assignments, options, &mut []),
     }
 }
 
@@ -39,7 +53,7 @@ pub(crate) fn cosim_run(
     };
     let mut system = System::load(&spec).map_err(|e| e.0)?;
     let assignments = cosim::paper::scenario_assignments(sc);
-    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
+    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h), &mut []));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 
@@ -66,7 +80,7 @@ pub(crate) fn cosim_run_ssp(
         },
     )
     .map_err(|e| e.0)?;
-    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h, None)));
+    let (wall, summary) = timed(|| system.run(&assignments, &run_options(stop, h), &mut []));
     Ok((wall, summary.map_err(|e| e.0)?))
 }
 

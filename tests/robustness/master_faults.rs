@@ -8,10 +8,14 @@
 //! packaged by the test, in the environment's place: it has the environment's interface
 //! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
-use cosim_engine::run::{RunOptions, System};
-use cosim_engine::step_control::StepControl;
+use cosim_engine::algorithm::RunOptions;
+use cosim_engine::algorithm::step_control::StepControl;
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, SystemSpec};
 use robustness::package::{fault_fmu, guid_of_xml, read_archive, repackage};
+use ssp_format::ssv::ParameterSet;
+use ssp_format::{Document, Origin};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -43,14 +47,12 @@ fn fault(kind: i32) -> Vec<Assignment> {
     .collect()
 }
 
-fn options(csv: &Path) -> RunOptions {
+fn options() -> RunOptions {
     RunOptions {
         start_time: 0.0,
         stop_time: 0.05,
         step: STEP,
         output_interval: INTERVAL,
-        csv: Some(csv.to_path_buf()),
-        progress: None,
         step_control: None,
     }
 }
@@ -83,7 +85,7 @@ fn assert_rows_kept(csv: &Path, rows: usize) {
 #[track_caller]
 fn run_error(kind: i32, csv: &Path) -> String {
     let mut system = System::load(&faulty_system()).expect("the system loads");
-    match system.run(&fault(kind), &options(csv)) {
+    match system.run(&fault(kind), &options(), &mut [&mut CsvFile::new(csv)]) {
         Ok(summary) => panic!("the run went through: {summary:?}"),
         Err(e) => e.0,
     }
@@ -155,14 +157,16 @@ fn the_fault_fmu_runs_clean_without_a_fault() {
     let dir = tempfile::tempdir().expect("tempdir");
     let csv = dir.path().join("clean.csv");
     let mut system = System::load(&faulty_system()).expect("the system loads");
-    let mut o = options(&csv);
+    let mut o = options();
     o.stop_time = 0.02;
-    let summary = system.run(&fault(0), &o).expect("no fault, no failure");
+    let summary = system
+        .run(&fault(0), &o, &mut [&mut CsvFile::new(&csv)])
+        .expect("no fault, no failure");
     assert_eq!(summary.rows, 21);
     assert_rows_kept(&csv, 21);
 }
 
-/// Under step control (`cosim_engine::step_control`) a discarded step is rolled back (the fault
+/// Under step control (`cosim_engine::algorithm::step_control`) a discarded step is rolled back (the fault
 /// FMU out of its step-failed state through fmi2SetFMUstate) and retried at half its
 /// length: the run closes in on fault.time from below and stops only when the step would
 /// be shorter than the minimum, naming the FMU and keeping the rows before.
@@ -178,9 +182,9 @@ fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
             min_step,
             ..StepControl::new(1e-4)
         }),
-        ..options(&csv)
+        ..options()
     };
-    let e = match system.run(&fault(1), &o) {
+    let e = match system.run(&fault(1), &o, &mut [&mut CsvFile::new(&csv)]) {
         Ok(summary) => panic!("the run went through: {summary:?}"),
         Err(e) => e.0,
     };
@@ -208,12 +212,14 @@ fn under_step_control_a_discarded_step_is_retried_shorter_up_to_the_fault() {
 /// bound set names the environment's wall parameters, which the fault FMU lacks.
 fn empty_parameter_set(dir: &Path) -> PathBuf {
     let path = dir.join("defaults.ssv");
-    std::fs::write(
-        &path,
-        "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
-         version=\"1.0\" name=\"defaults\"><ssv:Parameters/></ssv:ParameterSet>",
-    )
-    .expect("write the set");
+    let defaults = ParameterSet {
+        name: "defaults".to_owned(),
+        description: None,
+        parameters: Vec::new(),
+        units: Vec::new(),
+        at: Origin::default(),
+    };
+    std::fs::write(&path, defaults.to_xml()).expect("write the set");
     path
 }
 
@@ -233,6 +239,9 @@ fn the_cosim_command_reports_a_discard_and_keeps_the_rows() {
             "0.05",
             "--step",
             "1e-5",
+            // A given SSP's rows come every step unless told otherwise.
+            "--output-interval",
+            "1e-3",
             "--held-inputs",
             "--quiet",
         ])
@@ -261,10 +270,10 @@ fn an_fmu_without_a_binary_for_this_platform_is_named() {
     let dir = tempfile::tempdir().expect("tempdir");
     let robot = dir.path().join("robot.fmu");
     // The linux64 library moved to another platform's folder: the archive is otherwise
-    // complete.
+    // complete (a win64 DLL that dist/ may already hold is left out, replaced below).
     repackage(&fmu_tests::fmu_file("robot"), &robot, |name, bytes| {
         Some(match name {
-            "binaries/linux64/robot.so" => return None,
+            "binaries/linux64/robot.so" | "binaries/win64/robot.dll" => return None,
             _ => bytes,
         })
     });

@@ -6,8 +6,8 @@
 mod common;
 
 use common::fmu_dir;
-use cosim_engine::run::System;
 use cosim_engine::ssp::load::{SspOptions, load};
+use cosim_engine::system::System;
 use cosim_engine::system::SystemSpec;
 use std::fs;
 use std::io::{Read, Write};
@@ -68,7 +68,7 @@ fn an_ssp_holding_an_entry_twice_is_refused() {
     let mut text = String::new();
     zip::ZipArchive::new(fs::File::open(&ssp).unwrap())
         .unwrap()
-        .by_name(fmu_packer::ssp::SSD_FILE)
+        .by_name(ssp_format::names::SSD_FILE)
         .unwrap()
         .read_to_string(&mut text)
         .unwrap();
@@ -81,7 +81,7 @@ fn an_ssp_holding_an_entry_twice_is_refused() {
         &[(decoy, b"<not-the-system/>", SimpleFileOptions::default())],
     );
     let mut bytes = fs::read(&copy).unwrap();
-    let (from, to) = (decoy.as_bytes(), fmu_packer::ssp::SSD_FILE.as_bytes());
+    let (from, to) = (decoy.as_bytes(), ssp_format::names::SSD_FILE.as_bytes());
     let mut i = 0;
     while i + from.len() <= bytes.len() {
         if &bytes[i..i + from.len()] == from {

@@ -170,6 +170,98 @@ fn library_paths(fmus: &[FmuSpec], libraries: &Libraries) -> Result<Vec<PathBuf>
         .collect()
 }
 
+/// A cargo target triple an FMU's library can be built for, with the FMI 2.0 platform folder
+/// and the file name its library has there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CrossTarget {
+    pub triple: &'static str,
+    /// The folder under `binaries/` (FMI 2.0, section 2.1: win32, win64, linux32, linux64,
+    /// darwin32, darwin64).
+    pub platform: &'static str,
+    prefix: &'static str,
+    extension: &'static str,
+}
+
+/// The targets of the FMI 2.0 platforms the packer can name a library for.
+pub const CROSS_TARGETS: &[CrossTarget] = &[
+    CrossTarget::of("x86_64-pc-windows-gnu", "win64", "", "dll"),
+    CrossTarget::of("x86_64-pc-windows-msvc", "win64", "", "dll"),
+    CrossTarget::of("i686-pc-windows-gnu", "win32", "", "dll"),
+    CrossTarget::of("i686-pc-windows-msvc", "win32", "", "dll"),
+    CrossTarget::of("x86_64-unknown-linux-gnu", "linux64", "lib", "so"),
+    CrossTarget::of("i686-unknown-linux-gnu", "linux32", "lib", "so"),
+    CrossTarget::of("x86_64-apple-darwin", "darwin64", "lib", "dylib"),
+];
+
+impl CrossTarget {
+    const fn of(
+        triple: &'static str,
+        platform: &'static str,
+        prefix: &'static str,
+        extension: &'static str,
+    ) -> CrossTarget {
+        CrossTarget {
+            triple,
+            platform,
+            prefix,
+            extension,
+        }
+    }
+
+    /// The target of `triple`, or an error listing those known.
+    pub fn named(triple: &str) -> Result<CrossTarget, PackError> {
+        CROSS_TARGETS
+            .iter()
+            .find(|t| t.triple == triple)
+            .copied()
+            .ok_or_else(|| {
+                let known: Vec<&str> = CROSS_TARGETS.iter().map(|t| t.triple).collect();
+                PackError(format!(
+                    "no FMI 2.0 platform is known for the target '{triple}' (known: {})",
+                    known.join(", ")
+                ))
+            })
+    }
+
+    /// Where cargo leaves the release library of `fmu` for this target, relative to its
+    /// target directory.
+    pub fn library(&self, fmu: &FmuSpec) -> PathBuf {
+        Path::new(self.triple).join("release").join(format!(
+            "{}{}.{}",
+            self.prefix, fmu.model_identifier, self.extension
+        ))
+    }
+}
+
+/// How to build the paper FMUs' libraries for `triple` elsewhere (a cross toolchain, a
+/// chroot: `study/packer/cross/win64.sh`), as lines a script reads: `cargo-args ARG...`, the
+/// arguments of the `cargo` command (none holds a space), then one `binary
+/// MODEL:PLATFORM=PATH` per FMU, PATH relative to that build's target directory, to pass to
+/// `fmu-packer --binary` with the directory put before it. Only the packer knows the
+/// packages, features and library names, so a change of the build layout changes it alone.
+pub fn cross_build_plan(triple: &str) -> Result<String, PackError> {
+    let target = CrossTarget::named(triple)?;
+    let fmus = paper_fmus()?;
+    let builds: Vec<LibraryBuild> = fmus.iter().map(|f| library_build(f.entry)).collect();
+    let mut args = cargo_build_args(&builds);
+    args.extend(["--target".to_owned(), target.triple.to_owned()]);
+    if let Some(arg) = args.iter().find(|a| a.contains(char::is_whitespace)) {
+        return Err(PackError(format!(
+            "the cargo argument '{arg}' holds a space, which the plan's line cannot carry"
+        )));
+    }
+    let mut plan = format!("cargo-args {}\n", args.join(" "));
+    for fmu in &fmus {
+        plan.push_str(&format!(
+            "binary {}:{}={}\n",
+            fmu.model_identifier,
+            target.platform,
+            target.library(fmu).display()
+        ));
+    }
+    Ok(plan)
+}
+
 /// Writes `<out_dir>/<modelIdentifier>.fmu` for every FMU, then the system as
 /// `<out_dir>/robot-contact.ssp` (see [`ssp`]), and refreshes the committed
 /// `modelDescription/<modelIdentifier>.xml` files. Returns the paths written, the `.ssp` last.
@@ -377,5 +469,42 @@ mod tests {
             assert_eq!(listed, f.is_paper(), "{}\n{json}", f.model_identifier());
         }
         assert_eq!(json_string("a\"b\\c\n"), "\"a\\\"b\\\\c\\u000a\"");
+    }
+
+    /// The cross-build plan names each paper FMU's library where cargo leaves it for the
+    /// target, under the target's FMI platform, with the arguments the native build uses.
+    #[test]
+    fn the_cross_build_plan_names_each_library_and_its_platform() {
+        let plan = cross_build_plan("x86_64-pc-windows-gnu").unwrap();
+        let lines: Vec<&str> = plan.lines().collect();
+        let fmus = paper_fmus().unwrap();
+        assert_eq!(lines.len(), 1 + fmus.len(), "{plan}");
+        let builds: Vec<LibraryBuild> = fmus.iter().map(|f| library_build(f.entry)).collect();
+        let mut expected = cargo_build_args(&builds);
+        expected.extend(["--target".to_owned(), "x86_64-pc-windows-gnu".to_owned()]);
+        assert_eq!(lines[0], format!("cargo-args {}", expected.join(" ")));
+        for (line, fmu) in lines[1..].iter().zip(&fmus) {
+            let id = fmu.model_identifier;
+            assert_eq!(
+                *line,
+                format!("binary {id}:win64=x86_64-pc-windows-gnu/release/{id}.dll")
+            );
+            // What the line says parses as the packer's own --binary argument.
+            let binary: ExtraBinary = line["binary ".len()..].parse().unwrap();
+            assert_eq!(binary.platform, "win64");
+        }
+        let linux = CrossTarget::named("x86_64-unknown-linux-gnu").unwrap();
+        assert_eq!(linux.platform, "linux64");
+        assert_eq!(
+            linux.library(&fmus[0]),
+            Path::new("x86_64-unknown-linux-gnu/release/librobot.so")
+        );
+        let e = cross_build_plan("riscv64gc-unknown-linux-gnu")
+            .unwrap_err()
+            .0;
+        assert!(
+            e.contains("riscv64gc-unknown-linux-gnu") && e.contains("known: x86_64-pc-windows-gnu"),
+            "{e}"
+        );
     }
 }

@@ -45,6 +45,10 @@ use std::path::{Path, PathBuf};
 pub use converged::{HuntCrossleyRuns, ReferenceWall, hunt_crossley_scenario};
 pub use cosim_engine::csv::Table;
 pub use stats::Stats;
+/// The figure check: what makes an SVG figure hard to read (overlapping or clipped
+/// text, a log axis without two labelled decades), for the tests of every figure the
+/// commands write.
+pub use svg::check as figure_check;
 
 /// What runs the converged references the report compares runs with (MODEL.md §8).
 ///
@@ -290,6 +294,7 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
                 Family::Variable => Some(11),
                 Family::VariablePublishedGains => None,
             },
+            regulation: family == Family::Variable,
             runs: fd.runs.map(|l| l.map(|l| &l.run)),
         };
         let mut list = Vec::new();

@@ -1,8 +1,10 @@
 //! Shared by the master's integration tests: the packaged FMUs, and running a system.
 #![allow(dead_code)]
 
+use cosim_engine::algorithm::RunOptions;
 use cosim_engine::csv::Table;
-use cosim_engine::run::{RunOptions, System};
+use cosim_engine::observer::CsvFile;
+use cosim_engine::system::System;
 use cosim_engine::system::{Assignment, SystemSpec};
 use std::path::PathBuf;
 
@@ -42,10 +44,9 @@ pub fn run(
                 stop_time: stop,
                 step,
                 output_interval: interval,
-                csv: Some(csv.clone()),
-                progress: None,
                 step_control: None,
             },
+            &mut [&mut CsvFile::new(&csv)],
         )
         .unwrap();
     cosim_engine::csv::read(&csv).unwrap()
@@ -58,4 +59,22 @@ pub fn robot_and_controller() -> SystemSpec {
     spec.connections
         .retain(|c| c.from.0 != "environment" && c.to.0 != "environment");
     spec
+}
+
+/// Runs the figure check (`contact_report::figure_check`) over every SVG in `dir`:
+/// panics with the problems of the first figure a reader could not read cleanly;
+/// returns how many were checked.
+pub fn check_figures(dir: &std::path::Path) -> usize {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let problems = contact_report::figure_check::problems(&svg);
+        assert!(problems.is_empty(), "{}: {problems:#?}", path.display());
+        checked += 1;
+    }
+    checked
 }
