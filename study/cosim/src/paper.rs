@@ -44,24 +44,26 @@ fn newest_file(dir: &Path, newest: &mut SystemTime) {
 
 /// Whether the packaged FMUs in `fmu_dir` (the registry's paper FMUs and the SSP) are
 /// missing or older than what they are made of: the sources of every workspace crate
-/// their libraries are built from (which cargo says: the libraries' packages and their
-/// dependencies), `Cargo.lock`, and this program, whose code (the registry, the scenarios,
-/// the packer) writes the archives.
+/// their libraries are built from and of the packer that writes the archives (which cargo
+/// says: those packages and their dependencies), and `Cargo.lock`. The time of the running
+/// program is not one of them: a test binary built after `dist/` was packaged (with a
+/// win64 DLL beside linux64, say) must not make it be packaged again without it.
 pub fn fmus_stale(fmu_dir: &Path) -> Result<bool, MasterError> {
-    let paper: Vec<&str> = contact_system::paper_fmus().map(|f| f.package).collect();
+    let packages: Vec<&str> = contact_system::paper_fmus()
+        .map(|f| f.package)
+        .chain([fmu_packer::PACKAGE])
+        .collect();
     let metadata = fmu_packer::cargo::Metadata::with_dependencies()
         .map_err(|e| MasterError(format!("asking cargo what the FMUs are built from: {e}")))?;
     let sources = metadata
-        .member_sources(&paper)
+        .member_sources(&packages)
         .map_err(|e| MasterError(format!("what the FMUs are built from: {e}")))?;
     let mut newest = SystemTime::UNIX_EPOCH;
     for dir in &sources {
         newest_file(dir, &mut newest);
     }
-    let program = std::env::current_exe().ok().and_then(|p| modified(&p));
-    let lock = modified(&metadata.workspace_root.join("Cargo.lock"));
-    for time in [program, lock].into_iter().flatten() {
-        newest = newest.max(time);
+    if let Some(lock) = modified(&metadata.workspace_root.join("Cargo.lock")) {
+        newest = newest.max(lock);
     }
     let files = contact_system::paper_fmus()
         .map(|f| format!("{}.fmu", f.model_identifier()))

@@ -337,6 +337,10 @@ pub fn package(options: &PackOptions) -> Result<Vec<PathBuf>, PackError> {
 /// The file beside the `.fmu`s that lists them (the registry's paper entries).
 pub const FMUS_JSON: &str = "fmus.json";
 
+/// The cargo package of this packer: what writes the archives is built from it and its
+/// dependencies, so a change to any of them makes packaged FMUs stale.
+pub const PACKAGE: &str = env!("CARGO_PKG_NAME");
+
 /// `text` as a JSON string.
 fn json_string(text: &str) -> String {
     let mut out = String::from('"');
