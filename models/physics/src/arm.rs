@@ -8,6 +8,7 @@ use std::fmt;
 
 use nalgebra::{Matrix2, Vector2};
 
+use crate::math;
 use crate::scalar::Scalar;
 
 /// A physical parameter outside its admissible range, named as in MODEL.md §10 so the
@@ -396,8 +397,8 @@ impl ArmParams {
     /// Gravitational potential energy of the two links, zero at the base height, so
     /// that G = ∂V/∂q.
     pub fn link_potential_energy(&self, q: Vector2<f64>) -> f64 {
-        let s1 = q.x.sin();
-        let s12 = (q.x + q.y).sin();
+        let s1 = math::sin(q.x);
+        let s12 = math::sin(q.x + q.y);
         self.g * (self.m1 * self.lc1 * s1 + self.m2 * (self.l1 * s1 + self.lc2 * s12))
     }
 }
@@ -551,8 +552,8 @@ mod tests {
     /// independent of the closed-form mass matrix.
     fn kinetic_energy_from_bodies(arm: &ArmParams, q: Vector2<f64>, qd: Vector2<f64>) -> f64 {
         let com = |q: Vector2<f64>| {
-            let (s1, c1) = q.x.sin_cos();
-            let (s12, c12) = (q.x + q.y).sin_cos();
+            let (s1, c1) = math::sin_cos(q.x);
+            let (s12, c12) = math::sin_cos(q.x + q.y);
             let c1p = Vector2::new(arm.lc1 * c1, arm.lc1 * s1);
             let c2p = Vector2::new(arm.l1 * c1 + arm.lc2 * c12, arm.l1 * s1 + arm.lc2 * s12);
             (c1p, c2p)

@@ -12,6 +12,8 @@
 
 use nalgebra::Vector2;
 
+use crate::math;
+
 /// Which branch of the normal law acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ContactMode {
@@ -105,7 +107,7 @@ pub fn contact_output(
     };
     let normal = wall + d;
     let tangential = if in_contact && friction.mu != 0.0 {
-        -friction.mu * normal.max(0.0) * (tip_velocity.y / friction.v_eps).tanh()
+        -friction.mu * normal.max(0.0) * math::tanh(tip_velocity.y / friction.v_eps)
     } else {
         0.0
     };

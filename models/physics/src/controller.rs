@@ -8,6 +8,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::arm::{ArmParams, ParamError, clip_torque};
+use crate::math;
 use crate::scalar::Scalar;
 
 fmi_values::choice_enum! {
@@ -265,7 +266,7 @@ impl ForceRateFilter {
 
     /// Advances the filter by `h` with fx held, exactly (no step-size limit).
     pub fn advance(&mut self, fx: f64, tau: f64, h: f64) {
-        self.state = fx + (self.state - fx) * (-h / tau).exp();
+        self.state = fx + (self.state - fx) * math::exp(-h / tau);
     }
 }
 
@@ -424,9 +425,9 @@ mod tests {
         let (dls, singular) = jacobian_inverse(&j0, 0.0, 1e-2);
         assert!(singular && dls.iter().all(|v| v.is_finite()));
         // det J = L1 L2 sin q2: just below the threshold damping takes over.
-        let q2 = (0.9e-3_f64 / (0.4 * 0.3)).asin();
+        let q2 = math::asin(0.9e-3 / (0.4 * 0.3));
         assert!(jacobian_inverse(&arm.jacobian(Vector2::new(0.2, q2)), 1e-3, 1e-2).1);
-        let q2 = (1.1e-3_f64 / (0.4 * 0.3)).asin();
+        let q2 = math::asin(1.1e-3 / (0.4 * 0.3));
         assert!(!jacobian_inverse(&arm.jacobian(Vector2::new(0.2, q2)), 1e-3, 1e-2).1);
     }
 
@@ -559,7 +560,7 @@ mod tests {
         let tau = 1e-3;
         let mut once = ForceRateFilter::new(0.0);
         once.advance(10.0, tau, 2e-3);
-        assert!((once.state - 10.0 * (1.0 - (-2.0f64).exp())).abs() < 1e-12);
+        assert!((once.state - 10.0 * (1.0 - math::exp(-2.0))).abs() < 1e-12);
         // Exact for a held input: splitting the step changes nothing.
         let mut split = ForceRateFilter::new(0.0);
         for _ in 0..8 {

@@ -519,7 +519,7 @@ mod tests {
                 |_| {},
             )
             .unwrap();
-            let settled = 1.0 - (-(t0 + 1e-3) / p.actuator_lag).exp();
+            let settled = 1.0 - crate::math::exp(-(t0 + 1e-3) / p.actuator_lag);
             let expected = model.c0 * settled;
             assert!(
                 (state.tau - expected).abs().max() < 1e-8,

@@ -13,6 +13,8 @@
 
 use nalgebra::SVector;
 
+use crate::math;
+
 /// A right-hand side ẋ = f(t, x, mode) with modes; a mode ends where one of its two
 /// guard functions changes sign.
 pub trait Switched<const N: usize> {
@@ -295,7 +297,7 @@ pub fn integrate<S: Switched<N>, const N: usize>(
             // Rejected (a NaN estimate too: a smaller step may stay in range).
             counters.rejected += 1;
             let factor = if err.is_finite() {
-                (SAFETY * err.powf(-0.2)).max(SHRINK_MAX)
+                (SAFETY * math::powf(err, -0.2)).max(SHRINK_MAX)
             } else {
                 SHRINK_MAX
             };
@@ -303,9 +305,10 @@ pub fn integrate<S: Switched<N>, const N: usize>(
             continue;
         }
         counters.steps += 1;
-        let grow =
-            (SAFETY * err.max(1e-12).powf(-(0.2 - 0.75 * PI_BETA)) * previous_error.powf(PI_BETA))
-                .clamp(SHRINK_MAX, GROW_MAX);
+        let grow = (SAFETY
+            * math::powf(err.max(1e-12), -(0.2 - 0.75 * PI_BETA))
+            * math::powf(previous_error, PI_BETA))
+        .clamp(SHRINK_MAX, GROW_MAX);
         previous_error = err.max(PREVIOUS_ERROR_FLOOR);
         // A step clipped to land on t1 does not shrink the proposal.
         h = (hs.max(if last { h } else { hs }) * grow).min(max_step);
@@ -493,7 +496,7 @@ mod tests {
         for tol in [1e-6, 1e-8, 1e-10] {
             let mut x = SVector::<f64, 1>::new(1.0);
             let (c, _) = run(&Decay(-3.0), &mut x, 2.0, tol);
-            let err = (x[0] - (-6.0f64).exp()).abs();
+            let err = (x[0] - math::exp(-6.0)).abs();
             errors.push((tol, err, c.steps));
             assert!(err < 10.0 * tol, "tol {tol}: error {err}");
         }
@@ -532,7 +535,10 @@ mod tests {
             "{located}"
         );
         assert!(
-            (x - Vector2::new(1f64.sin(), 1f64.cos())).abs().max() < 1e-6,
+            (x - Vector2::new(math::sin(1.0), math::cos(1.0)))
+                .abs()
+                .max()
+                < 1e-6,
             "{x}"
         );
     }
@@ -593,7 +599,7 @@ mod tests {
         let (omega, v) = (1e3, (2.0f64 * 9.81).sqrt());
         let offset = 9.81 / (omega * omega);
         let amplitude = (offset * offset + (v / omega).powi(2)).sqrt();
-        let expected = (std::f64::consts::PI + 2.0 * (offset / amplitude).asin()) / omega;
+        let expected = (std::f64::consts::PI + 2.0 * math::asin(offset / amplitude)) / omega;
         assert!((contact - expected).abs() < 1e-9, "{contact} vs {expected}");
         assert_eq!(c.switches, 2);
         // Energy is kept: the ball leaves at the speed it hit with.

@@ -687,7 +687,7 @@ mod tests {
         let p = DoubleS::plan(0.0, h, 0.0, 0.0, DEFAULTS, 0.0).unwrap();
         let s = p.segment_times();
         // Four jerk ramps of Tj: h = 2 jmax Tj³.
-        let tj = (h / (2.0 * DEFAULTS.jmax)).cbrt();
+        let tj = crate::math::cbrt(h / (2.0 * DEFAULTS.jmax));
         assert_close(s.tj1, tj, 1e-12, "Tj1");
         assert_close(s.tj2, tj, 1e-12, "Tj2");
         assert_close(s.ta, 2.0 * tj, 1e-12, "Ta");

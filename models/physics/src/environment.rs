@@ -13,6 +13,7 @@ use nalgebra::Vector2;
 
 pub use crate::contact::ContactOutput;
 use crate::contact::{ContactMode, Friction, Guards, NormalLaw, contact_output};
+use crate::math;
 
 fmi_values::choice_enum! {
     /// Constitutive law of the wall's normal force (`wall.model`).
@@ -125,7 +126,7 @@ impl EnvironmentParams {
     pub fn disturbance_at(&self, t: f64) -> f64 {
         let d = &self.disturbance;
         if d.enabled {
-            d.amplitude * (std::f64::consts::TAU * t / d.period + d.phase).sin() + d.offset
+            d.amplitude * math::sin(std::f64::consts::TAU * t / d.period + d.phase) + d.offset
         } else {
             0.0
         }
@@ -141,7 +142,7 @@ impl EnvironmentParams {
             WallModel::Elastic => self.k * penetration,
             WallModel::KelvinVoigt => self.k * penetration + self.d * rate,
             WallModel::HuntCrossley => {
-                penetration.max(0.0).powf(self.n) * (self.k + self.lambda * rate)
+                math::powf(penetration.max(0.0), self.n) * (self.k + self.lambda * rate)
             }
         }
     }
@@ -223,13 +224,13 @@ impl EnvironmentParams {
                 let delta = tip_position.x - self.wall_x;
                 let rate = tip_velocity.x;
                 if delta > 0.0 {
-                    let dn = delta.powf(self.n);
+                    let dn = math::powf(delta, self.n);
                     let k = self.n * dn / delta * (self.k + self.lambda * rate);
                     let d = self.lambda * dn;
                     (self.push(delta, rate) - k * delta - d * rate, k, d)
                 } else {
                     let chord = (rate * horizon).max(HUNT_CROSSLEY_MIN_CHORD);
-                    let cn = chord.powf(self.n);
+                    let cn = math::powf(chord, self.n);
                     (0.0, self.k * cn / chord, self.lambda * cn)
                 }
             }
@@ -237,7 +238,7 @@ impl EnvironmentParams {
         let dist = &self.disturbance;
         let (offset, offset_rate) = if dist.enabled {
             let omega = std::f64::consts::TAU / dist.period;
-            let rate = dist.amplitude * omega * (omega * t + dist.phase).cos();
+            let rate = dist.amplitude * omega * math::cos(omega * t + dist.phase);
             (self.disturbance_at(t) - rate * t, rate)
         } else {
             (0.0, 0.0)
@@ -472,7 +473,7 @@ mod tests {
         };
         let t = 5.5; // d = 60 N, Fn = 1000 N at δ = 1 mm at rest in x
         let c = p.contact(t, tip(0.501, 0.2), tip(0.0, 1.0));
-        assert_close(c.force.y, -0.3 * 1060.0 * 1000f64.tanh(), 1e-9);
+        assert_close(c.force.y, -0.3 * 1060.0 * math::tanh(1000.0), 1e-9);
         assert!(c.force.y < 0.0);
         assert_close(c.power, c.force.y, 1e-12);
         let c = p.contact(t, tip(0.501, 0.2), tip(0.0, -1.0));
@@ -480,7 +481,7 @@ mod tests {
         assert!(c.power < 0.0, "friction dissipates");
         // Within the tanh band: vy = v_eps / 2.
         let c = p.contact(t, tip(0.501, 0.2), tip(0.0, 5e-4));
-        assert_close(c.force.y, -0.3 * 1060.0 * 0.5f64.tanh(), 1e-9);
+        assert_close(c.force.y, -0.3 * 1060.0 * math::tanh(0.5), 1e-9);
         assert_eq!(p.contact(t, tip(0.501, 0.2), tip(0.0, 0.0)).force.y, 0.0);
         // No surface, no friction, even though d pushes in free space.
         assert_eq!(p.contact(t, tip(0.4, 0.2), tip(0.0, 1.0)).force.y, 0.0);
@@ -507,7 +508,7 @@ mod tests {
         let c = p.contact(0.0, tip(0.5001, 0.1), v);
         // Fn = 100 + 1 = 101 N; Ft = −0.5·101·tanh(−2) > 0.
         assert_close(c.force.x, -101.0, 1e-6);
-        assert_close(c.force.y, 50.5 * 2f64.tanh(), 1e-6);
+        assert_close(c.force.y, 50.5 * math::tanh(2.0), 1e-6);
         assert_close(c.power, c.force.x * 0.01 + c.force.y * -0.002, 1e-12);
         assert!(c.power < 0.0);
     }
@@ -577,7 +578,7 @@ mod tests {
             ..EnvironmentParams::default()
         };
         // 10 N of contact: δ0 = (10 / K)^(1/n) = 0.464 mm.
-        let delta0 = (10.0f64 / p.k).powf(1.0 / p.n);
+        let delta0 = math::powf(10.0 / p.k, 1.0 / p.n);
         let law = p.law(0.0, tip(0.5 + delta0, 0.0), tip(0.0, 0.0), 1e-3);
         let fn_at = |delta: f64| p.contact(0.0, tip(0.5 + delta, 0.0), tip(0.0, 0.0)).normal;
         assert!(
@@ -594,7 +595,7 @@ mod tests {
                     .normal;
                 let err = (model - fn_at(delta)).abs();
                 let lo = delta.min(delta0);
-                let bound = 0.5 * p.n * (p.n - 1.0) * p.k * lo.powf(p.n - 2.0) * step * step;
+                let bound = 0.5 * p.n * (p.n - 1.0) * p.k * math::powf(lo, p.n - 2.0) * step * step;
                 assert!(err <= bound * 1.0001, "Δδ = {step}: {err} > {bound}");
             }
         }
@@ -608,9 +609,11 @@ mod tests {
         // Outside: the chord to the penetration one step ahead at the tip's speed.
         let law = p.law(0.0, tip(0.49995, 0.0), tip(0.1, 0.0), 1e-3);
         let chord = 1e-4f64;
-        assert!((law.k - p.k * chord.powf(p.n - 1.0)).abs() < 1e-6 * law.k);
+        assert!((law.k - p.k * math::powf(chord, p.n - 1.0)).abs() < 1e-6 * law.k);
         assert_eq!((law.c0, law.d), (0.0, 0.0));
         let law = p.law(0.0, tip(0.49995, 0.0), tip(-0.1, 0.0), 1e-3);
-        assert!((law.k - p.k * HUNT_CROSSLEY_MIN_CHORD.powf(p.n - 1.0)).abs() < 1e-6 * law.k);
+        assert!(
+            (law.k - p.k * math::powf(HUNT_CROSSLEY_MIN_CHORD, p.n - 1.0)).abs() < 1e-6 * law.k
+        );
     }
 }

@@ -10,6 +10,7 @@ pub mod coupled;
 pub mod dopri5;
 pub mod double_s;
 pub mod environment;
+pub mod math;
 pub mod plant;
 pub mod resting;
 pub mod scalar;

@@ -8,6 +8,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::arm::{ArmDynamics, ArmParams, JointTrig, ParamError, clip_torque};
+use crate::math;
 
 /// Stiffness of the stroke end stops (N/m), stiff enough that the stroke is respected
 /// to well under a millimetre at contact forces of tens of newtons.
@@ -93,7 +94,7 @@ impl FrictionParams {
             let coulomb = if fc == 0.0 {
                 0.0
             } else {
-                fc * (v / self.v_eps).tanh()
+                fc * math::tanh(v / self.v_eps)
             };
             b * v + coulomb
         };

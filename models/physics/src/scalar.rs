@@ -6,6 +6,8 @@
 use nalgebra::RealField;
 use num_dual::DualNum;
 
+use crate::math;
+
 /// A real number type with the arithmetic of `f64`: `f64` itself, or a dual number whose
 /// derivative part follows every operation and whose value part is exactly the `f64`
 /// result.
@@ -25,15 +27,18 @@ pub trait Scalar: DualNum<f64> + RealField + Copy {
         Self::from(x)
     }
 
-    /// (sin x, cos x).
-    fn sin_and_cos(&self) -> (Self, Self) {
-        DualNum::sin_cos(self)
-    }
+    /// (sin x, cos x), their values from [`crate::math`] (the same bits on every
+    /// platform).
+    fn sin_and_cos(&self) -> (Self, Self);
 }
 
 impl Scalar for f64 {
     fn divide(self, divisor: f64) -> f64 {
         self / divisor
+    }
+
+    fn sin_and_cos(&self) -> (f64, f64) {
+        math::sin_cos(*self)
     }
 }
 
@@ -47,6 +52,16 @@ impl Scalar for Sensitivity {
         // (a / b)' = (a' − (a / b) b') / b.
         Sensitivity::new(quotient, (self.eps - divisor.eps * quotient) / divisor.re)
     }
+
+    // num-dual's own `sin_cos` takes the values from the platform's `f64::sin_cos`; the
+    // chain rule is the same: (sin x)' = x' cos x, (cos x)' = −x' sin x.
+    fn sin_and_cos(&self) -> (Self, Self) {
+        let (s, c) = math::sin_cos(self.re);
+        (
+            Sensitivity::new(s, self.eps * c),
+            Sensitivity::new(c, self.eps * -s),
+        )
+    }
 }
 
 #[cfg(test)]
@@ -57,7 +72,7 @@ mod tests {
     fn f64_is_a_scalar_with_its_own_arithmetic() {
         let x = 0.7f64;
         assert_eq!(x.value(), 0.7);
-        assert_eq!(x.sin_and_cos(), x.sin_cos());
+        assert_eq!(x.sin_and_cos(), math::sin_cos(x));
         assert_eq!(f64::constant(2.5), 2.5);
     }
 
@@ -65,11 +80,11 @@ mod tests {
     fn a_dual_carries_the_derivative() {
         let x = Sensitivity::from_re(0.7).derivative(2);
         let (s, c) = x.sin_and_cos();
-        assert_eq!(s.value(), 0.7f64.sin());
+        assert_eq!(s.value(), math::sin(0.7));
         let ds = s.eps.unwrap_generic(nalgebra::Const::<7>, nalgebra::U1);
-        assert_eq!(ds[2], 0.7f64.cos());
+        assert_eq!(ds[2], math::cos(0.7));
         assert_eq!(ds[0], 0.0);
-        assert_eq!(c.value(), 0.7f64.cos());
+        assert_eq!(c.value(), math::cos(0.7));
     }
 
     #[test]

@@ -35,7 +35,7 @@ fn minimum_displacement(v0: f64, v1: f64, l: &DoubleSLimits) -> f64 {
 }
 
 fn log_uniform(lo_exp: f64, hi_exp: f64) -> impl Strategy<Value = f64> {
-    (lo_exp..hi_exp).prop_map(|e| 10f64.powf(e))
+    (lo_exp..hi_exp).prop_map(|e| contact_physics::math::powf(10.0, e))
 }
 
 /// Velocity as a fraction of vmax: zero half of the time, so that the common

@@ -551,7 +551,7 @@ fn the_actuator_lag_follows_its_step_response_to_the_clipped_command() {
     state.tau = Vector2::zeros();
     for k in 1..=20 {
         p.advance(&mut state, &inputs, 1e-3, 1e-5);
-        let settled = 1.0 - (-(k as f64) * 1e-3 / p.actuator_lag).exp();
+        let settled = 1.0 - crate::math::exp(-(k as f64) * 1e-3 / p.actuator_lag);
         assert!(
             (state.tau.x - 1.5 * settled).abs() < 1e-12,
             "{k}: {:?}",

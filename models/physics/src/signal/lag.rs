@@ -4,6 +4,8 @@
 //! Advanced by its exact solution over an interval on which the input is held or varies
 //! linearly, so the answer does not depend on how the interval is cut.
 
+use crate::math;
+
 /// A first-order lag of time constant `τ` (s, ≥ 0; 0: no lag, the output is the input).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FirstOrderLag {
@@ -22,7 +24,7 @@ impl FirstOrderLag {
         let x = h / self.time_constant;
         // u1 + (y − u0) e^(−x) − (u1 − u0) (1 − e^(−x))/x, written as increments of y so
         // a long time constant's tiny change is not lost: rise = 1 − e^(−x) from expm1.
-        let rise = -(-x).exp_m1();
+        let rise = -math::exp_m1(-x);
         y + (u0 - y) * rise + (u1 - u0) * (1.0 - rise / x)
     }
 
@@ -47,7 +49,7 @@ mod tests {
             while t < 1e-2 - 1e-12 {
                 y = lag.advance_held(y, 1.0, h);
                 t += h;
-                let exact = 1.0 - (-t / 2e-3_f64).exp();
+                let exact = 1.0 - math::exp(-t / 2e-3);
                 assert!(
                     (y - exact).abs() < 1e-13,
                     "h {h} t {t}: {y} against {exact}"
@@ -66,7 +68,7 @@ mod tests {
             let t0 = n as f64 * h;
             y = lag.advance_linear(y, t0, t0 + h, h);
             let t = t0 + h;
-            let exact = t - tau * (1.0 - (-t / tau).exp());
+            let exact = t - tau * (1.0 - math::exp(-t / tau));
             assert!((y - exact).abs() < 1e-15, "t {t}: {y} against {exact}");
         }
     }

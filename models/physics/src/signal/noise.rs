@@ -6,6 +6,7 @@
 //! and the generator has no state for an FMU to save beyond its parameters.
 
 use super::grid_index;
+use crate::math;
 
 /// Band-limited white noise: a new normal sample every `period` seconds, held between.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +58,7 @@ pub fn standard_normal(seed: u64, channel: u64, k: u64) -> f64 {
     let key = key(seed, channel, k);
     let u1 = unit_open(splitmix64(key));
     let u2 = unit_open(splitmix64(key ^ 0x5851_f42d_4c95_7f2d));
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    (-2.0 * math::ln(u1)).sqrt() * math::cos(std::f64::consts::TAU * u2)
 }
 
 #[cfg(test)]

@@ -303,7 +303,7 @@ mod tests {
                 0.0
             } else {
                 let n = (k - 10) as f64;
-                1.0 - ((-n * x).exp() - (-(n + 1.0) * x).exp()) / x
+                1.0 - (crate::math::exp(-n * x) - crate::math::exp(-(n + 1.0) * x)) / x
             };
             assert!(
                 (y - expected).abs() < 1e-12,
