@@ -14,16 +14,18 @@ and says why (run-tests.sh skips the whole block with a visible line first).
   initialization, 2 s of 1 ms steps with the inputs the coupled run gave this FMU
   (tests/reference/fixed-rigid.csv through the SSP's connections), every variable read at
   every step, the FMU state taken, serialized, deserialized and restored (the steps after
-  it repeat bit for bit), reset, free. The two builds' outputs are compared value by value.
+  it repeat bit for bit), reset, free. The two builds' outputs are compared value by value,
+  and the serialized states byte by byte.
 - The whole system: cosim.exe, our master built for win64, runs dist/robot-contact.ssp
   (whose FMUs carry the win64 DLLs) under Wine for fixed-rigid at 1 ms; its CSV is compared
   with the Linux master's on every column.
 
-How far the builds agree, and so what is asserted (RTOL, RANGE_TOL below): the C
-libraries' sin, cos, exp, ... differ in the last bit for some arguments between glibc and
-msvcrt, so an FMU without error control (environment, controller) agrees within 1e-12
-relative, integers exactly; the robot's error-controlled steps, and so the coupled system,
-can take another sequence of steps, and agree within 1e-8 of each output's range.
+What is asserted: the two builds agree bit for bit, on every value of every FMU's life
+cycle (the solver's own step record included), on the serialized states and on every
+column of the system's CSV. They can, because the models take their transcendental
+functions from one pure-Rust implementation (contact_physics::math over the libm crate)
+instead of the platform's C library (glibc on Linux, msvcrt under Wine), whose last bits
+differ and which the robot's error-controlled solver turned into other step sequences.
 
 The figures (values compared, bit-identical, largest relative difference) are printed
 (run with -s to see them; run-tests.sh does).
@@ -53,15 +55,6 @@ SCENARIO = "fixed-rigid"
 REFERENCE = ROOT / "tests" / "reference" / f"{SCENARIO}.csv"
 STEP = 1e-3
 STOP = 2.0
-RTOL = 1e-12
-# The robot integrates with error-controlled Dormand-Prince steps (solver.tolerance 1e-10
-# of 1 + |state| per step): a last-bit difference of the C library's sin, cos, exp, ...
-# (glibc on Linux, msvcrt on Windows, Wine's under Wine) can make it take another sequence
-# of steps, whose outputs then differ within what the error control allows. For an FMU
-# with such a solver (its variables solver.*) and for the coupled system, each output must
-# agree within RANGE_TOL of its range over the run; any other FMU within RTOL relative.
-RANGE_TOL = 1e-8
-SOLVER = "solver."
 # The DLLs Windows itself provides that a Rust cdylib of the GNU target links: the C
 # runtime (msvcrt), the kernel and its API sets, and the few system libraries std uses.
 SYSTEM_DLLS = {
@@ -378,15 +371,9 @@ class Comparison:
         return text
 
 
-def judge(what, comparison, integrated):
-    """Fails unless the two builds agree as far as they can (see RANGE_TOL): integers
-    exactly, reals within RTOL relative, or within RANGE_TOL of their range where an
-    error-controlled solver is involved."""
-    assert not comparison.integers, f"{what}: {comparison.summary()}"
-    if integrated:
-        assert comparison.of_range <= RANGE_TOL, f"{what}: {comparison.summary()}"
-    else:
-        assert comparison.relative <= RTOL, f"{what}: {comparison.summary()}"
+def judge(what, comparison):
+    """Fails unless the two builds agree bit for bit, naming how far they are apart."""
+    assert comparison.bit_identical(), f"{what}: {comparison.summary()}"
 
 
 @pytest.mark.parametrize("model_id", FMUS)
@@ -427,14 +414,8 @@ def test_life_cycle_under_wine_matches_linux(harnesses, model_id):
     assert header == windows_header
     assert len(linux_rows) == round(STOP / STEP) + 1
     names = {f"{kind[0]}{vr}": name for name, (kind, vr, _) in variables.items()}
-    integrated = any(name.startswith(SOLVER) for name in variables)
-    # The step control's own record (last step, its error, the count) describes the
-    # sequence of steps itself: reported, not compared, when the steps may differ.
-    kept = [c for c, col in enumerate(header) if not (integrated and names.get(col, "").startswith(SOLVER))]
-    keep = lambda rows: [[row[c] for c in kept] for row in rows]  # noqa: E731
     decode = lambda col: from_hex if col == "time" or col.startswith("r") else None  # noqa: E731
     everything = Comparison(header, linux_rows, windows_rows, decode)
-    compared = Comparison([header[c] for c in kept], keep(linux_rows), keep(windows_rows), decode)
     state_linux = (work / "out-linux.csv.state").read_bytes()
     state_windows = (work / "out-windows.csv.state").read_bytes()
     same_state = "the same bytes" if state_linux == state_windows else "different bytes"
@@ -442,12 +423,11 @@ def test_life_cycle_under_wine_matches_linux(harnesses, model_id):
     print(
         f"\n{model_id}: {len(linux_rows)} points x {len(header)} values ({n_inputs} inputs replayed), "
         f".so against .dll under Wine: {everything.summary(label)}"
-        + (f"; without the {SOLVER}* variables: {compared.summary(label)}" if integrated else "")
         + f"; serialized state {len(state_linux)} bytes, {same_state} on both; "
         f"harness {t_linux:.1f} s native, {t_windows:.1f} s under Wine"
     )
-    judge(model_id, compared, integrated)
-    assert len(state_linux) == len(state_windows)
+    judge(model_id, everything)
+    assert state_linux == state_windows, f"{model_id}: the serialized states differ"
 
 
 # --- (b) the whole system: cosim.exe under Wine against the Linux master ------------------
@@ -499,21 +479,16 @@ def test_cosim_exe_under_wine_matches_the_linux_master(chroot):
     variables = system_variables()
     unknown = [c for c in header[1:] if c not in variables]
     assert not unknown, f"columns that name no variable of the FMUs: {unknown}"
-    # Integers and Booleans are compared exactly, the solver's own record aside.
+    # Reals as numbers (bit for bit), integers and Booleans as their text.
     exact = lambda col: col != "time" and variables[col][0] != "real"  # noqa: E731
-    decode = lambda col: None if exact(col) else float  # noqa: E731
-    kept = [c for c, col in enumerate(header) if not col.split(".", 1)[-1].startswith(SOLVER)]
-    everything = Comparison(header, linux_rows, windows_rows, lambda col: float)
-    compared = Comparison(
-        [header[c] for c in kept],
-        [[row[c] for c in kept] for row in linux_rows],
-        [[row[c] for c in kept] for row in windows_rows],
-        decode,
-    )
+    everything = Comparison(header, linux_rows, windows_rows, lambda col: None if exact(col) else float)
     print(
         f"\ncosim run {SCENARIO} at 1 ms: {len(linux_rows)} rows x {len(header)} columns, cosim (Linux) "
-        f"against cosim.exe under Wine: {everything.summary()}; without the {SOLVER}* columns: "
-        f"{compared.summary()}; run {t_linux:.1f} s native, {t_windows:.1f} s under Wine "
-        f"(Wine's start included); study/packer/cross/win64.sh master took {t_build:.0f} s"
+        f"against cosim.exe under Wine: {everything.summary()}; run {t_linux:.1f} s native, "
+        f"{t_windows:.1f} s under Wine (Wine's start included); "
+        f"study/packer/cross/win64.sh master took {t_build:.0f} s"
     )
-    judge("cosim.exe", compared, integrated=True)
+    judge("cosim.exe", everything)
+    # Both masters print a float as its shortest round-trip text (Rust's own formatting):
+    # the same bits, the same bytes.
+    assert linux_csv.read_bytes() == windows_csv.read_bytes(), "the two CSVs differ in their text"
