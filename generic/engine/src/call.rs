@@ -23,9 +23,22 @@ pub(crate) fn check(
 #[cold]
 #[inline(never)]
 pub(crate) fn failure(fmu: &Fmu, function: &str, time: f64, status: fmi2Status) -> MasterError {
+    failure_detailed(fmu, function, time, status, "")
+}
+
+/// [`failure`] with `detail` after the status (e.g. the step a discard refused).
+#[cold]
+#[inline(never)]
+pub(crate) fn failure_detailed(
+    fmu: &Fmu,
+    function: &str,
+    time: f64,
+    status: fmi2Status,
+    detail: &str,
+) -> MasterError {
     let messages = fmu.messages();
     MasterError(format!(
-        "{} failed at t = {time}: {function} returned {status:?}{}\n{}",
+        "{} failed at t = {time}: {function} returned {status:?}{detail}{}\n{}",
         fmu.name,
         fmu.last_successful_time()
             .map(|t| format!(" (last successful time {t})"))

@@ -233,6 +233,19 @@ impl Fmu {
         }
     }
 
+    /// Whether output `output` declares its direct dependencies (a `dependencies`
+    /// attribute in ModelStructure, empty or not); one that does not depends on every
+    /// input by FMI 2.0's rule ([`Fmu::dependencies`]).
+    pub fn declares_dependencies(&self, output: &str) -> bool {
+        let vars = &self.model_description.modelVariables;
+        vars.iter().position(|v| v.name == output).is_some_and(|i| {
+            self.model_description
+                .outputs
+                .iter()
+                .any(|u| u.index as usize == i + 1 && u.dependencies.is_some())
+        })
+    }
+
     /// The messages the FMU logged so far.
     pub fn messages(&self) -> Vec<String> {
         self.logger.messages()

@@ -37,7 +37,7 @@ pub fn rounds(
                 .map(|&i| format!("{} -> {}", port(&links[i].from), port(&links[i].to)))
                 .collect();
             return Err(MasterError(format!(
-                "algebraic loop: {} (each output depends directly on the input before it; break the loop with a state or a delay)",
+                "algebraic loop: {} (each output depends directly on the input before it; break the loop with a state or a delay, or let the master solve it: leave out --loops refuse)",
                 described.join(", ")
             )));
         }

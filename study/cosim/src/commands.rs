@@ -69,7 +69,7 @@ impl Options {
             quiet: false,
             interface_models: true,
             step_control: None,
-            loops: Loops::Refuse,
+            loops: Loops::default(),
         }
     }
 }
@@ -156,7 +156,7 @@ pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
             .unwrap_or_else(|| o.results.join(format!("{label}.csv"))),
         progress: (!o.quiet).then_some(label),
     };
-    let (summary, start, _) = command::run(&request)?;
+    let (summary, start, _) = command::run(&request, &mut |w| eprintln!("cosim: warning: {w}"))?;
     eprintln!("{}", command::summary(&request, &summary, start));
     Ok(ExitCode::SUCCESS)
 }

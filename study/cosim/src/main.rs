@@ -328,26 +328,29 @@ enum LoopPolicy {
 #[derive(Args)]
 struct LoopArgs {
     /// What to do with an algebraic loop (outputs that depend directly on each other's
-    /// inputs around a cycle of connections) (default: refuse)
+    /// inputs around a cycle of connections, declared or implied by outputs that declare
+    /// no `dependencies`) (default: solve, with a warning naming each loop)
     #[arg(long, value_name = "POLICY", value_enum)]
     loops: Option<LoopPolicy>,
     /// A loop is settled when every connection's |output − input| ≤ TOL · (1 + |input|)
     /// (default: 1e-10)
-    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true, requires = "loops")]
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true)]
     loop_tolerance: Option<f64>,
     /// Iterations per loop and communication point before the run stops (default: 50)
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "loops")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     loop_iterations: Option<u32>,
 }
 
 impl LoopArgs {
     fn loops(self) -> Result<Loops, MasterError> {
-        match self.loops.unwrap_or(LoopPolicy::Refuse) {
+        match self.loops.unwrap_or(LoopPolicy::Solve) {
             LoopPolicy::Refuse
                 if self.loop_tolerance.is_some() || self.loop_iterations.is_some() =>
             {
                 Err(MasterError(
-                    "--loop-tolerance and --loop-iterations need --loops solve".to_owned(),
+                    "--loop-tolerance and --loop-iterations are for solved loops, and \
+                     --loops refuse refuses them"
+                        .to_owned(),
                 ))
             }
             LoopPolicy::Refuse => Ok(Loops::Refuse),

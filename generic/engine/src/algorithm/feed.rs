@@ -3,7 +3,7 @@
 
 use crate::MasterError;
 use crate::observer::{Flow, Observer};
-use crate::system::System;
+use crate::system::{System, Termination};
 
 /// The observers of a run and the row they are handed.
 pub(crate) struct Feed<'o, 'a> {
@@ -49,6 +49,17 @@ impl<'o, 'a> Feed<'o, 'a> {
         }
         self.rows += 1;
         Ok(flow)
+    }
+
+    /// The run ends at an FMU's terminate request: the row at its last successful time,
+    /// whatever the output grid, read as the FMUs stand (FMI 2.0 allows only getters
+    /// after the discarded step, so nothing is settled).
+    pub(crate) fn terminated(
+        &mut self,
+        system: &mut System,
+        end: &Termination,
+    ) -> Result<(), MasterError> {
+        self.output(system, end.time).map(|_| ())
     }
 
     /// Finishes every observer, and gives back `result`, a failure with the observers'

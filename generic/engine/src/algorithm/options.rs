@@ -3,6 +3,7 @@
 
 use super::step_control::StepControl;
 use crate::MasterError;
+use crate::system::Termination;
 use std::time::Duration;
 
 /// How to run: the experiment and the algorithm.
@@ -45,6 +46,9 @@ pub struct RunSummary {
     pub stop_time: f64,
     /// Whether an observer ended the run before its stop time ([`crate::observer::Flow::Stop`]).
     pub stopped_early: bool,
+    /// The FMU that ended the run with a terminate request, and when (then
+    /// [`RunSummary::stop_time`] is that time, and the last row is there).
+    pub terminated: Option<Termination>,
     /// Steps step control rejected for their error estimate (0 at a fixed step).
     pub rejected: u64,
     /// Steps retried smaller because an FMU answered `fmi2Discard` (0 at a fixed step).

@@ -53,8 +53,38 @@ pub fn default_label(system: &Path, parameter_set: &ParameterSetChoice) -> Strin
     }
 }
 
-/// The file's experiment: (start, stop, step), each if it gives one.
-type Experiment = (Option<f64>, Option<f64>, Option<f64>);
+/// The file's experiment, each part if it gives one.
+#[derive(Clone, Copy, Debug, Default)]
+struct Experiment {
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: Option<f64>,
+    /// The relative tolerance handed to `fmi2SetupExperiment` (an FMU's
+    /// DefaultExperiment; an SSD gives none).
+    tolerance: Option<f64>,
+}
+
+/// The step of a run whose file gives none: a round step that divides the run into 500
+/// to 1000 steps, the rule of FMPy's default output interval (`fmpy.util.auto_interval`),
+/// so that both masters take the same one.
+pub fn default_step(span: f64) -> f64 {
+    let mut h = 10f64.powf(span.log10().round() - 3.0);
+    let samples = span / h;
+    if samples >= 2500.0 {
+        h *= 5.0;
+    } else if samples >= 2000.0 {
+        h *= 4.0;
+    } else if samples >= 1000.0 {
+        h *= 2.0;
+    } else if samples <= 200.0 {
+        h /= 5.0;
+    } else if samples <= 250.0 {
+        h /= 4.0;
+    } else if samples <= 500.0 {
+        h /= 2.0;
+    }
+    h
+}
 
 /// Loads the request's system and its parameter bindings.
 fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), MasterError> {
@@ -74,7 +104,12 @@ fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), Maste
         return Ok((
             f.system,
             Vec::new(),
-            (f.start_time, f.stop_time, f.step_size),
+            Experiment {
+                start: f.start_time,
+                stop: f.stop_time,
+                step: f.step_size,
+                tolerance: f.tolerance,
+            },
         ));
     }
     let LoadedSsp {
@@ -93,32 +128,50 @@ fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), Maste
     Ok((
         system,
         assignments,
-        (ssp.start_time, ssp.stop_time, ssp.step_size),
+        Experiment {
+            start: ssp.start_time,
+            stop: ssp.stop_time,
+            step: ssp.step_size,
+            tolerance: None,
+        },
     ))
 }
 
-/// Runs the request; the summary and the interval it ran.
-pub fn run(r: &RunRequest) -> Result<(RunSummary, f64, f64), MasterError> {
-    let (mut system, mut assignments, (start, stop, step)) = loaded(r)?;
+/// Runs the request; the summary and the interval it ran. What the user should know
+/// before the run (a default the file did not give, a loop solved, a parameter given
+/// twice) goes to `warn` first.
+pub fn run(
+    r: &RunRequest,
+    warn: &mut dyn FnMut(&str),
+) -> Result<(RunSummary, f64, f64), MasterError> {
+    let (mut system, mut assignments, experiment) = loaded(r)?;
+    for w in system.warnings() {
+        warn(w);
+    }
     assignments.extend(r.sets.iter().cloned());
     system.set_recording(r.recording);
-    let missing = |option: &str, what: &str| {
+    system.set_tolerance(experiment.tolerance);
+    let start = experiment.start.unwrap_or(0.0);
+    let stop = r.stop.or(experiment.stop).ok_or_else(|| {
         MasterError(format!(
-            "{} gives no {what}: give {option}",
+            "{} gives no stop time (DefaultExperiment stopTime): give --stop",
             r.system.display()
         ))
-    };
-    let start = start.unwrap_or(0.0);
-    let stop = r
-        .stop
-        .or(stop)
-        .ok_or_else(|| missing("--stop", "stop time (DefaultExperiment stopTime)"))?;
-    let step = r.step.or(step).ok_or_else(|| {
-        missing(
-            "--step",
-            "communication step (DefaultExperiment stepSize or a fixed-step annotation)",
-        )
     })?;
+    let step = match r.step.or(experiment.step) {
+        Some(step) => step,
+        None => {
+            let step = default_step(stop - start);
+            warn(&format!(
+                "{} gives no communication step (DefaultExperiment stepSize or a fixed-step \
+                 annotation): stepping by {step} s, FMPy's default for a run of {} s \
+                 (--step sets another)",
+                r.system.display(),
+                stop - start
+            ));
+            step
+        }
+    };
     let options = RunOptions {
         start_time: start,
         stop_time: stop,
@@ -160,8 +213,14 @@ pub fn summary(r: &RunRequest, s: &RunSummary, start: f64) -> String {
             ))
         )
     });
+    let ended = s.terminated.as_ref().map_or(String::new(), |t| {
+        format!(
+            ", ended at t = {} by {}'s terminate request (fmi2Terminated)",
+            t.time, t.component
+        )
+    });
     format!(
-        "{} steps{control}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
+        "{} steps{control}{ended}, {} rows in {:.2} s (real-time factor {:.1}) -> {}",
         s.steps,
         s.rows,
         s.wall.as_secs_f64(),

@@ -2,14 +2,21 @@
 //! one.
 
 /// What the master does with an algebraic loop.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Loops {
-    /// Refuse the system at load, naming the loop's variables (the default: a loop is
-    /// usually a modelling mistake, and solving it costs evaluations at every point).
-    #[default]
+    /// Refuse the system at load, naming the loop's variables.
     Refuse,
-    /// Solve every loop at every communication point.
+    /// Solve every loop at every communication point (the default, as OMSimulator does:
+    /// many exporters declare no `dependencies`, which FMI 2.0 reads as "depends on every
+    /// input", so two FMUs connected both ways form a loop on paper; each loop solved is
+    /// a warning of the loaded system).
     Solve(LoopSettings),
+}
+
+impl Default for Loops {
+    fn default() -> Self {
+        Loops::Solve(LoopSettings::default())
+    }
 }
 
 /// How closely and how long a loop is iterated.

@@ -54,7 +54,7 @@ impl Default for SspOptions {
             parameter_set: ParameterSetChoice::Bound,
             fmus: Vec::new(),
             leave_out: Vec::new(),
-            loops: Loops::Refuse,
+            loops: Loops::default(),
         }
     }
 }
@@ -275,6 +275,8 @@ pub struct LoadedFmu {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
+    /// The DefaultExperiment's tolerance, for `fmi2SetupExperiment`.
+    pub tolerance: Option<f64>,
 }
 
 pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
@@ -304,18 +306,20 @@ pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
         })
         .transpose()
     };
-    let (start_time, stop_time, step_size) = match experiment {
+    let (start_time, stop_time, step_size, tolerance) = match experiment {
         Some(e) => (
             read("startTime", e.startTime.as_ref())?,
             read("stopTime", e.stopTime.as_ref())?,
             read("stepSize", e.stepSize.as_ref())?,
+            read("tolerance", e.tolerance.as_ref())?,
         ),
-        None => (None, None, None),
+        None => (None, None, None, None),
     };
     Ok(LoadedFmu {
         system,
         start_time,
         stop_time,
         step_size,
+        tolerance,
     })
 }

@@ -9,12 +9,15 @@ mod plan;
 mod recorded;
 mod spec;
 mod states;
+mod stepping;
 mod wiring;
 
 pub use assignment::{Assignment, ParamValue, apply, convert};
 pub use recorded::Recording;
 pub use spec::{Affine, Connection, SystemSpec};
 pub(crate) use states::States;
+pub(crate) use stepping::StepOutcome;
+pub use stepping::Termination;
 
 use crate::MasterError;
 use crate::call::check;
@@ -28,6 +31,10 @@ pub struct System {
     pub fmus: Vec<Fmu>,
     plan: Plan,
     recorder: Recorder,
+    /// The tolerance every FMU is given in `fmi2SetupExperiment` (None: undefined).
+    tolerance: Option<f64>,
+    /// What the user should know of how the system was loaded (a loop solved).
+    warnings: Vec<String>,
 }
 
 impl System {
@@ -65,18 +72,32 @@ impl System {
             fmus.push(fmu);
         }
         let (links, wires) = wiring::wire(&fmus, &spec.connections)?;
-        let plan = Plan::new(&fmus, &links, &wires, loops)?;
+        let (plan, warnings) = Plan::new(&fmus, &links, &wires, loops)?;
         let recorder = Recorder::new(&fmus, Recording::Outputs);
         Ok(System {
             fmus,
             plan,
             recorder,
+            tolerance: None,
+            warnings,
         })
     }
 
     /// Chooses which variables a run records.
     pub fn set_recording(&mut self, which: Recording) {
         self.recorder = Recorder::new(&self.fmus, which);
+    }
+
+    /// What the user should know of how the system was loaded: each algebraic loop
+    /// solved, with its connections and where its feedthrough comes from.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The relative tolerance handed to every FMU in `fmi2SetupExperiment` from the next
+    /// run on (a file's DefaultExperiment tolerance; None leaves it undefined).
+    pub fn set_tolerance(&mut self, tolerance: Option<f64>) {
+        self.tolerance = tolerance;
     }
 
     /// "<component>.<variable>" of every recorded column, in the order of a row.
@@ -107,7 +128,7 @@ impl System {
                 "fmi2SetupExperiment",
                 start_time,
                 fmu.instance
-                    .setupExperiment(None, start_time, Some(stop_time)),
+                    .setupExperiment(self.tolerance, start_time, Some(stop_time)),
             )?;
         }
         apply(&self.fmus, assignments)?;
@@ -140,15 +161,6 @@ impl System {
     /// Reads the recorded row at `time` (settled) into `row`, one value per column.
     pub(crate) fn record(&mut self, time: f64, row: &mut [f64]) -> Result<(), MasterError> {
         self.recorder.read(&self.fmus, time, row)
-    }
-
-    /// Steps every FMU from `time` by `h` with its inputs as they are; any status but
-    /// OK or Warning fails the run (no step is taken back).
-    pub(crate) fn step(&self, time: f64, h: f64) -> Result<(), MasterError> {
-        for fmu in &self.fmus {
-            check(fmu, "fmi2DoStep", time, fmu.instance.doStep(time, h, 1))?;
-        }
-        Ok(())
     }
 
     /// Ends the run of every FMU at `time` (`fmi2Terminate`).

@@ -7,7 +7,7 @@ use super::wiring::Wire;
 use crate::MasterError;
 use crate::call::check;
 use crate::fmu::{Fmu, Kind};
-use crate::loops::{LoopPlan, Loops, Torn};
+use crate::loops::{LoopPlan, LoopSettings, Loops, Torn};
 use crate::order::{self, Link};
 
 /// The calls of a communication point and the values they move.
@@ -30,7 +30,7 @@ impl Plan {
         links: &[Link],
         wires: &[Wire],
         loops: Loops,
-    ) -> Result<Plan, MasterError> {
+    ) -> Result<(Plan, Vec<String>), MasterError> {
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
         let depends = |c: usize, output: &str| fmus[c].dependencies(output);
         let plan = match loops {
@@ -88,6 +88,7 @@ impl Plan {
             moves
         };
         let mut loop_plans = Vec::new();
+        let mut warnings = Vec::new();
         let mut stages = Vec::new();
         for stage in &plan {
             match stage {
@@ -125,6 +126,7 @@ impl Plan {
                             name,
                         });
                     }
+                    warnings.push(solved_loop(fmus, links, members, &torn, &settings));
                     let mut involved: Vec<usize> =
                         torn.iter().flat_map(|t| [t.from, t.to]).collect();
                     involved.sort_unstable();
@@ -139,12 +141,15 @@ impl Plan {
             }
         }
         let (ops, real_len, int_len) = compile(&stages, fmus.len());
-        Ok(Plan {
-            ops,
-            loops: loop_plans,
-            reals: vec![0.0; real_len],
-            ints: vec![0; int_len],
-        })
+        Ok((
+            Plan {
+                ops,
+                loops: loop_plans,
+                reals: vec![0.0; real_len],
+                ints: vec![0; int_len],
+            },
+            warnings,
+        ))
     }
 
     /// Transfers every connected value, round after round.
@@ -298,5 +303,44 @@ fn kind_of_real(v: &fmi_rs::model_description::fmi2::ScalarVariable) -> bool {
     matches!(
         v.variableType,
         fmi_rs::model_description::fmi2::VariableType::Real { .. }
+    )
+}
+
+/// The warning of a loop the master solves: its connections, and whether its
+/// feedthrough is declared or comes from outputs that declare no `dependencies` (which
+/// FMI 2.0 §2.2.8 reads as "depends on every input", so the loop may exist only on
+/// paper).
+fn solved_loop(
+    fmus: &[Fmu],
+    links: &[Link],
+    members: &[usize],
+    torn: &[Torn],
+    settings: &LoopSettings,
+) -> String {
+    let names: Vec<&str> = torn.iter().map(|t| t.name.as_str()).collect();
+    let undeclared: Vec<String> = members
+        .iter()
+        .map(|&i| &links[i].from)
+        .filter(|(c, output)| !fmus[*c].declares_dependencies(output))
+        .map(|(c, output)| format!("{}.{output}", fmus[*c].name))
+        .collect();
+    let cause = if undeclared.is_empty() {
+        "each output depends directly on the input before it, as the FMUs declare \
+         (ModelStructure dependencies)"
+            .to_owned()
+    } else {
+        format!(
+            "it comes from undeclared dependencies: {} declare{} no `dependencies`, which \
+             FMI 2.0 reads as depending on every input, so the loop may exist only on paper",
+            undeclared.join(", "),
+            if undeclared.len() == 1 { "s" } else { "" }
+        )
+    };
+    format!(
+        "algebraic loop {} solved at every communication point (to {} · (1 + |input|), at \
+         most {} iterations): {cause}; --loops refuse refuses it instead",
+        names.join(", "),
+        settings.tolerance,
+        settings.max_iterations
     )
 }

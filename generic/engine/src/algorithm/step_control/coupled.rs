@@ -5,10 +5,9 @@
 use super::drive::{Coupled, Stepped};
 use crate::MasterError;
 use crate::algorithm::feed::Feed;
-use crate::call::{check, failure};
+use crate::call::check;
 use crate::observer::Flow;
-use crate::system::{States, System};
-use fmi_rs::fmi2::types::fmi2Status;
+use crate::system::{States, StepOutcome, System, Termination};
 
 /// The system under step control.
 pub(crate) struct Controlled<'s, 'o, 'a> {
@@ -40,26 +39,13 @@ impl Coupled for Controlled<'_, '_, '_> {
     }
 
     fn step(&mut self, t: f64, h: f64) -> Result<Stepped, MasterError> {
-        for fmu in &self.system.fmus {
-            self.do_steps += 1;
-            // noSetFMUStatePriorToCurrentPoint = false: the step may be rolled back.
-            match fmu.instance.doStep(t, h, 0) {
-                fmi2Status::Ok | fmi2Status::Warning => {}
-                fmi2Status::Discard => {
-                    let messages = fmu.messages();
-                    return Ok(Stepped::Discarded(format!(
-                        "{} answered fmi2Discard to the step from t = {t} by {h} s{}",
-                        fmu.name,
-                        messages
-                            .last()
-                            .map(|m| format!(" ({m})"))
-                            .unwrap_or_default()
-                    )));
-                }
-                status => return Err(failure(fmu, "fmi2DoStep", t, status)),
-            }
-        }
-        Ok(Stepped::Done)
+        // The FMUs stepped before one that did not finish count too.
+        self.do_steps += self.system.fmus.len() as u64;
+        Ok(match self.system.step(t, h, true)? {
+            StepOutcome::Done => Stepped::Done,
+            StepOutcome::Discarded(fmu) => Stepped::Discarded(self.system.discarded(fmu, t, h)),
+            StepOutcome::Terminated(end) => Stepped::Terminated(end),
+        })
     }
 
     fn settle(&mut self, t: f64) -> Result<&[f64], MasterError> {
@@ -82,6 +68,10 @@ impl Coupled for Controlled<'_, '_, '_> {
 
     fn output(&mut self, t: f64) -> Result<Flow, MasterError> {
         self.feed.output(self.system, t)
+    }
+
+    fn terminated(&mut self, end: &Termination) -> Result<(), MasterError> {
+        self.feed.terminated(self.system, end)
     }
 
     fn signal_name(&self, i: usize) -> String {

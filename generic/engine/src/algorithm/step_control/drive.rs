@@ -7,6 +7,7 @@ use super::controller::{Controller, ORDER, SAFETY, error_norm};
 use super::settings::StepControl;
 use crate::MasterError;
 use crate::observer::Flow;
+use crate::system::Termination;
 
 /// What a system offers the step driver: one round of `fmi2DoStep`, the signals
 /// settled after it, and a snapshot of every FMU to come back to. A trait so that the
@@ -25,6 +26,8 @@ pub(crate) trait Coupled {
     /// Hands the output row of grid point `t` (settled) to the run's observers, which
     /// may end the run there.
     fn output(&mut self, t: f64) -> Result<Flow, MasterError>;
+    /// Hands the row at a terminate request (the FMUs as they stand) to the observers.
+    fn terminated(&mut self, end: &Termination) -> Result<(), MasterError>;
     /// The name of connected value `i`, for messages.
     fn signal_name(&self, i: usize) -> String;
 }
@@ -35,6 +38,8 @@ pub(crate) enum Stepped {
     Done,
     /// An FMU answered `fmi2Discard`: which one and what it said.
     Discarded(String),
+    /// An FMU asked to end the run (`fmi2Terminated`).
+    Terminated(Termination),
 }
 
 /// The output grid: rows at `start + k·interval` up to `stop`, and the end at `stop`.
@@ -69,6 +74,8 @@ pub(crate) struct Counts {
     pub events: Vec<f64>,
     /// The output instant at which an observer ended the run, if one did.
     pub stopped_at: Option<f64>,
+    /// The terminate request that ended the run, if one did (its row written).
+    pub terminated: Option<Termination>,
 }
 
 /// Whether a signal changed sign between two step ends (reaching zero counts).
@@ -78,12 +85,10 @@ fn crossed(before: f64, after: f64) -> bool {
 
 /// One attempted step, doubled.
 enum Attempt {
-    Discarded(String),
+    /// A step was discarded or a terminate request came (never [`Stepped::Done`]).
+    Ended(Stepped),
     /// The error norm and the signal it is set by (the halves' state is kept).
-    Done {
-        err: f64,
-        worst: usize,
-    },
+    Done { err: f64, worst: usize },
 }
 
 /// Steps from `t` by `h` and by two halves (the state of the halves kept), `big` taking
@@ -97,33 +102,32 @@ fn attempt(
     counts: &mut Counts,
 ) -> Result<Attempt, MasterError> {
     let end = t + h;
-    if let Stepped::Discarded(why) = sys.step(t, h)? {
-        return Ok(Attempt::Discarded(why));
+    let single = sys.step(t, h)?;
+    if single != Stepped::Done {
+        return Ok(Attempt::Ended(single));
     }
     big.clear();
     big.extend_from_slice(sys.settle(end)?);
     sys.restore(t)?;
     counts.rollbacks += 1;
-    if let Some(why) = halves(sys, t, h)? {
-        return Ok(Attempt::Discarded(why));
+    let halved = halves(sys, t, h)?;
+    if halved != Stepped::Done {
+        return Ok(Attempt::Ended(halved));
     }
     let small = sys.settle(end)?;
     let (err, worst) = error_norm(big, small, tolerance);
     Ok(Attempt::Done { err, worst })
 }
 
-/// Two steps of h/2 from `t`, settled in between (not at the end); the FMU's answer if
-/// one discarded.
-fn halves(sys: &mut impl Coupled, t: f64, h: f64) -> Result<Option<String>, MasterError> {
+/// Two steps of h/2 from `t`, settled in between (not at the end); how they ended.
+fn halves(sys: &mut impl Coupled, t: f64, h: f64) -> Result<Stepped, MasterError> {
     let half = 0.5 * h;
-    if let Stepped::Discarded(why) = sys.step(t, half)? {
-        return Ok(Some(why));
+    let first = sys.step(t, half)?;
+    if first != Stepped::Done {
+        return Ok(first);
     }
     sys.settle(t + half)?;
-    if let Stepped::Discarded(why) = sys.step(t + half, h - half)? {
-        return Ok(Some(why));
-    }
-    Ok(None)
+    sys.step(t + half, h - half)
 }
 
 /// Where the watched output's zero lies in the step from `t` of `h` (its value `before`
@@ -138,7 +142,7 @@ fn locate(
     after: f64,
     tolerance: f64,
     counts: &mut Counts,
-) -> Result<Result<f64, String>, MasterError> {
+) -> Result<Result<f64, Stepped>, MasterError> {
     let (mut a, mut ga) = (0.0, before);
     let (mut b, mut gb) = (h, after);
     let mut side = 0;
@@ -155,8 +159,9 @@ fn locate(
         sys.restore(t)?;
         counts.rollbacks += 1;
         counts.locating += 1;
-        if let Some(why) = halves(sys, t, c)? {
-            return Ok(Err(why));
+        let trial = halves(sys, t, c)?;
+        if trial != Stepped::Done {
+            return Ok(Err(trial));
         }
         sys.settle(t + c)?;
         let gc = sys.event_value(t + c)?;
@@ -236,7 +241,8 @@ pub(crate) fn drive(
         sys.save(t)?;
         let outcome = attempt(sys, t, h, tolerance, &mut big, &mut counts)?;
         let (err, worst) = match outcome {
-            Attempt::Discarded(why) => {
+            Attempt::Ended(Stepped::Terminated(end)) => return terminated(sys, end, counts),
+            Attempt::Ended(Stepped::Discarded(why)) => {
                 counts.discarded += 1;
                 sys.restore(t)?;
                 counts.rollbacks += 1;
@@ -251,6 +257,7 @@ pub(crate) fn drive(
                 }
                 continue;
             }
+            Attempt::Ended(Stepped::Done) => unreachable!("an ended attempt did not end"),
             Attempt::Done { err, worst } => (err, worst),
         };
         let g_end = match event_tolerance {
@@ -264,6 +271,7 @@ pub(crate) fn drive(
         {
             match locate(sys, t, h, g, g_end, event_tolerance, &mut counts)? {
                 Ok(at) => landing = Some(at),
+                Err(Stepped::Terminated(end)) => return terminated(sys, end, counts),
                 Err(_) => {
                     // A trial was discarded: retry the step shorter, as after a discard.
                     counts.discarded += 1;
@@ -318,5 +326,17 @@ pub(crate) fn drive(
         counts.rollbacks += 1;
         proposal = controller.rejected(h, err).max(control.min_step);
     }
+    Ok(counts)
+}
+
+/// The run ends at a terminate request: the row at the FMU's last successful time (the
+/// FMUs cannot be set back after it), and the request kept for the summary.
+fn terminated(
+    sys: &mut impl Coupled,
+    end: Termination,
+    mut counts: Counts,
+) -> Result<Counts, MasterError> {
+    sys.terminated(&end)?;
+    counts.terminated = Some(end);
     Ok(counts)
 }

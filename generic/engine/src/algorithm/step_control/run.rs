@@ -126,7 +126,12 @@ pub(crate) fn run(
     let counts = controlled.feed.finish(result)?;
     let (rows, do_steps) = (controlled.feed.rows, controlled.do_steps);
     drop(controlled);
-    let end = counts.stopped_at.unwrap_or(stop);
+    let end = counts
+        .terminated
+        .as_ref()
+        .map(|t| t.time)
+        .or(counts.stopped_at)
+        .unwrap_or(stop);
     system.terminate(end)?;
     Ok(RunSummary {
         steps: 2 * counts.accepted,
@@ -134,6 +139,7 @@ pub(crate) fn run(
         wall: started.elapsed(),
         stop_time: end,
         stopped_early: counts.stopped_at.is_some(),
+        terminated: counts.terminated,
         rejected: counts.rejected,
         discarded: counts.discarded,
         rollbacks: counts.rollbacks,

@@ -6,6 +6,7 @@ use super::drive::{Counts, Coupled, Grid, Stepped, drive};
 use super::settings::{Event, StepControl};
 use crate::MasterError;
 use crate::observer::Flow;
+use crate::system::Termination;
 
 /// x'' = −x split in two as a co-simulation: "a" integrates x' = v with v held, "b"
 /// integrates v' = −x with x held, each exactly, so the coupling is the only error
@@ -25,6 +26,11 @@ struct Oscillator {
     steps: Vec<(f64, f64)>,
     /// The output instants from which the fake's observer says stop.
     stop_from: f64,
+    /// "b" asks to end the run from a step that would pass this time (its last
+    /// successful time the step's start).
+    terminate_after: f64,
+    /// The rows handed at a terminate request.
+    terminated_rows: Vec<f64>,
 }
 
 impl Oscillator {
@@ -41,6 +47,8 @@ impl Oscillator {
             rows: Vec::new(),
             steps: Vec::new(),
             stop_from: f64::INFINITY,
+            terminate_after: f64::INFINITY,
+            terminated_rows: Vec::new(),
         }
     }
 }
@@ -69,6 +77,12 @@ impl Coupled for Oscillator {
         );
         assert!(h > 0.0);
         self.steps.push((t, h));
+        if t + h > self.terminate_after {
+            return Ok(Stepped::Terminated(Termination {
+                component: "b".to_owned(),
+                time: t,
+            }));
+        }
         if h > self.discard_above {
             return Ok(Stepped::Discarded(format!(
                 "b answered fmi2Discard to the step from t = {t} by {h} s"
@@ -102,6 +116,11 @@ impl Coupled for Oscillator {
         } else {
             Flow::Continue
         })
+    }
+
+    fn terminated(&mut self, end: &Termination) -> Result<(), MasterError> {
+        self.terminated_rows.push(end.time);
+        Ok(())
     }
 
     fn signal_name(&self, i: usize) -> String {
@@ -340,4 +359,22 @@ fn an_observer_that_says_stop_ends_the_run_at_that_output_instant() {
     let counts = drive_fake(&mut fake, &StepControl::new(1e-6), grid(2.0, 0.1)).unwrap();
     assert_eq!((counts.stopped_at, counts.accepted), (Some(0.0), 0));
     assert!(fake.steps.is_empty());
+}
+
+#[test]
+fn a_terminate_request_ends_the_run_at_the_last_successful_time_with_its_row() {
+    let mut fake = Oscillator::new();
+    fake.terminate_after = 0.42;
+    let counts = drive_fake(&mut fake, &StepControl::new(1e-5), grid(1.0, 0.1)).expect("runs");
+    let end = counts.terminated.clone().expect("the request is kept");
+    assert_eq!(end.component, "b");
+    assert!(end.time <= 0.42 && end.time > 0.3, "{end:?}");
+    assert_eq!(fake.terminated_rows, vec![end.time]);
+    // The grid's rows up to the request, then no step: the run is over.
+    assert_eq!(*fake.rows.last().unwrap(), 0.4);
+    assert_eq!(fake.steps.last().unwrap().0, end.time);
+    assert_eq!(
+        counts.discarded, 0,
+        "a terminate request is no discard: {counts:?}"
+    );
 }
