@@ -37,7 +37,9 @@ impl Logger for CapturingLogger {
     }
 }
 
-/// The FMI base type of a variable as the master moves it: the project's one type enum
+/// The type of any variable, String included.
+pub use fmi_values::AnyType;
+/// The FMI base type of a Real, Integer or Boolean variable: the project's one type enum
 /// (the FMUs declare theirs with it, the parser of values reads by it).
 pub use fmi_values::Type as Kind;
 
@@ -46,7 +48,10 @@ pub use fmi_values::Type as Kind;
 pub struct VarInfo {
     pub name: String,
     pub value_reference: u32,
-    pub kind: Option<Kind>,
+    /// Its type (an Enumeration is moved as its Integer).
+    pub kind: AnyType,
+    /// Whether it is an Enumeration (moved and written as its Integer).
+    pub enumeration: bool,
     pub causality: Causality,
     pub variability: Variability,
 }
@@ -66,17 +71,20 @@ fn info(v: &ScalarVariable) -> VarInfo {
         name: v.name.clone(),
         value_reference: v.valueReference,
         kind: kind_of(v),
+        enumeration: matches!(v.variableType, VariableType::Enumeration { .. }),
         causality: v.causality,
         variability: v.variability,
     }
 }
 
-fn kind_of(v: &ScalarVariable) -> Option<Kind> {
+fn kind_of(v: &ScalarVariable) -> AnyType {
     match v.variableType {
-        VariableType::Real { .. } => Some(Kind::Real),
-        VariableType::Integer { .. } | VariableType::Enumeration { .. } => Some(Kind::Integer),
-        VariableType::Boolean { .. } => Some(Kind::Boolean),
-        VariableType::String { .. } => None,
+        VariableType::Real { .. } => AnyType::Scalar(Kind::Real),
+        VariableType::Integer { .. } | VariableType::Enumeration { .. } => {
+            AnyType::Scalar(Kind::Integer)
+        }
+        VariableType::Boolean { .. } => AnyType::Scalar(Kind::Boolean),
+        VariableType::String { .. } => AnyType::String,
     }
 }
 

@@ -94,6 +94,7 @@ pub mod ssv {
     pub const REAL: Tag = tag(SSV, "Real");
     pub const INTEGER: Tag = tag(SSV, "Integer");
     pub const BOOLEAN: Tag = tag(SSV, "Boolean");
+    pub const STRING: Tag = tag(SSV, "String");
     pub const UNITS: Tag = tag(SSV, "Units");
     pub const ENUMERATIONS: Tag = tag(SSV, "Enumerations");
     pub const ANNOTATIONS: Tag = tag(SSV, "Annotations");

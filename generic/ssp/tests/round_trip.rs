@@ -31,7 +31,7 @@ fn here() -> Origin {
 fn parameter(name: &str, value: Value, unit: Option<&str>) -> Parameter {
     Parameter {
         name: name.to_owned(),
-        value,
+        value: value.into(),
         unit: unit.map(str::to_owned),
         at: here(),
     }
@@ -332,7 +332,7 @@ fn parameter_set() -> impl Strategy<Value = ParameterSet> {
                 .into_iter()
                 .map(|(name, (value, unit))| Parameter {
                     name,
-                    value,
+                    value: value.into(),
                     unit,
                     at: here(),
                 })

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-/// The FMI base type of a value (FMI 2.0 and SSP 1.0 share these three).
+/// The FMI base type of a value (FMI 2.0 and SSP 1.0 share these three; the fourth,
+/// String, is [`crate::AnyType`]'s).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Type {
     Real,
@@ -44,6 +45,11 @@ impl ParseError {
     pub fn reason(&self) -> &'static str {
         match self.ty {
             Type::Real => "is not a finite number",
+            // A whole number that fmi2Integer cannot hold is named as such, not as a
+            // non-integer.
+            Type::Integer if whole_number(self.text.trim()) => {
+                "is outside the Int32 range (-2147483648 to 2147483647)"
+            }
             Type::Integer => "is not an integer",
             Type::Boolean => "is not true, false, 1 or 0",
         }
@@ -57,6 +63,12 @@ impl fmt::Display for ParseError {
 }
 
 impl std::error::Error for ParseError {}
+
+/// Whether `text` is an optional sign and decimal digits (of any length).
+fn whole_number(text: &str) -> bool {
+    let digits = text.strip_prefix(['+', '-']).unwrap_or(text);
+    !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())
+}
 
 impl Value {
     /// The type of the value.
@@ -150,10 +162,21 @@ mod tests {
             assert_eq!(e.to_string(), format!("'{bad}' is not a finite number"));
         }
         assert_eq!(Value::parse("-3", Type::Integer), Ok(Value::Integer(-3)));
-        for bad in ["1.5", "2147483648", "x", "1e3"] {
+        for bad in ["1.5", "x", "1e3", "-", ""] {
             let e = Value::parse(bad, Type::Integer).unwrap_err();
             assert_eq!(e.to_string(), format!("'{bad}' is not an integer"));
         }
+        for big in ["2147483648", "-2147483649", "99999999999999999999"] {
+            let e = Value::parse(big, Type::Integer).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("'{big}' is outside the Int32 range (-2147483648 to 2147483647)")
+            );
+        }
+        assert_eq!(
+            Value::parse("-2147483648", Type::Integer),
+            Ok(Value::Integer(i32::MIN))
+        );
     }
 
     #[test]

@@ -175,7 +175,8 @@ fn run_job_in(
         },
     )?;
     assignments.extend(job.overrides.iter().cloned());
-    let mut csv = CsvFile::new(&job.csv);
+    // The paper's results keep the form they were published in: every number a Real.
+    let mut csv = CsvFile::all_reals(&job.csv);
     let mut progress = job.progress.then(|| Progress::new(bar(&label(job), group)));
     let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
     if let Some(p) = progress.as_mut() {

@@ -109,12 +109,12 @@ fn round_trip_gives_the_declared_system() {
         let read: Vec<_> = set
             .parameters
             .iter()
-            .map(|p| (p.name.clone(), p.value))
+            .map(|p| (p.name.clone(), p.value.clone()))
             .collect();
         let expected: Vec<_> = s
             .settings()
             .iter()
-            .map(|x| (format!("{}.{}", x.component, x.name), x.value))
+            .map(|x| (format!("{}.{}", x.component, x.name), x.value.into()))
             .collect();
         assert_eq!(read, expected, "scenario {}", s.name);
     }

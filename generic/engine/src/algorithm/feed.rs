@@ -11,6 +11,8 @@ pub(crate) struct Feed<'o, 'a> {
     /// Whether any observer reads the values (else no row is read from the FMUs).
     reads: bool,
     row: Vec<f64>,
+    /// The String columns' texts, read only when an observer reads them.
+    texts: Option<Vec<String>>,
     /// Output instants so far.
     pub rows: u64,
 }
@@ -24,13 +26,18 @@ impl<'o, 'a> Feed<'o, 'a> {
         stop: f64,
     ) -> Result<Feed<'o, 'a>, MasterError> {
         let reads = observers.iter().any(|o| o.reads_values());
+        let strings = &system.columns().strings;
+        let texts = (!strings.is_empty() && observers.iter().any(|o| o.reads_strings()))
+            .then(|| vec![String::new(); strings.len()]);
         for o in observers.iter_mut() {
             o.start(system.headers(), start, stop)?;
+            o.columns(system.columns())?;
         }
         Ok(Feed {
             observers,
             reads,
             row: vec![0.0; if reads { system.headers().len() } else { 0 }],
+            texts,
             rows: 0,
         })
     }
@@ -40,6 +47,12 @@ impl<'o, 'a> Feed<'o, 'a> {
     pub(crate) fn output(&mut self, system: &mut System, time: f64) -> Result<Flow, MasterError> {
         if self.reads {
             system.record(time, &mut self.row)?;
+        }
+        if let Some(texts) = self.texts.as_mut() {
+            system.record_strings(time, texts)?;
+            for o in self.observers.iter_mut() {
+                o.observe_strings(time, texts)?;
+            }
         }
         let mut flow = Flow::Continue;
         for o in self.observers.iter_mut() {

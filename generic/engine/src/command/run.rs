@@ -86,8 +86,12 @@ pub fn default_step(span: f64) -> f64 {
     h
 }
 
+/// The request's system loaded: the system, its parameter bindings, the file's
+/// experiment, the warnings of loading it.
+type Loaded = (System, Vec<Assignment>, Experiment, Vec<String>);
+
 /// Loads the request's system and its parameter bindings.
-fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), MasterError> {
+fn loaded(r: &RunRequest) -> Result<Loaded, MasterError> {
     let one_fmu = r
         .system
         .extension()
@@ -110,12 +114,14 @@ fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), Maste
                 step: f.step_size,
                 tolerance: f.tolerance,
             },
+            Vec::new(),
         ));
     }
     let LoadedSsp {
         system,
         assignments,
         ssp,
+        warnings,
     } = load(
         &r.system,
         &SspOptions {
@@ -134,6 +140,7 @@ fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), Maste
             step: ssp.step_size,
             tolerance: None,
         },
+        warnings,
     ))
 }
 
@@ -144,8 +151,8 @@ pub fn run(
     r: &RunRequest,
     warn: &mut dyn FnMut(&str),
 ) -> Result<(RunSummary, f64, f64), MasterError> {
-    let (mut system, mut assignments, experiment) = loaded(r)?;
-    for w in system.warnings() {
+    let (mut system, mut assignments, experiment, warnings) = loaded(r)?;
+    for w in system.warnings().iter().chain(&warnings) {
         warn(w);
     }
     assignments.extend(r.sets.iter().cloned());

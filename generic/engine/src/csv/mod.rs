@@ -6,4 +6,4 @@ mod table;
 mod writer;
 
 pub use table::{Table, read};
-pub use writer::CsvWriter;
+pub use writer::{CsvWriter, Format};

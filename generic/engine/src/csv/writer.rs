@@ -4,15 +4,41 @@ use std::fs::File;
 use std::io::{self, BufWriter};
 use std::path::Path;
 
-/// Writes rows as they come; flushed on drop so a failed run keeps what it had. The
-/// numbers are in their shortest form that reads back bit-identical.
+/// How a numeric column is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// In the shortest form that reads back bit-identical (ryu).
+    Real,
+    /// As an integer (an Integer, a Boolean as 0 or 1, an Enumeration's value).
+    Integer,
+}
+
+/// Writes rows as they come; flushed on drop so a failed run keeps what it had. Reals
+/// are in their shortest form that reads back bit-identical, Integers as integers, and
+/// the String columns after the numbers, quoted as CSV quotes (RFC 4180: a field with a
+/// comma, a quote or a line break in double quotes, its quotes doubled).
 pub struct CsvWriter {
     out: csv::Writer<BufWriter<File>>,
     number: ryu::Buffer,
+    integer: itoa::Buffer,
+    formats: Vec<Format>,
+    quoted: String,
 }
 
 impl CsvWriter {
+    /// A file of Real columns named `headers`.
     pub fn create(path: &Path, headers: &[String]) -> io::Result<CsvWriter> {
+        CsvWriter::typed(path, headers, &vec![Format::Real; headers.len()], &[])
+    }
+
+    /// A file of numeric columns named `headers`, each written as `formats` says, then
+    /// String columns named `strings`.
+    pub fn typed(
+        path: &Path,
+        headers: &[String],
+        formats: &[Format],
+        strings: &[String],
+    ) -> io::Result<CsvWriter> {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)?;
         }
@@ -21,21 +47,51 @@ impl CsvWriter {
             .quote_style(csv::QuoteStyle::Never)
             .from_writer(file);
         // The header as the FMI cross-check has it: every name double-quoted.
-        let quoted: Vec<String> = std::iter::once("time".to_owned())
-            .chain(headers.iter().cloned())
+        let quoted: Vec<String> = std::iter::once("time")
+            .chain(headers.iter().chain(strings).map(String::as_str))
             .map(|h| format!("\"{}\"", h.replace('"', "\"\"")))
             .collect();
         out.write_record(&quoted).map_err(io::Error::other)?;
         Ok(CsvWriter {
             out,
             number: ryu::Buffer::new(),
+            integer: itoa::Buffer::new(),
+            formats: formats.to_vec(),
+            quoted: String::new(),
         })
     }
 
+    /// A row of numbers (no String columns).
     pub fn row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
-        let CsvWriter { out, number } = self;
-        for &v in std::iter::once(&time).chain(values) {
-            out.write_field(number.format(v))
+        self.row_with_strings(time, values, &[])
+    }
+
+    /// A row: the time, the numbers, the Strings.
+    pub fn row_with_strings(
+        &mut self,
+        time: f64,
+        values: &[f64],
+        strings: &[String],
+    ) -> io::Result<()> {
+        let CsvWriter {
+            out,
+            number,
+            integer,
+            formats,
+            quoted,
+        } = self;
+        out.write_field(number.format(time))
+            .map_err(io::Error::other)?;
+        for (i, &v) in values.iter().enumerate() {
+            let field = match formats.get(i) {
+                // A value read from an fmi2Integer or an fmi2Boolean is a whole number.
+                Some(Format::Integer) => integer.format(v as i64),
+                _ => number.format(v),
+            };
+            out.write_field(field).map_err(io::Error::other)?;
+        }
+        for text in strings {
+            out.write_field(csv_field(text, quoted))
                 .map_err(io::Error::other)?;
         }
         out.write_record(None::<&[u8]>).map_err(io::Error::other)
@@ -44,6 +100,18 @@ impl CsvWriter {
     pub fn flush(&mut self) -> io::Result<()> {
         self.out.flush()
     }
+}
+
+/// `text` as a CSV field (RFC 4180), through `scratch` when it needs quotes.
+fn csv_field<'a>(text: &'a str, scratch: &'a mut String) -> &'a str {
+    if !text.contains([',', '"', '\n', '\r']) {
+        return text;
+    }
+    scratch.clear();
+    scratch.push('"');
+    scratch.push_str(&text.replace('"', "\"\""));
+    scratch.push('"');
+    scratch
 }
 
 #[cfg(test)]
@@ -82,5 +150,33 @@ mod tests {
         for (j, v) in values.iter().enumerate() {
             assert_eq!(table.columns[j][1].to_bits(), v.to_bits());
         }
+    }
+
+    #[test]
+    fn integers_are_written_as_integers_and_strings_quoted_as_csv_quotes() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        {
+            let mut w = CsvWriter::typed(
+                &path,
+                &["a.x".into(), "a.n".into(), "a.on".into()],
+                &[Format::Real, Format::Integer, Format::Integer],
+                &["a.s".into(), "a.t".into()],
+            )
+            .unwrap();
+            w.row_with_strings(
+                0.5,
+                &[1.0, f64::from(i32::MAX), 1.0],
+                &["plain".into(), "a, \"b\"\nc".into()],
+            )
+            .unwrap();
+            w.flush().unwrap();
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(
+            text,
+            "\"time\",\"a.x\",\"a.n\",\"a.on\",\"a.s\",\"a.t\"\n\
+             0.5,1.0,2147483647,1,plain,\"a, \"\"b\"\"\nc\"\n"
+        );
     }
 }

@@ -2,15 +2,25 @@
 
 use super::interface::{Flow, Observer};
 use crate::MasterError;
-use crate::csv::CsvWriter;
+use crate::csv::{CsvWriter, Format};
+use crate::fmu::Kind;
+use crate::system::Columns;
 use std::path::{Path, PathBuf};
 
 /// Writes every row to `path` (its header once the run starts); a failed run keeps the
-/// rows written before the failure, and its message says where they are.
+/// rows written before the failure, and its message says where they are. Each value is
+/// written in its own type (Integers, Booleans and Enumerations as integers, Strings
+/// after the numbers, quoted as CSV quotes), unless made with [`CsvFile::all_reals`].
 pub struct CsvFile {
     path: PathBuf,
     writer: Option<CsvWriter>,
     rows: u64,
+    /// The numeric columns' names, kept from `start` until the types come.
+    headers: Vec<String>,
+    /// Whether every number is written as a Real.
+    reals: bool,
+    /// The texts of the String columns at the current output instant.
+    texts: Vec<String>,
 }
 
 impl CsvFile {
@@ -20,24 +30,65 @@ impl CsvFile {
             path: path.to_owned(),
             writer: None,
             rows: 0,
+            headers: Vec::new(),
+            reals: false,
+            texts: Vec::new(),
         }
+    }
+
+    /// An observer that writes every number as a Real and no String column: the form of
+    /// files that must stay byte for byte as they were (a study's published results).
+    pub fn all_reals(path: &Path) -> CsvFile {
+        CsvFile {
+            reals: true,
+            ..CsvFile::new(path)
+        }
+    }
+
+    fn at_fault(&self, e: std::io::Error) -> MasterError {
+        MasterError(format!("{}: {e}", self.path.display()))
     }
 }
 
 impl Observer for CsvFile {
     fn start(&mut self, columns: &[String], _start: f64, _stop: f64) -> Result<(), MasterError> {
         self.rows = 0;
-        self.writer = Some(
-            CsvWriter::create(&self.path, columns)
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display())))?,
-        );
+        self.headers = columns.to_vec();
+        self.writer = None;
+        Ok(())
+    }
+
+    fn columns(&mut self, columns: &Columns) -> Result<(), MasterError> {
+        let formats: Vec<Format> = columns
+            .numbers
+            .iter()
+            .map(|c| match c.kind {
+                Kind::Real => Format::Real,
+                _ if self.reals => Format::Real,
+                Kind::Integer | Kind::Boolean => Format::Integer,
+            })
+            .collect();
+        let strings: &[String] = if self.reals { &[] } else { &columns.strings };
+        self.texts = vec![String::new(); strings.len()];
+        let writer = CsvWriter::typed(&self.path, &self.headers, &formats, strings)
+            .map_err(|e| self.at_fault(e))?;
+        self.writer = Some(writer);
+        Ok(())
+    }
+
+    fn reads_strings(&self) -> bool {
+        !self.reals
+    }
+
+    fn observe_strings(&mut self, _time: f64, texts: &[String]) -> Result<(), MasterError> {
+        self.texts.clone_from_slice(texts);
         Ok(())
     }
 
     fn observe(&mut self, time: f64, row: &[f64]) -> Result<Flow, MasterError> {
         if let Some(w) = self.writer.as_mut() {
-            w.row(time, row)
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display())))?;
+            let written = w.row_with_strings(time, row, &self.texts);
+            written.map_err(|e| self.at_fault(e))?;
             self.rows += 1;
         }
         Ok(Flow::Continue)
@@ -45,9 +96,7 @@ impl Observer for CsvFile {
 
     fn finish(&mut self) -> Result<(), MasterError> {
         match self.writer.take() {
-            Some(mut w) => w
-                .flush()
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display()))),
+            Some(mut w) => w.flush().map_err(|e| self.at_fault(e)),
             None => Ok(()),
         }
     }

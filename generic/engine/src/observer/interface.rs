@@ -1,6 +1,7 @@
 //! What an observer of a run is told, and what it may answer.
 
 use crate::MasterError;
+use crate::system::Columns;
 
 /// What an observer answers at an output instant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,6 +20,24 @@ pub trait Observer {
     /// The run starts at `start` and is to end at `stop`; every row will hold one value
     /// per name of `columns`.
     fn start(&mut self, _columns: &[String], _start: f64, _stop: f64) -> Result<(), MasterError> {
+        Ok(())
+    }
+
+    /// The run's columns with their types, and its String columns: told right after
+    /// [`Observer::start`], for an observer that writes each value in its own type.
+    fn columns(&mut self, _columns: &Columns) -> Result<(), MasterError> {
+        Ok(())
+    }
+
+    /// Whether it reads the String columns; they are read from the FMUs only when an
+    /// observer of the run does.
+    fn reads_strings(&self) -> bool {
+        false
+    }
+
+    /// The String columns at an output instant (one text per [`Columns::strings`]),
+    /// handed just before [`Observer::observe`] of the same instant.
+    fn observe_strings(&mut self, _time: f64, _texts: &[String]) -> Result<(), MasterError> {
         Ok(())
     }
 

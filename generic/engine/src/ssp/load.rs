@@ -3,11 +3,12 @@
 
 use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
-use crate::fmu::{Fmu, Kind};
+use crate::fmu::{AnyType, Fmu, Kind};
 use crate::loops::Loops;
 use crate::system::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
+use fmi_values::AnyValue;
 use fmu_archive::{Archive, Limits};
 use ssp_format::ssd::ConnectorType;
 use ssp_format::ssv::ParameterSet;
@@ -65,6 +66,8 @@ pub struct LoadedSsp {
     /// Component bindings first, then the system's (a higher level overrides a lower).
     pub assignments: Vec<Assignment>,
     pub ssp: Ssp,
+    /// What the user should know: each parameter a set names twice.
+    pub warnings: Vec<String>,
 }
 
 /// `--fmu COMPONENT=FILE.fmu` as written.
@@ -146,12 +149,14 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
     check_connectors(&ssp, &system.fmus, &unused)
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let mut assignments = Vec::new();
+    let mut warnings = Vec::new();
     for (c, sets) in ssp.components.iter().zip(&ssp.component_bindings) {
         for set in sets {
+            warnings.extend(repeated(set));
             assignments.extend(set.parameters.iter().map(|p| Assignment {
                 component: c.name.clone(),
                 variable: p.name.clone(),
-                value: ParamValue::Typed(p.value),
+                value: param_value(&p.value),
             }));
         }
     }
@@ -161,6 +166,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
         ParameterSetChoice::File(file) => vec![read_set_from_disk(file)?],
     };
     for set in &system_sets {
+        warnings.extend(repeated(set));
         for p in &set.parameters {
             let component = ssp
                 .components
@@ -183,7 +189,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
             assignments.push(Assignment {
                 component: component.name.clone(),
                 variable: p.name[component.name.len() + 1..].to_owned(),
-                value: ParamValue::Typed(p.value),
+                value: param_value(&p.value),
             });
         }
     }
@@ -193,6 +199,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
         system,
         assignments,
         ssp,
+        warnings,
     })
 }
 
@@ -245,13 +252,13 @@ fn check_connectors(
             let fits = matches!(
                 (k.connector_type, v.kind),
                 (None, _)
-                    | (Some(ConnectorType::Real), Some(Kind::Real))
+                    | (Some(ConnectorType::Real), AnyType::Scalar(Kind::Real))
                     | (
                         Some(ConnectorType::Integer | ConnectorType::Enumeration),
-                        Some(Kind::Integer)
+                        AnyType::Scalar(Kind::Integer)
                     )
-                    | (Some(ConnectorType::Boolean), Some(Kind::Boolean))
-                    | (Some(ConnectorType::String), None)
+                    | (Some(ConnectorType::Boolean), AnyType::Scalar(Kind::Boolean))
+                    | (Some(ConnectorType::String), AnyType::String)
             );
             if !fits {
                 return Err(MasterError(format!(
@@ -260,7 +267,7 @@ fn check_connectors(
                     k.name,
                     c.name,
                     k.connector_type.expect("a type"),
-                    v.kind.map_or("String", |k| k.as_str())
+                    v.kind.as_str()
                 )));
             }
         }
@@ -322,4 +329,34 @@ pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
         step_size,
         tolerance,
     })
+}
+
+/// A warning for each parameter `set` names twice, with both places (the later value is
+/// the one set, the assignments being made in order).
+fn repeated(set: &ParameterSet) -> Vec<String> {
+    set.repeated()
+        .into_iter()
+        .map(|(first, later)| {
+            format!(
+                "parameter '{}' of set '{}' is given twice, at {} and at {}: the later \
+                 value ({}) is the one set",
+                later.name,
+                set.name,
+                first.at,
+                later.at,
+                match &later.value {
+                    AnyValue::Scalar(v) => format!("{v:?}"),
+                    AnyValue::String(s) => format!("{s:?}"),
+                }
+            )
+        })
+        .collect()
+}
+
+/// A parameter set's value as an assignment's.
+fn param_value(value: &AnyValue) -> ParamValue {
+    match value {
+        AnyValue::Scalar(v) => ParamValue::Typed(*v),
+        AnyValue::String(text) => ParamValue::String(text.clone()),
+    }
 }

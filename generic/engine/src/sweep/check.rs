@@ -110,6 +110,13 @@ fn check_values(
                 value(level, x)
             )));
         }
+        if integer && !(f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&n) {
+            return Err(bad(format!(
+                "{} is outside the Int32 range (-2147483648 to 2147483647) of an Integer \
+                 parameter",
+                value(level, x)
+            )));
+        }
         if let Some(min) = min
             && n < min
         {

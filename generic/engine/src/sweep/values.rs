@@ -37,6 +37,7 @@ pub fn of_loaded(loaded: &LoadedSsp) -> BTreeMap<String, f64> {
         let x = match &a.value {
             ParamValue::Typed(v) => Some(number(v)),
             ParamValue::Text(t) => t.parse::<f64>().ok(),
+            ParamValue::String(_) => None,
         };
         if let Some(x) = x {
             values.insert(format!("{}.{}", a.component, a.variable), x);

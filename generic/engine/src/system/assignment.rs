@@ -2,10 +2,11 @@
 //! parameter set, checked against the FMUs, set before initialization.
 
 use crate::MasterError;
+use crate::fmu::AnyType;
 use crate::fmu::{Fmu, Kind};
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::model_description::fmi2::Causality;
-use fmi_values::Value;
+use fmi_values::{AnyValue, Value};
 
 /// A parameter value before it meets the variable's declared type. Not a second value
 /// type: a `--set` text cannot be read until the FMU says the variable's type, so it is
@@ -15,6 +16,8 @@ pub enum ParamValue {
     /// From the command line: parsed according to the variable's type.
     Text(String),
     Typed(Value),
+    /// A String value from a file (an `.ssv`'s `ssv:String`), set as it is.
+    String(String),
 }
 
 /// One parameter assignment `component.variable = value`.
@@ -35,13 +38,15 @@ impl Assignment {
         };
         let (name, value) = text.split_once('=').ok_or_else(bad)?;
         let (component, variable) = name.trim().split_once('.').ok_or_else(bad)?;
-        if component.is_empty() || variable.is_empty() || value.trim().is_empty() {
+        if component.is_empty() || variable.is_empty() {
             return Err(bad());
         }
+        // The text as given: a String variable takes it whole (spaces, nothing at all),
+        // and the reader of numbers ignores the spaces around one.
         Ok(Assignment {
             component: component.to_owned(),
             variable: variable.to_owned(),
-            value: ParamValue::Text(value.trim().to_owned()),
+            value: ParamValue::Text(value.to_owned()),
         })
     }
 }
@@ -62,9 +67,24 @@ pub fn convert(kind: Kind, value: &ParamValue, what: &str) -> Result<Value, Mast
         (Kind::Integer, ParamValue::Typed(Value::Integer(x))) => Value::Integer(*x),
         (Kind::Boolean, ParamValue::Typed(Value::Boolean(x))) => Value::Boolean(*x),
         (_, ParamValue::Typed(v)) => return Err(mismatch(v)),
+        (_, ParamValue::String(s)) => return Err(mismatch(s)),
         (_, ParamValue::Text(t)) => Value::parse(t, kind)
             .map_err(|e| MasterError(format!("{what} is {}: {e}", kind.as_str())))?,
     })
+}
+
+/// [`convert`] for a variable of any type: a String variable takes a text as it is (a
+/// `--set`'s or an `.ssv`'s), and no number.
+fn convert_any(kind: AnyType, value: &ParamValue, what: &str) -> Result<AnyValue, MasterError> {
+    match (kind, value) {
+        (AnyType::Scalar(kind), _) => convert(kind, value, what).map(AnyValue::Scalar),
+        (AnyType::String, ParamValue::Text(t) | ParamValue::String(t)) => {
+            Ok(AnyValue::String(t.clone()))
+        }
+        (AnyType::String, ParamValue::Typed(v)) => Err(MasterError(format!(
+            "{what} is String but the value {v:?} is not"
+        ))),
+    }
 }
 
 /// Sets the assignments on the loaded FMUs (before initialization), checking each name,
@@ -98,27 +118,28 @@ pub fn apply(fmus: &[Fmu], assignments: &[Assignment]) -> Result<(), MasterError
                 "{what} is a constant: its value cannot be set"
             )));
         }
-        let kind = var.kind.ok_or_else(|| {
-            MasterError(format!(
-                "{what} is a String variable, which the master does not set"
-            ))
-        })?;
         resolved.push((
             fmu,
             var.value_reference,
-            convert(kind, &a.value, &what)?,
+            convert_any(var.kind, &a.value, &what)?,
             what,
         ));
     }
     for (fmu, vr, value, what) in resolved {
-        let status = match value {
-            Value::Real(x) => fmu.instance.setReal(&[vr], &[x]),
-            Value::Integer(x) => fmu.instance.setInteger(&[vr], &[x]),
-            Value::Boolean(x) => fmu.instance.setBoolean(&[vr], &[i32::from(x)]),
+        let status = match &value {
+            AnyValue::Scalar(Value::Real(x)) => fmu.instance.setReal(&[vr], &[*x]),
+            AnyValue::Scalar(Value::Integer(x)) => fmu.instance.setInteger(&[vr], &[*x]),
+            AnyValue::Scalar(Value::Boolean(x)) => fmu.instance.setBoolean(&[vr], &[i32::from(*x)]),
+            // fmi-rs refuses a text with a NUL byte (C strings end there) with fmi2Error.
+            AnyValue::String(text) => fmu.instance.setString(&[vr], &[text.as_str()]),
         };
         if status != fmi2Status::Ok {
             return Err(MasterError(format!(
-                "setting {what} = {value:?} failed ({status:?}); {} said: {}",
+                "setting {what} = {} failed ({status:?}); {} said: {}",
+                match &value {
+                    AnyValue::Scalar(v) => format!("{v:?}"),
+                    AnyValue::String(s) => format!("{s:?}"),
+                },
                 fmu.name,
                 fmu.messages().join(" | ")
             )));

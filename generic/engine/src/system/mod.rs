@@ -13,7 +13,7 @@ mod stepping;
 mod wiring;
 
 pub use assignment::{Assignment, ParamValue, apply, convert};
-pub use recorded::Recording;
+pub use recorded::{Column, Columns, Recording};
 pub use spec::{Affine, Connection, SystemSpec};
 pub(crate) use states::States;
 pub(crate) use stepping::StepOutcome;
@@ -102,7 +102,7 @@ impl System {
 
     /// "<component>.<variable>" of every recorded column, in the order of a row.
     pub fn headers(&self) -> &[String] {
-        &self.recorder.columns
+        &self.recorder.headers
     }
 
     /// Brings every FMU back to its state after instantiation (`fmi2Reset`), so the same
@@ -161,6 +161,20 @@ impl System {
     /// Reads the recorded row at `time` (settled) into `row`, one value per column.
     pub(crate) fn record(&mut self, time: f64, row: &mut [f64]) -> Result<(), MasterError> {
         self.recorder.read(&self.fmus, time, row)
+    }
+
+    /// Reads the recorded String columns at `time` into `texts`, one per column.
+    pub(crate) fn record_strings(
+        &mut self,
+        time: f64,
+        texts: &mut [String],
+    ) -> Result<(), MasterError> {
+        self.recorder.read_strings(&self.fmus, time, texts)
+    }
+
+    /// Every recorded column with its type, and the String columns.
+    pub fn columns(&self) -> &Columns {
+        &self.recorder.columns
     }
 
     /// Ends the run of every FMU at `time` (`fmi2Terminate`).

@@ -56,14 +56,20 @@ pub(crate) fn wire(
                 inp.causality
             )));
         }
-        if out.kind != inp.kind || out.kind.is_none() {
+        if out.kind != inp.kind {
             return Err(MasterError(format!(
                 "connection {what}: type mismatch ({} to {})",
-                out.kind.map_or("String", |k| k.as_str()),
-                inp.kind.map_or("String", |k| k.as_str())
+                out.kind.as_str(),
+                inp.kind.as_str()
             )));
         }
-        if !connection.conversion.is_identity() && out.kind != Some(Kind::Real) {
+        let Some(kind) = out.kind.scalar() else {
+            return Err(MasterError(format!(
+                "connection {what}: a String connection, which the master does not move \
+                 (it records String outputs and sets String parameters and inputs)"
+            )));
+        };
+        if !connection.conversion.is_identity() && kind != Kind::Real {
             return Err(MasterError(format!(
                 "connection {what}: a conversion applies only to Real variables"
             )));
@@ -83,7 +89,7 @@ pub(crate) fn wire(
             to: (b, input.to_string()),
         });
         wires.push(Wire {
-            kind: out.kind.expect("checked"),
+            kind,
             from_ref: out.value_reference,
             to_ref: inp.value_reference,
             conversion: connection.conversion,

@@ -253,7 +253,7 @@ fn bindings_are_read_by_file_or_inline_and_the_unsupported_refused() {
     let Source::Inline(set) = &structure.system.parameter_bindings[0].values else {
         panic!("not inline");
     };
-    assert_eq!(set.parameters[0].value, fmi_values::Value::Real(3.0));
+    assert_eq!(set.parameters[0].value, fmi_values::Value::Real(3.0).into());
     for (binding, expected) in [
         (
             "<ssd:ParameterBinding type=\"text/csv\" source=\"a.csv\"/>",

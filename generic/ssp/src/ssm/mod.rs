@@ -9,7 +9,7 @@ pub(crate) use write::mapping_node;
 
 use crate::ssv::{Parameter, ParameterSet};
 use crate::{Affine, Document, Origin, SspError, xml};
-use fmi_values::Value;
+use fmi_values::{AnyValue, Value};
 
 /// `ssm:ParameterMapping`.
 #[derive(Clone, Debug, PartialEq)]
@@ -40,7 +40,7 @@ impl ParameterMapping {
             };
             let value = match (m.transformation, p.value) {
                 (None, v) => v,
-                (Some(t), Value::Real(x)) => Value::Real(t.apply(x)),
+                (Some(t), AnyValue::Scalar(Value::Real(x))) => Value::Real(t.apply(x)).into(),
                 (Some(_), other) => {
                     return Err(SspError(format!(
                         "{}: mapping entry '{}' -> '{}' has a linear transformation, but the value ({}: {other:?}) is not Real",

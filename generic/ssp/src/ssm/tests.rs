@@ -18,7 +18,7 @@ fn mapping() -> ParameterMapping {
 fn parameter(name: &str, value: Value) -> Parameter {
     Parameter {
         name: name.into(),
-        value,
+        value: value.into(),
         unit: None,
         at: Origin::new("p.ssv", 7, "Parameter"),
     }
@@ -46,7 +46,7 @@ fn a_mapping_renames_and_transforms() {
     let read: Vec<_> = mapped
         .parameters
         .iter()
-        .map(|p| (p.name.as_str(), p.value))
+        .map(|p| (p.name.as_str(), p.value.scalar().expect("a number")))
         .collect();
     assert_eq!(
         read,

@@ -5,7 +5,7 @@ use crate::SspError;
 use crate::schema::{attr, ssc, ssv};
 use crate::ssc::read_units;
 use crate::xml::Element;
-use fmi_values::Type;
+use fmi_values::{AnyType, AnyValue, Type};
 
 /// Reads an `ssv:ParameterSet` element (the root of a `.ssv`, or inline in a binding).
 pub(crate) fn read_set(set: &Element) -> Result<ParameterSet, SspError> {
@@ -52,18 +52,23 @@ fn read_parameter(parameter: &Element) -> Result<Parameter, SspError> {
         .find(|ty| value.name() == value_tag(*ty).name)
         .ok_or_else(|| {
             value.error(format!(
-                "parameter '{name}': {} values are not supported (Real, Integer and Boolean are)",
+                "parameter '{name}': {} values are not supported (Real, Integer, Boolean and String are)",
                 value.name()
             ))
         })?;
     let unit = match ty {
-        Type::Real => value.attribute(attr::UNIT).map(str::to_owned),
-        Type::Integer | Type::Boolean => None,
+        AnyType::Scalar(Type::Real) => value.attribute(attr::UNIT).map(str::to_owned),
+        _ => None,
     };
+    let missing = || value.error(format!("has no attribute '{}'", attr::VALUE));
     Ok(Parameter {
-        value: value
-            .value(attr::VALUE, ty)?
-            .ok_or_else(|| value.error(format!("has no attribute '{}'", attr::VALUE)))?,
+        value: match ty {
+            // A String's text is its value, white space and all.
+            AnyType::String => {
+                AnyValue::String(value.attribute(attr::VALUE).ok_or_else(missing)?.to_owned())
+            }
+            AnyType::Scalar(ty) => value.value(attr::VALUE, ty)?.ok_or_else(missing)?.into(),
+        },
         name,
         unit,
         at: parameter.origin(),

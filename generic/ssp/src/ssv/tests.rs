@@ -1,5 +1,6 @@
 use super::*;
 use crate::names::{SSC_NAMESPACE, SSV_NAMESPACE};
+use fmi_values::{AnyValue, Value};
 
 fn set(text: &str) -> Result<ParameterSet, SspError> {
     ParameterSet::from_xml(
@@ -22,14 +23,14 @@ fn a_set_reads_its_typed_values_and_units() {
     let values: Vec<_> = s
         .parameters
         .iter()
-        .map(|p| (p.name.as_str(), p.value, p.unit.as_deref()))
+        .map(|p| (p.name.as_str(), p.value.clone(), p.unit.as_deref()))
         .collect();
     assert_eq!(
         values,
         [
-            ("a.k", Value::Real(1e4), Some("N/m")),
-            ("a.n", Value::Integer(2), None),
-            ("a.on", Value::Boolean(true), None)
+            ("a.k", Value::Real(1e4).into(), Some("N/m")),
+            ("a.n", Value::Integer(2).into(), None),
+            ("a.on", Value::Boolean(true).into(), None)
         ]
     );
     assert_eq!(s.units.len(), 1);
@@ -38,14 +39,48 @@ fn a_set_reads_its_typed_values_and_units() {
 }
 
 #[test]
-fn a_string_value_is_refused_with_its_line() {
+fn a_string_value_reads_as_its_text_and_writes_back() {
+    let s = set("<ssv:Parameters>\
+         <ssv:Parameter name=\"a.s\"><ssv:String value=\" two words, &quot;quoted&quot; \"/></ssv:Parameter>\
+         </ssv:Parameters>")
+    .unwrap();
+    assert_eq!(
+        s.parameters[0].value,
+        AnyValue::String(" two words, \"quoted\" ".to_owned())
+    );
+    assert_eq!(s.parameters[0].unit, None);
+    let again = ParameterSet::from_xml("again.ssv", &s.to_xml()).unwrap();
+    assert_eq!(again.parameters[0].value, s.parameters[0].value);
+}
+
+#[test]
+fn an_enumeration_value_is_refused_with_its_line() {
     let err = set("\n<ssv:Parameters>\n\
-         <ssv:Parameter name=\"a.s\"><ssv:String value=\"x\"/></ssv:Parameter>\
+         <ssv:Parameter name=\"a.e\"><ssv:Enumeration value=\"x\"/></ssv:Parameter>\
          </ssv:Parameters>")
     .unwrap_err()
     .0;
-    assert!(err.contains("p.ssv line 3: <String>"), "{err}");
-    assert!(err.contains("String values are not supported"), "{err}");
+    assert!(err.contains("p.ssv line 3: <Enumeration>"), "{err}");
+    assert!(
+        err.contains("Enumeration values are not supported"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_parameter_named_twice_is_found_with_both_lines() {
+    let s = set("<ssv:Parameters>\n\
+         <ssv:Parameter name=\"a.k\"><ssv:Real value=\"1\"/></ssv:Parameter>\n\
+         <ssv:Parameter name=\"a.n\"><ssv:Integer value=\"1\"/></ssv:Parameter>\n\
+         <ssv:Parameter name=\"a.k\"><ssv:Real value=\"2\"/></ssv:Parameter>\n\
+         </ssv:Parameters>")
+    .unwrap();
+    let repeated = s.repeated();
+    assert_eq!(repeated.len(), 1);
+    let (first, later) = repeated[0];
+    assert_eq!(first.at.to_string(), "p.ssv line 2");
+    assert_eq!(later.at.to_string(), "p.ssv line 4");
+    assert_eq!(later.value, Value::Real(2.0).into());
 }
 
 #[test]

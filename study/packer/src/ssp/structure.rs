@@ -113,7 +113,7 @@ pub fn parameter_set(scenario: &Scenario) -> Result<ParameterSet, PackError> {
         let variable = find(&declarations, setting.component, setting.name)?;
         parameters.push(Parameter {
             name: format!("{}.{}", setting.component, setting.name),
-            value: setting.value,
+            value: setting.value.into(),
             unit: match setting.value {
                 Value::Real(_) => variable.unit.map(str::to_owned),
                 Value::Integer(_) | Value::Boolean(_) => None,

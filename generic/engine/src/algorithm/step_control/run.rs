@@ -60,13 +60,15 @@ fn watched(system: &System, event: &Event) -> Result<(usize, u32), MasterError> 
     let var = system.fmus[index]
         .variable(&event.output)
         .map_err(|e| MasterError(format!("{what}: {e}")))?;
-    if var.causality != Causality::Output || var.kind != Some(crate::fmu::Kind::Real) {
+    if var.causality != Causality::Output
+        || var.kind != crate::fmu::AnyType::Scalar(crate::fmu::Kind::Real)
+    {
         return Err(MasterError(format!(
             "{what}: `{}.{}` is not a Real output (causality {:?}, type {})",
             event.component,
             event.output,
             var.causality,
-            var.kind.map_or("String", |k| k.as_str())
+            var.kind.as_str()
         )));
     }
     Ok((index, var.value_reference))
