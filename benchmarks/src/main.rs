@@ -514,6 +514,7 @@ fn cosim_run_ssp(cfg: &Config, sc: &Scenario, stop: f64, h: f64) -> Res<(f64, Ru
             fmus: Vec::new(),
             leave_out: cosim::paper::interface_model_inputs(),
             loops: cosim_engine::loops::Loops::Refuse,
+            ..SspOptions::default()
         },
     )
     .map_err(|e| e.0)?;

@@ -12,10 +12,14 @@ use fmu_archive::{Archive, Limits};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-/// Keeps every message an FMU logs, so a failure can be reported with them.
+/// Keeps every message an FMU logs, so a failure can be reported with them; with
+/// logging asked for ([`Loading::log`]), also prints those of the categories asked for as
+/// they come, with the instance name.
 #[derive(Default)]
 pub struct CapturingLogger {
     messages: Mutex<Vec<String>>,
+    /// The instance name and the categories printed, when logging is asked for.
+    echo: Option<(String, LogCategories)>,
 }
 
 impl CapturingLogger {
@@ -28,6 +32,14 @@ impl Logger for CapturingLogger {
     fn log_call(&self, _status: fmi2Status, _message: &str) {}
 
     fn log_message(&self, status: fmi2Status, category: &str, message: &str) {
+        if let Some((instance, categories)) = &self.echo
+            && categories.includes(category)
+        {
+            eprintln!(
+                "{instance}: [{status:?}] [{category}] {}",
+                message.trim_end()
+            );
+        }
         if let Ok(mut messages) = self.messages.lock() {
             // Bounded, so a chatty FMU cannot exhaust memory over a long run.
             if messages.len() < 1000 {
@@ -88,6 +100,54 @@ fn kind_of(v: &ScalarVariable) -> AnyType {
     }
 }
 
+/// The log categories `--log` asks for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LogCategories {
+    /// Every category.
+    All,
+    /// These (as the FMU's LogCategories name them).
+    Only(Vec<String>),
+}
+
+impl LogCategories {
+    /// `all`, or a comma-separated list of categories.
+    pub fn parse(text: &str) -> Result<LogCategories, MasterError> {
+        if text.trim() == "all" {
+            return Ok(LogCategories::All);
+        }
+        let names: Vec<String> = text
+            .split(',')
+            .map(str::trim)
+            .filter(|c| !c.is_empty())
+            .map(str::to_owned)
+            .collect();
+        if names.is_empty() {
+            return Err(MasterError(format!(
+                "--log '{text}': expected all or CATEGORY[,CATEGORY...], e.g. logStatusError"
+            )));
+        }
+        Ok(LogCategories::Only(names))
+    }
+
+    fn includes(&self, category: &str) -> bool {
+        match self {
+            LogCategories::All => true,
+            LogCategories::Only(names) => names.iter().any(|n| n == category),
+        }
+    }
+}
+
+/// How the FMUs of a system are loaded.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Loading {
+    /// The FMUs' log categories to print (None: none; the FMUs' errors are kept for the
+    /// message of a failure all the same).
+    pub log: Option<LogCategories>,
+    /// The Python interpreter whose shared library a PythonFMU binary is given (None:
+    /// `python3` on the PATH).
+    pub python: Option<PathBuf>,
+}
+
 /// The largest modelDescription.xml the master parses: one of ten thousand variables is
 /// a few MB, and the whole file is held in memory while it is parsed.
 pub const MAX_MODEL_DESCRIPTION_BYTES: u64 = 64 << 20;
@@ -100,6 +160,14 @@ impl Fmu {
     /// per call would cost more than the call); FMI errors and warnings are still logged by
     /// these FMUs and captured, so a failure explains itself.
     pub fn load(name: &str, path: &Path) -> Result<Fmu, MasterError> {
+        Fmu::load_as(name, path, &Loading::default())
+    }
+
+    /// [`Fmu::load`] as `loading` says: with logging on (fmi2Instantiate's loggingOn,
+    /// which FMI 2.0 §2.1.5 makes debug logging of every category; the categories not
+    /// asked for are not printed, fmi-rs 0.3.4 having no fmi2SetDebugLogging to narrow
+    /// them), and a binary that needs a Python runtime given one first.
+    pub fn load_as(name: &str, path: &Path, loading: &Loading) -> Result<Fmu, MasterError> {
         let fail = |why: String| MasterError(format!("{name} ({}): {why}", path.display()));
         if !path.is_file() {
             return Err(fail("no such FMU file".to_owned()));
@@ -158,22 +226,44 @@ impl Fmu {
                 }
             )));
         }
-        let logger = Arc::new(CapturingLogger::default());
+        if let Some(symbol) = crate::python::missing_runtime(&binary) {
+            crate::python::preload(loading.python.as_deref()).map_err(|why| {
+                fail(format!(
+                    "its binary needs a Python runtime it does not link (it leaves \
+                     `{symbol}` undefined and needs no libpython: a PythonFMU FMU), and none \
+                     could be loaded: {why}"
+                ))
+            })?;
+        }
+        let logger = Arc::new(CapturingLogger {
+            echo: loading.log.clone().map(|c| (name.to_owned(), c)),
+            ..CapturingLogger::default()
+        });
         let instance = FMU2::<CS>::new(
             unzipped.path(),
             &identifier,
             name,
             &model_description.guid,
             false,
-            false,
+            loading.log.is_some(),
             false,
             logger.clone(),
             !co_simulation.canNotUseMemoryManagementFunctions,
         )
         .map_err(|e| {
+            let messages = logger.messages();
             fail(format!(
-                "fmi2Instantiate failed ({e}); the FMU said: {}",
-                logger.messages().join(" | ")
+                "{} failed: {}{}",
+                match e {
+                    fmi_rs::sim::SimulationError::FMICall => "fmi2Instantiate",
+                    _ => "loading the binary",
+                },
+                crate::python::reason(&e),
+                if messages.is_empty() {
+                    " (the FMU logged nothing)".to_owned()
+                } else {
+                    format!("; the FMU said: {}", messages.join(" | "))
+                }
             ))
         })?;
         Ok(Fmu {

@@ -20,6 +20,7 @@ pub mod fmu;
 pub mod loops;
 pub mod observer;
 pub mod order;
+pub mod python;
 pub mod ssp;
 pub mod sweep;
 pub mod system;

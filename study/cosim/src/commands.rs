@@ -7,6 +7,7 @@ use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::StepControl;
 use cosim_engine::check::{Tolerance, compare};
+use cosim_engine::fmu::Loading;
 use cosim_engine::loops::Loops;
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -42,6 +43,8 @@ pub struct Options {
     pub step_control: Option<StepControl>,
     /// `run --loops`: algebraic loops refused or solved.
     pub loops: Loops,
+    /// `run --log`, `--python`: how the FMUs are loaded.
+    pub loading: Loading,
 }
 
 impl Options {
@@ -70,6 +73,7 @@ impl Options {
             interface_models: true,
             step_control: None,
             loops: Loops::default(),
+            loading: Loading::default(),
         }
     }
 }
@@ -142,6 +146,7 @@ pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
             paper::interface_model_inputs()
         },
         loops: o.loops,
+        loading: o.loading.clone(),
         recording: o.recording,
         sets: o.sets.clone(),
         step: o.step,

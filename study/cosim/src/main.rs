@@ -6,6 +6,7 @@ use cosim::commands::{self, Options};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::{Event, StepControl};
 use cosim_engine::check::Tolerance;
+use cosim_engine::fmu::{Loading, LogCategories};
 use cosim_engine::loops::{LoopSettings, Loops};
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -61,6 +62,10 @@ enum Command {
         step_control: StepControlArgs,
         #[command(flatten)]
         loops: LoopArgs,
+        // Boxed: the run's options are the largest variant by far (clippy's
+        // large_enum_variant), and this one is read once.
+        #[command(flatten)]
+        loading: Box<LoadingArgs>,
         #[command(flatten)]
         quiet: Quiet,
     },
@@ -226,6 +231,19 @@ enum Record {
     Outputs,
     /// The outputs and the locals
     All,
+}
+
+/// How `cosim run` loads the FMUs.
+#[derive(Args)]
+struct LoadingArgs {
+    /// Turn on the FMUs' logging and print their messages of these categories (a
+    /// comma-separated list, or all), each with the instance name
+    #[arg(long, value_name = "CATEGORIES|all", value_parser = log_categories)]
+    log: Option<LogCategories>,
+    /// The Python interpreter whose shared library a PythonFMU FMU is given (its
+    /// binary leaves the Py* symbols undefined) (default: python3 on the PATH)
+    #[arg(long, value_name = "PYTHON", env = "COSIM_PYTHON")]
+    python: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -420,6 +438,10 @@ fn fmu_override(text: &str) -> Result<(String, PathBuf), String> {
     cosim_engine::ssp::load::parse_fmu_override(text).map_err(|e| e.0)
 }
 
+fn log_categories(text: &str) -> Result<LogCategories, String> {
+    LogCategories::parse(text).map_err(|e| e.0)
+}
+
 fn event(text: &str) -> Result<Event, String> {
     Event::parse(text).map_err(|e| e.0)
 }
@@ -509,6 +531,7 @@ fn main() -> ExitCode {
             output,
             step_control,
             loops,
+            loading,
             quiet,
         } => loops.loops().and_then(|loops| {
             commands::run(&Options {
@@ -525,6 +548,10 @@ fn main() -> ExitCode {
                 quiet: quiet.quiet,
                 step_control: step_control.control(),
                 loops,
+                loading: Loading {
+                    log: loading.log,
+                    python: loading.python,
+                },
                 ..o.system(system).timing(timing).output(output)
             })
         }),

@@ -172,6 +172,7 @@ fn run_job_in(
                 interface_model_inputs()
             },
             loops: cosim_engine::loops::Loops::Refuse,
+            ..SspOptions::default()
         },
     )?;
     assignments.extend(job.overrides.iter().cloned());

@@ -6,6 +6,7 @@
 use crate::MasterError;
 use crate::algorithm::step_control::StepControl;
 use crate::algorithm::{RunOptions, RunSummary};
+use crate::fmu::Loading;
 use crate::loops::Loops;
 use crate::observer::{CsvFile, Observer, Progress, bar};
 use crate::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load, load_fmu};
@@ -24,6 +25,8 @@ pub struct RunRequest {
     /// keep their own values (e.g. held over each step).
     pub leave_out: Vec<(String, String)>,
     pub loops: Loops,
+    /// How the FMUs are loaded (their logging, the Python runtime).
+    pub loading: Loading,
     pub recording: Recording,
     /// Set after the file's parameter bindings.
     pub sets: Vec<Assignment>,
@@ -104,7 +107,7 @@ fn loaded(r: &RunRequest) -> Result<Loaded, MasterError> {
                 r.system.display()
             )));
         }
-        let f = load_fmu(&r.system, r.loops)?;
+        let f = load_fmu(&r.system, r.loops, &r.loading)?;
         return Ok((
             f.system,
             Vec::new(),
@@ -129,6 +132,7 @@ fn loaded(r: &RunRequest) -> Result<Loaded, MasterError> {
             fmus: r.fmus.clone(),
             leave_out: r.leave_out.clone(),
             loops: r.loops,
+            loading: r.loading.clone(),
         },
     )?;
     Ok((

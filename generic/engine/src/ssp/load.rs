@@ -3,7 +3,7 @@
 
 use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
-use crate::fmu::{AnyType, Fmu, Kind};
+use crate::fmu::{AnyType, Fmu, Kind, Loading};
 use crate::loops::Loops;
 use crate::system::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
@@ -47,6 +47,8 @@ pub struct SspOptions {
     pub leave_out: Vec<(String, String)>,
     /// What to do with an algebraic loop.
     pub loops: Loops,
+    /// How its FMUs are loaded.
+    pub loading: Loading,
 }
 
 impl Default for SspOptions {
@@ -56,6 +58,7 @@ impl Default for SspOptions {
             fmus: Vec::new(),
             leave_out: Vec::new(),
             loops: Loops::default(),
+            loading: Loading::default(),
         }
     }
 }
@@ -138,12 +141,13 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
                     || (c.to.0 == component && c.to.1 == connector)
             })
     };
-    let system = System::load_with(
+    let system = System::load_as(
         &SystemSpec {
             components,
             connections: connections.clone(),
         },
         options.loops,
+        &options.loading,
     )
     .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     check_connectors(&ssp, &system.fmus, &unused)
@@ -286,16 +290,17 @@ pub struct LoadedFmu {
     pub tolerance: Option<f64>,
 }
 
-pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
+pub fn load_fmu(path: &Path, loops: Loops, loading: &Loading) -> Result<LoadedFmu, MasterError> {
     let name = path
         .file_stem()
         .map_or("fmu".to_owned(), |s| s.to_string_lossy().into_owned());
-    let system = System::load_with(
+    let system = System::load_as(
         &SystemSpec {
             components: vec![(name, path.to_path_buf())],
             connections: Vec::new(),
         },
         loops,
+        loading,
     )?;
     let experiment = system.fmus[0].model_description.defaultExperiment.as_ref();
     let read = |what: &str, text: Option<&String>| {

@@ -21,7 +21,7 @@ pub use stepping::Termination;
 
 use crate::MasterError;
 use crate::call::check;
-use crate::fmu::Fmu;
+use crate::fmu::{Fmu, Loading};
 use crate::loops::Loops;
 use plan::Plan;
 use recorded::Recorder;
@@ -46,6 +46,16 @@ impl System {
 
     /// [`System::load`], with algebraic loops refused or solved as `loops` says.
     pub fn load_with(spec: &SystemSpec, loops: Loops) -> Result<System, MasterError> {
+        Self::load_as(spec, loops, &Loading::default())
+    }
+
+    /// [`System::load_with`], every FMU loaded as `loading` says (its logging, the
+    /// Python runtime a PythonFMU binary is given).
+    pub fn load_as(
+        spec: &SystemSpec,
+        loops: Loops,
+        loading: &Loading,
+    ) -> Result<System, MasterError> {
         let mut fmus = Vec::new();
         for (name, path) in &spec.components {
             if fmus.iter().any(|f: &Fmu| &f.name == name) {
@@ -53,7 +63,7 @@ impl System {
                     "component name '{name}' is used twice"
                 )));
             }
-            let fmu = Fmu::load(name, path)?;
+            let fmu = Fmu::load_as(name, path, loading)?;
             // An FMU that may be instantiated once per process cannot be a component twice.
             let once = fmu
                 .model_description
