@@ -9,6 +9,13 @@ tests/python/requirements.txt):
     point_mass.fmu          mass.py: m x'' = F, states x, v
     spring_mass.fmu         spring_mass.py: spring to a second mass, force on mass 1
     gain_a.fmu, cubic_b.fmu an algebraic loop with a closed-form answer
+    terminating_counter.fmu counts steps and asks to terminate (DefaultExperiment step 0.1 s)
+    typed_signals.fmu       String, Integer and Boolean inputs and outputs (step 0.01 s)
+    ramp.fmu                a staircase whose stop time is off its step grid (step 0.2 s)
+    undeclared/point_mass.fmu, undeclared/spring_mass.fmu
+                            the two masses as PythonFMU writes them: no `dependencies`
+                            attribute, so that connected both ways they form a loop on
+                            paper (FMI's "every output depends on every input")
 
 and prints the path of each FMU.
 
@@ -41,7 +48,10 @@ from pythonfmu import Fmi2Slave
 from pythonfmu.builder import FmuBuilder
 
 HERE = Path(__file__).resolve().parent
-SCRIPTS = ["kelvin_voigt_wall.py", "mass.py", "spring_mass.py", "gain_a.py", "cubic_b.py"]
+SCRIPTS = ["kelvin_voigt_wall.py", "mass.py", "spring_mass.py", "gain_a.py", "cubic_b.py",
+           "terminating_counter.py", "typed_signals.py", "ramp.py"]
+# Built again into undeclared/ with PythonFMU's own ModelStructure (no dependencies).
+UNDECLARED = ["mass.py", "spring_mass.py"]
 OPTIONS = {"canGetAndSetFMUstate": True, "canSerializeFMUstate": True}
 
 
@@ -118,6 +128,13 @@ def build(out):
         cls = slave_class(script)
         fmu = Path(FmuBuilder.build_FMU(script, dest=out, **OPTIONS))
         rewrite_model_description(fmu, getattr(cls, "output_dependencies", None))
+        built.append(fmu)
+    undeclared = out / "undeclared"
+    undeclared.mkdir(exist_ok=True)
+    for name in UNDECLARED:
+        fmu = Path(FmuBuilder.build_FMU(HERE / name, dest=undeclared, **OPTIONS))
+        # InitialUnknowns only: the outputs keep PythonFMU's "depends on every input".
+        rewrite_model_description(fmu, None)
         built.append(fmu)
     return built
 

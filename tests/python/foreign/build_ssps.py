@@ -14,11 +14,15 @@ DIR holds the FMUs of build_fmus.py. Writes, printing the paths:
                                  mass1.x -> spring.x1, spring.force -> mass1.force.
     algebraic_loop.ssp           gain_a (a) + cubic_b (b): a.y -> b.u, b.y -> a.u; a master
                                  that does not solve loops must refuse it.
+    undeclared_mass_spring.ssp   mass_spring.ssp with the FMUs of undeclared/ (no
+                                 `dependencies`: a loop on paper), and a parameter set
+                                 soft.ssv (spring.k = SOFT_K, spring.x0 = SOFT_X0).
 
-The two new systems have a DefaultExperiment of 0..2 s and a 1 ms fixed-step annotation.
+The new systems have a DefaultExperiment of 0..2 s and a 1 ms fixed-step annotation.
 """
 
 import argparse
+import math
 import re
 import zipfile
 from pathlib import Path
@@ -64,12 +68,30 @@ def ssd(name, components, connections):
     return text + SSD_TAIL
 
 
-def write_ssp(path, ssd_text, resources):
+def write_ssp(path, ssd_text, resources, parameter_sets=None):
+    """parameter_sets: {file name: .ssv text}, at the archive's root."""
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd_text)
         for name, data in resources.items():
             z.writestr(f"resources/{name}", data)
+        for name, text in (parameter_sets or {}).items():
+            z.writestr(name, text)
     return path
+
+
+# The parameter set of the undeclared pair: a softer spring and another start.
+SOFT_K = 2.0 * math.pi ** 2
+SOFT_X0 = 0.05
+
+
+def parameter_set(name, reals):
+    """An .ssv of Real parameters {name: value} (repr: the value read back exactly)."""
+    rows = "".join(f'    <ssv:Parameter name="{n}"><ssv:Real value="{v!r}"/></ssv:Parameter>\n'
+                   for n, v in reals.items())
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+            f'version="1.0" name="{name}">\n  <ssv:Parameters>\n{rows}  </ssv:Parameters>\n'
+            '</ssv:ParameterSet>\n')
 
 
 def wall_system(dist_ssp, wall_fmu, out):
@@ -108,6 +130,14 @@ def build(fmus, dist, out):
                                         ("x2", "output"), ("v2", "output")])],
         [("mass1", "x", "spring", "x1"), ("spring", "force", "mass1", "force")]),
         {f: (fmus / f).read_bytes() for f in ["point_mass.fmu", "spring_mass.fmu"]}))
+    built.append(write_ssp(out / "undeclared_mass_spring.ssp", ssd(
+        "undeclared_mass_spring",
+        [("mass1", "point_mass.fmu", [("force", "input"), ("x", "output"), ("v", "output")]),
+         ("spring", "spring_mass.fmu", [("x1", "input"), ("force", "output"),
+                                        ("x2", "output"), ("v2", "output")])],
+        [("mass1", "x", "spring", "x1"), ("spring", "force", "mass1", "force")]),
+        {f: (fmus / "undeclared" / f).read_bytes() for f in ["point_mass.fmu", "spring_mass.fmu"]},
+        {"soft.ssv": parameter_set("soft", {"spring.k": SOFT_K, "spring.x0": SOFT_X0})}))
     built.append(write_ssp(out / "algebraic_loop.ssp", ssd(
         "algebraic_loop",
         [("a", "gain_a.fmu", [("u", "input"), ("y", "output")]),
