@@ -84,7 +84,7 @@ fn fmus_ready(o: &Options) -> Result<(), MasterError> {
     if o.fmu_dir_given {
         Ok(())
     } else {
-        paper::ensure_fmus(&o.fmu_dir)
+        paper::ensure_fmus(&o.fmu_dir, env!("CARGO_PKG_NAME"))
     }
 }
 
@@ -458,8 +458,8 @@ pub fn list_fmus(json: bool) {
             .iter()
             .map(|f| {
                 serde_json::json!({
-                    "model_identifier": f.model_identifier,
-                    "name": f.name,
+                    "model_identifier": f.model_identifier(),
+                    "name": f.name(),
                     "package": f.package,
                     "role": f.role.as_str(),
                 })
@@ -470,11 +470,11 @@ pub fn list_fmus(json: bool) {
     }
     for f in contact_system::FMUS {
         println!(
-            "{:<12} {:<10} {:<16} {}",
-            f.model_identifier,
+            "{:<12} {:<10} {:<24} {}",
+            f.model_identifier(),
             f.role.as_str(),
             f.package,
-            f.name
+            f.name()
         );
     }
 }
