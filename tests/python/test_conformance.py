@@ -14,6 +14,10 @@ PythonFMU 0.7.0).
 - Two PythonFMU FMUs connected both ways with no `dependencies` (a loop on paper) in an
   SSP with a parameter set: `cosim run SYSTEM.ssp --parameter-set soft` solves the loop
   with one warning, within the Jacobi bound of the closed form; `--loops refuse` refuses.
+- The DefaultExperiment edited: a stop off the step grid refused naming
+  canHandleVariableCommunicationStepSize when the FMU declares it false; no stepSize, FMPy's
+  default step, said in a warning, every row FMPy's.
+- A .ssv naming a parameter twice: a warning with the file and both lines.
 - --log prints the FMU's messages of the categories asked for, with the instance name.
 - No LD_PRELOAD, no PYTHONHOME: cosim loads the Python runtime itself; with no
   interpreter to be found, the error names what to install. A binary the loader refuses
@@ -284,3 +288,69 @@ def test_a_binary_the_loader_refuses_is_reported_with_the_loaders_reason(foreign
     assert "ramp.so" in out.stderr, out.stderr
     # glibc's own words for a file that is no ELF library.
     assert "invalid ELF header" in out.stderr or "file too short" in out.stderr, out.stderr
+
+
+def edited_fmu(src, dst, edit):
+    """A copy of the FMU `src` at `dst` with its modelDescription.xml passed through `edit`."""
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                edited = edit(data.decode())
+                assert edited != data.decode(), "the edit changed nothing"
+                data = edited.encode()
+            zout.writestr(item, data)
+    return dst
+
+
+def test_a_stop_off_the_step_grid_needs_a_variable_step(foreign, tmp_path):
+    # ramp's stop (3.1 s) is off its 0.2 s grid: with the flag false, no shorter last step.
+    rigid = edited_fmu(foreign / "ramp.fmu", tmp_path / "ramp.fmu", lambda text: re.sub(
+        r'canHandleVariableCommunicationStepSize="true"',
+        'canHandleVariableCommunicationStepSize="false"', text))
+    out = cosim("run", rigid, "--output", tmp_path / "r.csv")
+    assert out.returncode == 2, out.stderr
+    assert "stop time 3.1 is not a whole number of communication steps of 0.2 s" in out.stderr, \
+        out.stderr
+    assert 'declares canHandleVariableCommunicationStepSize="false"' in out.stderr, out.stderr
+    assert not (tmp_path / "r.csv").exists()
+    # A stop on the grid runs.
+    out = cosim("run", rigid, "--stop", "3", "--output", tmp_path / "r.csv")
+    assert out.returncode == 0, out.stderr
+
+
+def test_with_no_step_size_the_stated_default_step_is_fmpys(foreign, tmp_path):
+    bare = edited_fmu(foreign / "ramp.fmu", tmp_path / "ramp.fmu",
+                      lambda text: re.sub(r'\s+stepSize="[^"]*"', "", text))
+    assert read_model_description(str(bare)).defaultExperiment.stepSize is None
+    out = cosim("run", bare, "--output", tmp_path / "r.csv")
+    assert out.returncode == 0, out.stderr
+    assert "gives no communication step" in out.stderr, out.stderr
+    assert "stepping by 0.005 s, FMPy's default for a run of 3.1 s" in out.stderr, out.stderr
+    header, ours = read_rows(tmp_path / "r.csv")
+    reference = simulate_fmu(str(bare))
+    assert_rows_equal_fmpy(header, ours, reference, "ramp")
+
+
+def test_a_parameter_given_twice_in_a_set_is_warned_with_both_lines(foreign, tmp_path):
+    text = build_ssps.parameter_set(
+        "twice", {"spring.k": build_ssps.SOFT_K, "spring.x0": build_ssps.SOFT_X0})
+    # The spring's k once more, on the line after x0: the later value is the one set.
+    lines = text.splitlines(keepends=True)
+    at = next(i for i, line in enumerate(lines) if "spring.x0" in line)
+    lines.insert(at + 1, '    <ssv:Parameter name="spring.k"><ssv:Real value="1.5"/>'
+                         '</ssv:Parameter>\n')
+    twice = "".join(lines)
+    ssp = tmp_path / "twice.ssp"
+    with zipfile.ZipFile(foreign / "undeclared_mass_spring.ssp") as src, \
+            zipfile.ZipFile(ssp, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            dst.writestr(item, src.read(item.filename))
+        dst.writestr("twice.ssv", twice)
+    out = cosim("run", ssp, "--parameter-set", "twice", "--stop", "0.01", "--output",
+                tmp_path / "r.csv")
+    assert out.returncode == 0, out.stderr
+    first = next(i for i, line in enumerate(lines) if "spring.k" in line) + 1
+    assert (f"parameter 'spring.k' of set 'twice' is given twice, at twice.ssv line {first} "
+            f"and at twice.ssv line {at + 2}: the later value (Real(1.5)) is the one set"
+            ) in out.stderr, out.stderr

@@ -14,13 +14,14 @@
   which output, which statistic, from when), every run under step control
   ([step_control]), against the closed form on the output grid; the same sweep at the
   fixed step misses it by far more.
-- An algebraic loop (gain_a, cubic_b) refused with its variables named, and solved with
-  `--loops solve` to the closed form (analytical.loop_solution) within 1e-12.
+- An algebraic loop (gain_a, cubic_b) solved by default to the closed form
+  (analytical.loop_solution) within 1e-12, and refused with `--loops refuse`, its variables
+  named.
 
 A PythonFMU FMU embeds the interpreter but is not linked against libpython, so a host that
-is not Python must load libpython first: the tests run `cosim` with LD_PRELOAD set to the
-running interpreter's shared library and PYTHONHOME to its prefix (README, "External
-models").
+is not Python must load libpython first. cosim does that itself (test_conformance.py runs it
+with no environment variables); these tests run it the README's way, with LD_PRELOAD set to
+the running interpreter's shared library and PYTHONHOME to its prefix, which keeps working.
 """
 
 import csv
@@ -159,17 +160,18 @@ def test_two_masses_split_across_two_fmus_follow_the_closed_form(foreign, tmp_pa
 
 
 def test_an_algebraic_loop_of_foreign_fmus_is_refused_naming_it(foreign, tmp_path):
-    out = cosim("run", foreign / "algebraic_loop.ssp", "--output", tmp_path / "loop.csv",
-                env=python_host_env())
+    out = cosim("run", foreign / "algebraic_loop.ssp", "--loops", "refuse", "--output",
+                tmp_path / "loop.csv", env=python_host_env())
     assert out.returncode == 2, out.stderr
     assert "algebraic loop" in out.stderr, out.stderr
     assert "a.y -> b.u" in out.stderr and "b.y -> a.u" in out.stderr, out.stderr
 
 
 def test_the_algebraic_loop_solved_follows_the_closed_form(foreign, tmp_path):
-    out = cosim("run", foreign / "algebraic_loop.ssp", "--loops", "solve", "--loop-tolerance",
-                "1e-14", "--output", tmp_path / "loop.csv", env=python_host_env())
+    out = cosim("run", foreign / "algebraic_loop.ssp", "--loop-tolerance", "1e-14", "--output",
+                tmp_path / "loop.csv", env=python_host_env())
     assert out.returncode == 0, out.stderr
+    assert "warning: algebraic loop a.y -> b.u, b.y -> a.u solved" in out.stderr, out.stderr
     header, rows = read_csv(tmp_path / "loop.csv")
     ya, yb = header.index("a.y"), header.index("b.y")
     assert len(rows) == 2001

@@ -35,6 +35,8 @@ fn every_command_has_help_listing_its_options() {
                 "--loops",
                 "--loop-tolerance",
                 "--loop-iterations",
+                "--log",
+                "--python",
             ][..],
         ),
         ("paper", &["--results", "--jobs", "--no-halving", "--quiet"]),
@@ -109,8 +111,13 @@ fn bad_options_are_refused_in_one_form_with_status_2() {
             "invalid value 'maybe' for '--loops <POLICY>'",
         ),
         (
-            &["run", "--loop-tolerance", "1e-8"],
-            "the following required arguments were not provided:\n  --loops <POLICY>",
+            &["run", "--loops", "refuse", "--loop-tolerance", "1e-8"],
+            "--loop-tolerance and --loop-iterations are for solved loops, and --loops refuse \
+             refuses them",
+        ),
+        (
+            &["run", "--log", ","],
+            "invalid value ',' for '--log <CATEGORIES|all>'",
         ),
         (
             &["converged", "--result", "x.csv"],

@@ -118,26 +118,27 @@ def wall_system(dist_ssp, wall_fmu, out):
     return write_ssp(out, text, entries)
 
 
+# The two masses of mass_spring.ssp and undeclared_mass_spring.ssp, and their wiring.
+MASS_SPRING = [
+    ("mass1", "point_mass.fmu", [("force", "input"), ("x", "output"), ("v", "output")]),
+    ("spring", "spring_mass.fmu", [("x1", "input"), ("force", "output"), ("x2", "output"),
+                                   ("v2", "output")])]
+MASS_SPRING_WIRES = [("mass1", "x", "spring", "x1"), ("spring", "force", "mass1", "force")]
+
+
 def build(fmus, dist, out):
     fmus, out = Path(fmus).resolve(), Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     built = [wall_system(Path(dist) / "robot-contact.ssp", fmus / "kelvin_voigt_wall.fmu",
                          out / "robot_kelvin_voigt_wall.ssp")]
-    built.append(write_ssp(out / "mass_spring.ssp", ssd(
-        "mass_spring",
-        [("mass1", "point_mass.fmu", [("force", "input"), ("x", "output"), ("v", "output")]),
-         ("spring", "spring_mass.fmu", [("x1", "input"), ("force", "output"),
-                                        ("x2", "output"), ("v2", "output")])],
-        [("mass1", "x", "spring", "x1"), ("spring", "force", "mass1", "force")]),
-        {f: (fmus / f).read_bytes() for f in ["point_mass.fmu", "spring_mass.fmu"]}))
-    built.append(write_ssp(out / "undeclared_mass_spring.ssp", ssd(
-        "undeclared_mass_spring",
-        [("mass1", "point_mass.fmu", [("force", "input"), ("x", "output"), ("v", "output")]),
-         ("spring", "spring_mass.fmu", [("x1", "input"), ("force", "output"),
-                                        ("x2", "output"), ("v2", "output")])],
-        [("mass1", "x", "spring", "x1"), ("spring", "force", "mass1", "force")]),
-        {f: (fmus / "undeclared" / f).read_bytes() for f in ["point_mass.fmu", "spring_mass.fmu"]},
-        {"soft.ssv": parameter_set("soft", {"spring.k": SOFT_K, "spring.x0": SOFT_X0})}))
+    for name, folder, sets in [
+            ("mass_spring", fmus, None),
+            ("undeclared_mass_spring", fmus / "undeclared",
+             {"soft.ssv": parameter_set("soft", {"spring.k": SOFT_K, "spring.x0": SOFT_X0})})]:
+        built.append(write_ssp(out / f"{name}.ssp", ssd(name, MASS_SPRING, MASS_SPRING_WIRES),
+                               {f: (folder / f).read_bytes()
+                                for f in ["point_mass.fmu", "spring_mass.fmu"]},
+                               sets))
     built.append(write_ssp(out / "algebraic_loop.ssp", ssd(
         "algebraic_loop",
         [("a", "gain_a.fmu", [("u", "input"), ("y", "output")]),
