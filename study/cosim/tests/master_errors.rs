@@ -134,13 +134,16 @@ fn parameter_errors_name_the_parameter_and_change_nothing() {
 fn run_options_are_checked() {
     let spec = cosim::paper::system(&fmu_dir());
     let mut system = System::load(&spec).unwrap();
+    // A stop off the step grid: the paper's FMUs declare
+    // canHandleVariableCommunicationStepSize, so the run ends with one shorter step, its
+    // row at the stop time (the refusal when an FMU does not is test_conformance.py's).
     let mut o = options(0.001);
     o.step = 3e-4;
-    let e = system.run(&[], &o, &mut []).unwrap_err().0;
-    assert!(
-        e.contains("not a whole number of communication steps"),
-        "{e}"
-    );
+    o.output_interval = 3e-4;
+    let summary = system.run(&[], &o, &mut []).unwrap();
+    assert_eq!((summary.steps, summary.rows), (4, 5), "{summary:?}");
+    assert_eq!(summary.stop_time, 0.001);
+    let mut system = System::load(&spec).unwrap();
     let mut o = options(0.001);
     o.output_interval = 1.5e-5;
     let e = system.run(&[], &o, &mut []).unwrap_err().0;
