@@ -1,5 +1,6 @@
 //! A sweep checked against the system it runs before any run: every parameter it sets is
-//! declared and takes its values, every metric's signal is recorded.
+//! declared and takes its values, every signal it reads (its metrics', its stop's) is
+//! recorded.
 
 use super::model::{Factor, Level, Levels, Sweep};
 use super::values;
@@ -191,9 +192,9 @@ fn check_factor(sweep: &Sweep, system: &System, factor: &Factor) -> Result<(), M
     Ok(())
 }
 
-/// Refuses a metric's signal that the system does not record, naming the metric and
-/// listing what the component records.
-fn recorded(sweep: &Sweep, system: &System, metric: &str, signal: &str) -> Result<(), MasterError> {
+/// Refuses a signal that the system does not record, naming what reads it (`what`: "metric
+/// 'x'", "stop_after") and listing what the component records.
+fn recorded(sweep: &Sweep, system: &System, what: &str, signal: &str) -> Result<(), MasterError> {
     if system.headers().iter().any(|h| h == signal) {
         return Ok(());
     }
@@ -215,7 +216,7 @@ fn recorded(sweep: &Sweep, system: &System, metric: &str, signal: &str) -> Resul
         format!("{component} records {}", of_component.join(", "))
     };
     Err(MasterError(format!(
-        "{}: metric '{metric}': signal '{signal}' is not a recorded output of the system: {known}",
+        "{}: {what}: signal '{signal}' is not a recorded output of the system: {known}",
         sweep.file.display()
     )))
 }
@@ -243,8 +244,16 @@ pub(crate) fn check_loaded(sweep: &Sweep, first: &LoadedSsp) -> Result<Sweep, Ma
     }
     for metric in &sweep.metrics {
         for signal in metric.signals() {
-            recorded(&sweep, &first.system, &metric.name, signal)?;
+            recorded(
+                &sweep,
+                &first.system,
+                &format!("metric '{}'", metric.name),
+                signal,
+            )?;
         }
+    }
+    if let Some(stop) = &sweep.stop_after {
+        recorded(&sweep, &first.system, "stop_after", &stop.signal)?;
     }
     Ok(sweep)
 }

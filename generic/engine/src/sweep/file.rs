@@ -32,6 +32,8 @@ pub(crate) struct SweepFile {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub step_control: Option<StepControlFile>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub stop_after: Option<StopAfterFile>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub repeats: Option<RepeatsFile>,
     /// Metrics defined in the file (`[[metric]]`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -54,6 +56,17 @@ pub(crate) struct StepControlFile {
     pub event: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub event_tolerance: Option<f64>,
+}
+
+/// `[stop_after]`: every run ends `duration` after `signal` first rises above `above`
+/// (`stop` then bounds it).
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct StopAfterFile {
+    pub signal: String,
+    #[serde(default)]
+    pub above: f64,
+    pub duration: f64,
 }
 
 /// `[repeats]`: every point once per seed of a parameter.

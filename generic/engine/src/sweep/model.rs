@@ -4,6 +4,7 @@
 use super::metric::Metric;
 use crate::MasterError;
 use crate::algorithm::step_control::StepControl;
+use crate::observer::StopAfter;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -242,6 +243,7 @@ pub struct Sweep {
     /// directory).
     pub file: PathBuf,
     pub base: Base,
+    /// The stop time of every run; with `stop_after`, the longest a run lasts.
     pub stop: Option<f64>,
     pub step: Option<f64>,
     pub design: DesignKind,
@@ -254,4 +256,7 @@ pub struct Sweep {
     /// Error-controlled communication steps for every run (`step` the first one); None
     /// steps by `step` throughout.
     pub step_control: Option<StepControl>,
+    /// Each run ends this long after its condition first holds (the table then has its
+    /// instant, `triggered_at`); None: every run lasts to `stop`.
+    pub stop_after: Option<StopAfter>,
 }

@@ -2,7 +2,7 @@
 //! the factor and the field.
 
 use super::catalogue::Catalogue;
-use super::file::{FactorFile, MetricFile, SetFile, StepControlFile, SweepFile};
+use super::file::{FactorFile, MetricFile, SetFile, StepControlFile, StopAfterFile, SweepFile};
 use super::metric::{After, Metric, Statistic};
 use super::model::{
     Base, DesignKind, Factor, Level, Levels, Map, MapKind, Repeats, Scale, Sweep, Target,
@@ -10,6 +10,7 @@ use super::model::{
 use super::table::header;
 use crate::MasterError;
 use crate::algorithm::step_control::{Event, StepControl};
+use crate::observer::StopAfter;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -303,6 +304,10 @@ impl Sweep {
             .step_control
             .map(|c| step_control(&bad, c))
             .transpose()?;
+        let stop_after = raw
+            .stop_after
+            .map(|c| stop_after(file, &bad, c))
+            .transpose()?;
         let sweep = Sweep {
             file: file.to_owned(),
             base,
@@ -315,6 +320,7 @@ impl Sweep {
             repeats,
             metrics,
             step_control,
+            stop_after,
         };
         // The table's columns: a factor's name or a parameter it sets that is another
         // column's name would be written twice.
@@ -468,6 +474,32 @@ fn metrics(
         });
     }
     Ok(metrics)
+}
+
+/// `[stop_after]` read: a recorded signal, its threshold and a duration.
+fn stop_after(
+    file: &Path,
+    bad: &impl Fn(String) -> MasterError,
+    c: StopAfterFile,
+) -> Result<StopAfter, MasterError> {
+    split_name(file, "stop_after.signal", &c.signal)?;
+    if !c.above.is_finite() {
+        return Err(bad(format!(
+            "stop_after.above = {}: must be a finite number",
+            c.above
+        )));
+    }
+    if !(c.duration.is_finite() && c.duration >= 0.0) {
+        return Err(bad(format!(
+            "stop_after.duration = {}: must be a time >= 0 (s)",
+            c.duration
+        )));
+    }
+    Ok(StopAfter {
+        signal: c.signal,
+        above: c.above,
+        duration: c.duration,
+    })
 }
 
 /// `[step_control]` read: a tolerance and the optional bounds and event.

@@ -1,8 +1,8 @@
 //! Running a sweep: its system resolved (a file's SSP, or a system the front end's
 //! catalogue names) and its defaults taken from the SSP, the system loaded once per worker
 //! and reset between its runs, the runs spread over the local cores (fixed step or step
-//! control), each run's metrics computed on its rows kept in memory and its row of the
-//! table written as it ends.
+//! control), each run ended by its `stop_after` condition if it has one, its metrics
+//! computed on its rows kept in memory and its row of the table written as it ends.
 
 use super::catalogue::Catalogue;
 use super::check::check_loaded;
@@ -11,7 +11,7 @@ use super::model::{Base, Sweep};
 use super::table::{Outcome, Row, TableFile};
 use crate::MasterError;
 use crate::algorithm::RunOptions;
-use crate::observer::InMemory;
+use crate::observer::{InMemory, Observer, StopWatch};
 use crate::ssp::Ssp;
 use crate::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
 use crate::system::Assignment;
@@ -157,6 +157,7 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
     let failed = |reason: String, started: Instant| Row {
         run: run.clone(),
         metrics: vec![f64::NAN; sweep.metrics.len()],
+        triggered_at: None,
         outcome: Outcome::Failed { reason },
         wall_seconds: started.elapsed().as_secs_f64(),
     };
@@ -183,10 +184,14 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
         output_interval: r.step,
         step_control: sweep.step_control.clone(),
     };
-    match loaded
-        .system
-        .run(&assignments, &options, &mut [&mut worker.kept])
-    {
+    let mut watch = sweep.stop_after.clone().map(StopWatch::new);
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut worker.kept];
+    if let Some(w) = watch.as_mut() {
+        observers.push(w);
+    }
+    let result = loaded.system.run(&assignments, &options, &mut observers);
+    let triggered_at = watch.and_then(|w| w.triggered);
+    match result {
         Ok(_) => Row {
             run: run.clone(),
             metrics: sweep
@@ -194,6 +199,7 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
                 .iter()
                 .map(|m| m.of(&worker.kept.table))
                 .collect(),
+            triggered_at,
             outcome: Outcome::Completed,
             wall_seconds: started.elapsed().as_secs_f64(),
         },
@@ -214,6 +220,7 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
                 Some(at) if at > r.start => Row {
                     run: run.clone(),
                     metrics: vec![f64::NAN; sweep.metrics.len()],
+                    triggered_at,
                     outcome: Outcome::Diverged { at, reason: e.0 },
                     wall_seconds,
                 },

@@ -31,9 +31,15 @@ pub enum Outcome {
 pub struct Row {
     pub run: Run,
     pub metrics: Vec<f64>,
+    /// With a `stop_after`, the output instant its condition first held (None: never, and
+    /// the run lasted to the sweep's stop, or failed before).
+    pub triggered_at: Option<f64>,
     pub outcome: Outcome,
     pub wall_seconds: f64,
 }
+
+/// The column of the instant a `stop_after` condition first held (NaN: never).
+pub const TRIGGERED_AT: &str = "triggered_at";
 
 /// The header of `sweep`'s table.
 pub fn header(sweep: &Sweep) -> Vec<String> {
@@ -43,6 +49,9 @@ pub fn header(sweep: &Sweep) -> Vec<String> {
     }
     h.extend(sweep.factors.iter().flat_map(|f| f.columns()));
     h.extend(sweep.metrics.iter().map(|m| m.name.clone()));
+    if sweep.stop_after.is_some() {
+        h.push(TRIGGERED_AT.to_owned());
+    }
     h.extend(["status", "diverged_at", "reason", "wall_seconds"].map(String::from));
     h
 }
@@ -51,17 +60,18 @@ fn number(x: f64) -> String {
     ryu::Buffer::new().format(x).to_owned()
 }
 
-/// The fields of a row, in the header's order.
-pub fn fields(sweep: &Sweep, row: &Row) -> Result<Vec<String>, MasterError> {
-    let mut f = vec![row.run.index.to_string(), row.run.point.to_string()];
-    if let Some(seed) = row.run.seed {
+/// The fields that say which run a row is, the first of its row: its index, point, seed,
+/// levels and the values its factors set.
+fn identity(sweep: &Sweep, run: &Run) -> Result<Vec<String>, MasterError> {
+    let mut f = vec![run.index.to_string(), run.point.to_string()];
+    if let Some(seed) = run.seed {
         f.push(seed.to_string());
     }
     let text = |l: Level| match l {
         Level::Number(x) => number(x),
         Level::Boolean(b) => b.to_string(),
     };
-    for (factor, &level) in sweep.factors.iter().zip(&row.run.levels) {
+    for (factor, &level) in sweep.factors.iter().zip(&run.levels) {
         f.push(text(level));
         if !factor.is_plain() {
             for t in &factor.targets {
@@ -69,7 +79,16 @@ pub fn fields(sweep: &Sweep, row: &Row) -> Result<Vec<String>, MasterError> {
             }
         }
     }
+    Ok(f)
+}
+
+/// The fields of a row, in the header's order.
+pub fn fields(sweep: &Sweep, row: &Row) -> Result<Vec<String>, MasterError> {
+    let mut f = identity(sweep, &row.run)?;
     f.extend(row.metrics.iter().map(|&m| number(m)));
+    if sweep.stop_after.is_some() {
+        f.push(number(row.triggered_at.unwrap_or(f64::NAN)));
+    }
     let (status, at, reason) = match &row.outcome {
         Outcome::Completed => ("completed", String::new(), String::new()),
         Outcome::Diverged { at, reason } => ("diverged", number(*at), reason.clone()),
@@ -146,16 +165,8 @@ impl TableFile {
                 };
                 // Same columns is not same sweep: the run's point, seed and levels must be
                 // the ones the sweep file gives it now.
-                let identity = fields(
-                    sweep,
-                    &Row {
-                        run: run.clone(),
-                        metrics: Vec::new(),
-                        outcome: Outcome::Completed,
-                        wall_seconds: 0.0,
-                    },
-                )?;
-                let n = identity.len() - 4;
+                let identity = identity(sweep, run)?;
+                let n = identity.len();
                 if record
                     .iter()
                     .take(n)

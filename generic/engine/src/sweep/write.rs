@@ -4,7 +4,8 @@
 //! full (the file needs no front end's preset).
 
 use super::file::{
-    AfterFile, FactorFile, MetricFile, RepeatsFile, SetFile, StepControlFile, SweepFile,
+    AfterFile, FactorFile, MetricFile, RepeatsFile, SetFile, StepControlFile, StopAfterFile,
+    SweepFile,
 };
 use super::model::{Base, DesignKind, Level, Levels, Sweep};
 use crate::MasterError;
@@ -51,6 +52,11 @@ fn file_of(sweep: &Sweep) -> SweepFile {
             .as_ref()
             .map(|e| format!("{}.{}", e.component, e.output)),
         event_tolerance: c.event.as_ref().map(|e| e.tolerance),
+    });
+    f.stop_after = sweep.stop_after.as_ref().map(|c| StopAfterFile {
+        signal: c.signal.clone(),
+        above: c.above,
+        duration: c.duration,
     });
     f.repeats = sweep.repeats.as_ref().map(|r| RepeatsFile {
         parameter: format!("{}.{}", r.component, r.variable),

@@ -459,3 +459,36 @@ fn step_control_reads_with_its_bounds_and_event() {
         "max_step = 0.1 is below min_step = 1",
     );
 }
+
+#[test]
+fn a_stop_after_reads_and_its_mistakes_are_named() {
+    let f = "\n[[factor]]\nname = \"c.k\"\nlevels = [1]";
+    let s = parse(&format!(
+        "scenario = \"a\"\nstop = 20\n[stop_after]\nsignal = \"environment.penetration\"\n\
+         duration = 0.648{f}"
+    ))
+    .unwrap();
+    let c = s.stop_after.unwrap();
+    assert_eq!(
+        (c.signal.as_str(), c.above, c.duration, s.stop),
+        ("environment.penetration", 0.0, 0.648, Some(20.0))
+    );
+    let stop = |body: &str| format!("scenario = \"a\"\n[stop_after]\n{body}{f}");
+    refused(
+        &stop("signal = \"penetration\"\nduration = 1"),
+        "stop_after.signal 'penetration': expected COMPONENT.VARIABLE",
+    );
+    refused(
+        &stop("signal = \"e.p\"\nduration = -1"),
+        "stop_after.duration = -1: must be a time >= 0",
+    );
+    refused(
+        &stop("signal = \"e.p\"\nabove = nan\nduration = 1"),
+        "stop_after.above = NaN: must be a finite number",
+    );
+    refused(&stop("signal = \"e.p\""), "missing field `duration`");
+    refused(
+        &stop("signal = \"e.p\"\nduration = 1\nafter = 2"),
+        "unknown field `after`",
+    );
+}

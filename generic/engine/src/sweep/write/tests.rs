@@ -1,5 +1,5 @@
 //! Sweeps written and read back: the same sweep, whatever its factors, design, repeats,
-//! metrics and step control, and paths that read the same from elsewhere.
+//! metrics, step control and stop condition, and paths that read the same from elsewhere.
 
 use super::*;
 use crate::sweep::parse::tests::Names;
@@ -49,6 +49,11 @@ fn a_written_sweep_reads_back_as_the_same_sweep() {
         design = "latin-hypercube"
         points = 7
         seed = 16
+        stop = 17.5
+        [stop_after]
+        signal = "environment.penetration"
+        above = -1e-9
+        duration = 0.6480000000000001
         [[factor]]
         name = "kenv_ratio"
         range = [0.1, 10]
