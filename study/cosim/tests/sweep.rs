@@ -1,8 +1,8 @@
 //! `cosim sweep` on the packaged FMUs: the table a sweep writes, the same whatever the
 //! number of workers; a factor of several parameters, each a map of the level; a failing
 //! and a diverging point as rows with their reasons; an interrupted sweep resumed; names
-//! and levels (or mapped values) the FMUs do not declare refused up front; the files of
-//! `sweeps/` check.
+//! and levels (or mapped values) the FMUs do not declare refused up front; a run ended a
+//! duration after its first contact; the files of `sweeps/` check.
 
 mod common;
 
@@ -323,4 +323,78 @@ fn the_sweep_files_of_the_workspace_check_and_mass_error_sets_what_the_study_set
         .factor(def, cosim::robustness::translate::levels(def, false))
         .unwrap();
     assert_eq!(file.factors, [study]);
+}
+
+/// The fields of a table's data rows by column name.
+fn by_column(path: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    reader
+        .records()
+        .map(|r| {
+            header
+                .iter()
+                .cloned()
+                .zip(r.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn a_stop_after_ends_each_run_a_duration_after_its_first_contact() {
+    let dir = tempfile::tempdir().unwrap();
+    // K̂ = 1e6 reaches the wall at 1.352 s; K̂ = 1e7 approaches at a tenth of the speed
+    // and does not within 2 s. The tangential reference rises monotonically: its max is
+    // its value where the run ended.
+    let factor = "[[factor]]\nname = \"controller.kEnv\"\nlevels = [1e6, 1e7]\n\
+                  [[metric]]\nname = \"reference_at_end\"\nsignal = \"controller.ref.y\"\n\
+                  statistic = \"max\"\n\
+                  [[metric]]\nname = \"force_error_std\"\nsignal = \"controller.error.fx\"\n\
+                  statistic = \"std\"\n\
+                  after = { signal = \"environment.penetration\", above = 0.0 }\n";
+    let stopped = sweep_file(
+        dir.path(),
+        &format!(
+            "scenario = \"fixed-rigid\"\nstop = 2.0\n[stop_after]\n\
+             signal = \"environment.penetration\"\nduration = 0.1\n{factor}"
+        ),
+    );
+    let out = dir.path().join("stopped.csv");
+    run_sweep(&stopped, &names(), &options(out.clone(), 2)).unwrap();
+    let rows = by_column(&out);
+    assert_eq!(rows[0]["triggered_at"], "1.352", "{:?}", rows[0]);
+    assert_eq!(rows[1]["triggered_at"], "NaN", "{:?}", rows[1]);
+    assert!(rows.iter().all(|r| r["status"] == "completed"), "{rows:?}");
+    // The same runs to a fixed stop: 1.452 s for the first (its window), 2 s for the
+    // second (it never triggers).
+    for (i, stop) in [(0, 1.452), (1, 2.0)] {
+        let fixed = sweep_file(
+            dir.path(),
+            &format!("scenario = \"fixed-rigid\"\nstop = {stop}\n{factor}"),
+        );
+        let out = dir.path().join(format!("fixed-{i}.csv"));
+        run_sweep(&fixed, &names(), &options(out.clone(), 2)).unwrap();
+        let fixed = &by_column(&out)[i];
+        assert!(!fixed.contains_key("triggered_at"), "{fixed:?}");
+        for metric in ["reference_at_end", "force_error_std"] {
+            assert_eq!(rows[i][metric], fixed[metric], "run {i}, {metric}");
+        }
+    }
+    assert_eq!(rows[1]["force_error_std"], "NaN");
+    // A signal the system does not record is refused before any run.
+    let bad = sweep_file(
+        dir.path(),
+        &format!(
+            "scenario = \"fixed-rigid\"\n[stop_after]\nsignal = \"environment.depth\"\n\
+             duration = 0.1\n{factor}"
+        ),
+    );
+    let e = run_sweep(&bad, &names(), &options(dir.path().join("bad.csv"), 1))
+        .unwrap_err()
+        .0;
+    assert!(
+        e.contains("stop_after: signal 'environment.depth' is not a recorded output"),
+        "{e}"
+    );
 }

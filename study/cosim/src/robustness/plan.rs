@@ -111,6 +111,7 @@ fn sweep(name: &str, scenario: &Scenario, stop: f64) -> Sweep {
         repeats: None,
         metrics: crate::metrics::paper_metrics(),
         step_control: None,
+        stop_after: None,
     }
 }
 
