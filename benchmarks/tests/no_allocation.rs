@@ -487,11 +487,11 @@ fn robot_steady_state_step_allocates_nothing() {
         "fixed-spring-damper",
         "variable-spring-damper",
     ] {
-        steady_state::<robot::Robot>("robot", name, &[], 1e-5, inputs);
-        steady_state::<robot::Robot>("robot", name, &[], 1e-4, inputs);
+        steady_state::<fmu_robot::Robot>("robot", name, &[], 1e-5, inputs);
+        steady_state::<fmu_robot::Robot>("robot", name, &[], 1e-4, inputs);
     }
     // Actuator limits that clip (applied.saturated switches) and the wrist sensor.
-    steady_state::<robot::Robot>(
+    steady_state::<fmu_robot::Robot>(
         "robot",
         "fixed-spring-damper",
         &[
@@ -513,10 +513,16 @@ fn environment_steady_state_step_allocates_nothing() {
         u[2] = wave(k, 0.0, 0.01, 70.0);
         u[3] = wave(k, 0.0, 0.02, 90.0);
     };
-    steady_state::<environment::Environment>("environment", "fixed-rigid", &[], 1e-6, inputs);
-    steady_state::<environment::Environment>("environment", "variable-rigid", &[], 1e-5, inputs);
+    steady_state::<fmu_environment::Environment>("environment", "fixed-rigid", &[], 1e-6, inputs);
+    steady_state::<fmu_environment::Environment>(
+        "environment",
+        "variable-rigid",
+        &[],
+        1e-5,
+        inputs,
+    );
     for model in [1, 3] {
-        steady_state::<environment::Environment>(
+        steady_state::<fmu_environment::Environment>(
             "environment",
             "variable-rigid",
             &[
@@ -547,9 +553,15 @@ fn controller_steady_state_step_allocates_nothing() {
         "variable-rigid",
         "variable-published-gains-spring",
     ] {
-        steady_state::<controller::Controller>("controller", name, &[], COMMUNICATION_STEP, inputs);
+        steady_state::<fmu_controller::Controller>(
+            "controller",
+            name,
+            &[],
+            COMMUNICATION_STEP,
+            inputs,
+        );
     }
-    steady_state::<controller::Controller>(
+    steady_state::<fmu_controller::Controller>(
         "controller",
         "fixed-rigid",
         &[
@@ -571,9 +583,9 @@ fn closed_loop_through_the_c_abi_allocates_nothing() {
     for name in ["fixed-spring-damper", "variable-rigid"] {
         let sc = scenario(name).expect("scenario");
         let h = COMMUNICATION_STEP;
-        let robot = Raw::<robot::Robot>::instantiate("robot");
-        let environment = Raw::<environment::Environment>::instantiate("environment");
-        let controller = Raw::<controller::Controller>::instantiate("controller");
+        let robot = Raw::<fmu_robot::Robot>::instantiate("robot");
+        let environment = Raw::<fmu_environment::Environment>::instantiate("environment");
+        let controller = Raw::<fmu_controller::Controller>::instantiate("controller");
         robot.initialize("robot", sc, &[]);
         environment.initialize("environment", sc, &[]);
         controller.initialize("controller", sc, &[]);
@@ -728,7 +740,9 @@ fn master_run(
 ) -> Counts {
     static FRESH: std::sync::Once = std::sync::Once::new();
     let dist = fmu_packer::workspace_root().join("dist");
-    FRESH.call_once(|| cosim::paper::ensure_fmus(&dist).expect("FMUs in dist/"));
+    FRESH.call_once(|| {
+        cosim::paper::ensure_fmus(&dist, env!("CARGO_PKG_NAME")).expect("FMUs in dist/")
+    });
     let mut system = System::load(&cosim::paper::system(&dist)).expect("load");
     let assignments = cosim::paper::scenario_assignments(sc);
     let h = COMMUNICATION_STEP;

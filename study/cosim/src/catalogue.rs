@@ -30,7 +30,7 @@ impl Catalogue for Scenarios {
             )
         })?;
         if self.package_when_stale {
-            paper::ensure_fmus(&self.fmu_dir).map_err(|e| e.0)?;
+            paper::ensure_fmus(&self.fmu_dir, env!("CARGO_PKG_NAME")).map_err(|e| e.0)?;
         }
         Ok(NamedSystem {
             ssp: self.fmu_dir.join(SSP_FILE),

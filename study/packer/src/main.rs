@@ -5,14 +5,17 @@
 //! `fmu-packer --print-cross-build TRIPLE` prints how to build the libraries for another
 //! target instead (`fmu_packer::cross_build_plan`; `study/packer/cross/win64.sh` reads it).
 
-use fmu_packer::{ExtraBinary, PackOptions, cross_build_plan, package, workspace_root};
+use fmu_packer::{ExtraBinary, Libraries, PackOptions, cross_build_plan, package, workspace_root};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut options = PackOptions {
         out_dir: workspace_root().join("dist"),
-        build: true,
+        // Built beside the packer itself, so cargo reuses the rlibs its build left.
+        libraries: Libraries::Build {
+            beside: Some(env!("CARGO_PKG_NAME")),
+        },
         extra_binaries: Vec::new(),
     };
     let mut args = std::env::args().skip(1);
@@ -23,7 +26,7 @@ fn main() -> ExitCode {
                 .map(|d| options.out_dir = PathBuf::from(d))
                 .ok_or("--out needs a directory".to_owned()),
             "--no-build" => {
-                options.build = false;
+                options.libraries = Libraries::Released;
                 Ok(())
             }
             "--binary" => match args.next().map(|s| s.parse::<ExtraBinary>()) {
