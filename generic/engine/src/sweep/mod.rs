@@ -21,5 +21,5 @@ pub use model::{
     Base, DesignKind, Factor, Level, Levels, Map, MapKind, Repeats, Scale, Sweep, Target,
 };
 pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
-pub use table::{Outcome, Row};
+pub use table::{Outcome, Row, TRIGGERED_AT};
 pub use write::to_toml;

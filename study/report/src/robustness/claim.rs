@@ -5,7 +5,7 @@
 //! verdict is the comparison of medians with the ±[`SAME_BAND`] band the factor sections
 //! use; no sentence says what the numbers do not.
 
-use super::summary::{Level, levels, median, paired};
+use super::summary::{Level, levels, median, paired, reaching_all};
 use super::text::{SAME_BAND, no_effect, num};
 use super::{Status, Study, TOOLS};
 use crate::markdown::capitalize;
@@ -336,6 +336,12 @@ fn hypercube_verdict(out: &mut String, study: &Study, force: usize) {
         let Some(rigid) = sweeps.iter().find(|s| s.tool == 0) else {
             continue;
         };
+        let peak = study
+            .metrics
+            .iter()
+            .position(|m| m.name == "peak_impact_force")
+            .unwrap_or(usize::MAX);
+        let all_reach = reaching_all(environment, peak, &sweeps);
         let mut parts = Vec::new();
         for other in sweeps.iter().filter(|s| s.tool != 0) {
             let pairs = paired(rigid, other);
@@ -344,7 +350,9 @@ fn hypercube_verdict(out: &mut String, study: &Study, force: usize) {
                     pairs
                         .iter()
                         .filter(|(a, b)| {
-                            a.status == Status::Completed && b.status == Status::Completed
+                            a.status == Status::Completed
+                                && b.status == Status::Completed
+                                && all_reach.contains(&a.point)
                         })
                         .map(|(a, b)| b.metrics[m] / a.metrics[m]),
                 )
@@ -373,8 +381,11 @@ fn hypercube_verdict(out: &mut String, study: &Study, force: usize) {
         if !parts.is_empty() {
             let _ = writeln!(
                 out,
-                "All factors together, {} (the Latin hypercube below): {}.\n",
+                "All factors together, {} (the Latin hypercube below, ratios over the {} of {} \
+                 points at which all three tools reached the wall): {}.\n",
                 environment.title,
+                all_reach.len(),
+                rigid.runs.len(),
                 parts.join("; ")
             );
         }

@@ -75,6 +75,9 @@ pub struct Factor {
     pub sets: Vec<String>,
     /// The level without the imperfection (the baseline run's).
     pub neutral: f64,
+    /// Why the factor changes no run by construction (the model's own statement), if it
+    /// does not: the report states it as the factor's finding and checks the runs.
+    pub by_construction: Option<String>,
 }
 
 /// A metric of a run.
@@ -92,9 +95,24 @@ pub struct Environment {
     pub key: String,
     pub title: String,
     pub scenarios: [String; 3],
-    /// The stop time of its runs, and the scenarios' own.
+    /// The stop time of its runs (with a contact window, the longest a run lasts), and the
+    /// scenarios' own.
     pub stop: f64,
     pub scenario_stop: f64,
+    /// Each run lasts from its first contact for a window, up to `stop`; None: every run
+    /// lasts to `stop`.
+    pub window: Option<Window>,
+}
+
+/// The contact window of an environment's runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Window {
+    /// How long a run lasts after its first contact (s): the baseline's contact time.
+    pub duration: f64,
+    /// The rigid baseline's first contact (s), which with its stop time gives `duration`.
+    pub baseline_contact: f64,
+    /// Why the longest stop is what it is, in words.
+    pub longest: String,
 }
 
 /// How a run ended.
@@ -117,6 +135,9 @@ pub struct Run {
     /// is undefined, e.g. no contact).
     pub metrics: Vec<f64>,
     pub status: Status,
+    /// With a contact window, the instant the tip first touched the wall (None: it never
+    /// did before the run ended); without one, None.
+    pub first_contact: Option<f64>,
 }
 
 /// The runs of one sweep: one tool in one environment.

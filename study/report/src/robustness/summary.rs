@@ -2,7 +2,7 @@
 //! the median of each metric over its completed runs and the share of runs that diverged;
 //! paired comparisons of two tools.
 
-use super::{Run, Status, Sweep};
+use super::{Environment, Run, Status, Sweep};
 
 /// One level of a one-factor sweep (its runs over the noise seeds, if any).
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +76,45 @@ pub fn paired<'a>(a: &'a Sweep, b: &'a Sweep) -> Vec<(&'a Run, &'a Run)> {
         .collect()
 }
 
+/// Whether a completed run never touched the wall: with a contact window, it has no first
+/// contact; without one, its peak impact force (metric `peak`) is not above 0.
+pub fn never_reached(environment: &Environment, peak: usize, run: &Run) -> bool {
+    run.status == Status::Completed
+        && match environment.window {
+            Some(_) => run.first_contact.is_none(),
+            None => run.metrics.get(peak).is_some_and(|&p| p <= 0.0),
+        }
+}
+
+/// Whether a run touched the wall: it has a first contact (with a contact window), or a
+/// peak impact force above 0.
+pub fn reached(environment: &Environment, peak: usize, run: &Run) -> bool {
+    match environment.window {
+        Some(_) => run.first_contact.is_some(),
+        None => run.metrics.get(peak).is_some_and(|&p| p > 0.0),
+    }
+}
+
+/// The points of a hypercube at which every tool's run (`sweeps`, one per tool) touched
+/// the wall.
+pub fn reaching_all(environment: &Environment, peak: usize, sweeps: &[&Sweep]) -> Vec<usize> {
+    let touched = |s: &Sweep| -> Vec<usize> {
+        s.runs
+            .iter()
+            .filter(|r| reached(environment, peak, r))
+            .map(|r| r.point)
+            .collect()
+    };
+    let Some((first, others)) = sweeps.split_first() else {
+        return Vec::new();
+    };
+    let others: Vec<Vec<usize>> = others.iter().map(|s| touched(s)).collect();
+    touched(first)
+        .into_iter()
+        .filter(|p| others.iter().all(|o| o.contains(p)))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,6 +125,7 @@ mod tests {
             levels: vec![level],
             metrics: vec![m],
             status,
+            first_contact: None,
         }
     }
 

@@ -11,6 +11,7 @@ fn factor(key: &str, log: bool) -> Factor {
         log,
         sets: vec![format!("c.{key} = level")],
         neutral: 1.0,
+        by_construction: None,
     }
 }
 
@@ -47,6 +48,7 @@ fn study() -> Study {
                     } else {
                         Status::Completed
                     },
+                    first_contact: None,
                 }
             })
             .collect(),
@@ -66,6 +68,7 @@ fn study() -> Study {
                 } else {
                     Status::Completed
                 },
+                first_contact: None,
             })
             .collect(),
     };
@@ -82,6 +85,7 @@ fn study() -> Study {
             scenarios: TOOLS.map(|t| format!("fixed-{t}")),
             stop: 2.0,
             scenario_stop: 2.0,
+            window: None,
         }],
         baselines: (0..3)
             .map(|tool| Baseline {
@@ -264,4 +268,101 @@ fn the_claim_section_gives_each_tools_verdict_and_the_tally() {
         report.contains("over the 0 one-factor sweeps where the factor changes a run"),
         "{report}"
     );
+}
+
+/// The study with a contact window on the fixed wall: the rigid tool's run at the top
+/// level and the spring's hypercube point 2 never reach the wall.
+fn windowed() -> Study {
+    let mut s = study();
+    s.environments[0].window = Some(Window {
+        duration: 0.648,
+        baseline_contact: 1.352,
+        longest: "the slowest approach with a margin".into(),
+    });
+    s.environments[0].stop = 17.55;
+    for sweep in s.sweeps.iter_mut().chain(&mut s.hypercube) {
+        let (tool, cube) = (sweep.tool, sweep.factors.len() > 1);
+        for run in &mut sweep.runs {
+            let never = if cube {
+                tool == 1 && run.point == 2
+            } else {
+                tool == 1 && run.levels[0] == 10.0
+            };
+            run.first_contact = (!never).then_some(1.352);
+        }
+    }
+    s
+}
+
+#[test]
+fn a_contact_window_names_the_runs_that_never_reach_the_wall_and_pairs_over_the_rest() {
+    let s = windowed();
+    let report = text::report(&s, &[]);
+    assert!(
+        report.contains("each run lasting from its first contact for 0.648 s (the rigid baseline's contact time: its 2 s less its first contact at 1.35 s)"),
+        "{report}"
+    );
+    assert!(
+        report.contains("at most 17.6 s per run (the slowest approach with a margin)"),
+        "{report}"
+    );
+    assert!(
+        report.contains(
+            "spring: none of 3 runs diverged; 1 never reached the wall by the longest stop (17.6 s), at ×10"
+        ),
+        "{report}"
+    );
+    // The rigid run at ×10 diverged: not counted as never reaching the wall.
+    assert!(
+        !report.contains("rigid: 1 of 3 runs diverged, at ×10; "),
+        "{report}"
+    );
+    // Hypercube: point 2 is out for the spring, so out of every pairing.
+    assert!(report.contains("| spring | 1 | 0 of 6 (0 %) |"), "{report}");
+    assert!(
+        report
+            .contains("Points at which the tip reached the wall for all 3 tools: 5 of 6 (83.3 %)"),
+        "{report}"
+    );
+    assert!(
+        report.contains("median paired ratio to rigid ×0.5 over 4 points"),
+        "{report}"
+    );
+    assert!(
+        report.contains("ratios over the 5 of 6 points at which all three tools reached the wall"),
+        "{report}"
+    );
+}
+
+#[test]
+fn a_factor_that_changes_no_run_by_construction_has_that_finding_checked_on_its_runs() {
+    let mut s = study();
+    s.factors[0].by_construction = Some("its parameter feeds no command".into());
+    let finding = |s: &Study| {
+        text::report(s, &[])
+            .lines()
+            .find(|l| l.starts_with("Finding: "))
+            .map(str::to_owned)
+    };
+    assert_eq!(
+        finding(&s).unwrap(),
+        "Finding: this factor changes no run by construction (its parameter feeds no \
+         command); yet the runs differ from the baselines (see below), which the model does \
+         not explain."
+    );
+    for sweep in &mut s.sweeps {
+        let base = s.baselines[sweep.tool].metrics.clone();
+        for run in &mut sweep.runs {
+            run.status = Status::Completed;
+            run.metrics = base.clone();
+        }
+    }
+    let f = finding(&s).unwrap();
+    assert!(
+        f.contains("the runs show it: every level of every tool gives its baseline's medians"),
+        "{f}"
+    );
+    // Without the statement, no finding line.
+    s.factors[0].by_construction = None;
+    assert_eq!(finding(&s), None);
 }

@@ -3,8 +3,8 @@
 //! of the passive DOF compares medians with the thresholds below; nothing is said that
 //! the numbers do not show.
 
-use super::summary::{Level, levels, median, paired};
-use super::{FIGURE_METRICS, Status, Study, Sweep, TOOLS};
+use super::summary::{Level, levels, median, never_reached, paired, reaching_all};
+use super::{FIGURE_METRICS, Run, Status, Study, Sweep, TOOLS};
 use crate::markdown::capitalize;
 use std::fmt::Write;
 
@@ -58,7 +58,7 @@ fn level_list(study: &Study, factor: usize, levels: &[f64]) -> String {
     }
 }
 
-fn status_count(runs: &[super::Run], pick: impl Fn(Status) -> bool) -> usize {
+fn status_count(runs: &[Run], pick: impl Fn(Status) -> bool) -> usize {
     runs.iter().filter(|r| pick(r.status)).count()
 }
 
@@ -86,13 +86,31 @@ fn divergence(study: &Study, factor: usize, sweep: &Sweep, l: &[Level]) -> Strin
             level_list(study, factor, &diverged)
         )
     };
-    let untouched = sweep
+    let environment = &study.environments[sweep.environment];
+    let untouched: Vec<f64> = sweep
         .runs
         .iter()
-        .filter(|r| r.status == Status::Completed && r.metrics.get(peak).is_some_and(|&p| p <= 0.0))
-        .count();
-    if untouched > 0 {
-        let _ = write!(s, "; {untouched} completed without touching the wall");
+        .filter(|r| never_reached(environment, peak, r))
+        .map(|r| r.levels[0])
+        .collect();
+    if !untouched.is_empty() {
+        let mut at = untouched.clone();
+        at.sort_by(f64::total_cmp);
+        at.dedup();
+        let _ = match environment.window {
+            Some(_) => write!(
+                s,
+                "; {} never reached the wall by the longest stop ({} s), at {}",
+                untouched.len(),
+                num(environment.stop),
+                level_list(study, factor, &at)
+            ),
+            None => write!(
+                s,
+                "; {} completed without touching the wall",
+                untouched.len()
+            ),
+        };
     }
     if !failed.is_empty() {
         let _ = write!(
@@ -219,6 +237,13 @@ pub(super) fn no_effect(
     environment: usize,
     per_tool: &[(usize, Vec<Level>)],
 ) -> bool {
+    within(study, environment, per_tool, SAME_BAND)
+}
+
+/// Whether every level of every tool has every metric's median within `band` (relative)
+/// of the tool's baseline, and no run diverged or failed; a band of 0 asks for identical
+/// medians.
+fn within(study: &Study, environment: usize, per_tool: &[(usize, Vec<Level>)], band: f64) -> bool {
     per_tool.iter().all(|(tool, levels)| {
         let Some(base) = study
             .baselines
@@ -233,7 +258,7 @@ pub(super) fn no_effect(
                 && l.medians.iter().zip(&base.metrics).all(|(&m, &b)| {
                     (m.is_nan() && b.is_nan())
                         || (m == b)
-                        || (b != 0.0 && ((m / b) - 1.0).abs() <= SAME_BAND)
+                        || (b != 0.0 && ((m / b) - 1.0).abs() <= band)
                 })
         })
     })
@@ -269,7 +294,19 @@ fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String,
             .map(|(s, (_, l))| divergence(study, f, s, l))
             .collect();
         let _ = writeln!(out, "Divergence: {}.", d.join("; "));
-        if no_effect(study, e, &per_tool) {
+        if let Some(reason) = &factor.by_construction {
+            let shown = if within(study, e, &per_tool, 0.0) {
+                "the runs show it: every level of every tool gives its baseline's medians, \
+                 identical to the last digit, and no run diverges"
+            } else {
+                "yet the runs differ from the baselines (see below), which the model does \
+                 not explain"
+            };
+            let _ = writeln!(
+                out,
+                "Finding: this factor changes no run by construction ({reason}); {shown}."
+            );
+        } else if no_effect(study, e, &per_tool) {
             let _ = writeln!(
                 out,
                 "No level moves any tool's median of any metric by more than {:.0} % from its \
@@ -343,7 +380,8 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
         let peak = study
             .metrics
             .iter()
-            .position(|m| m.name == "peak_impact_force");
+            .position(|m| m.name == "peak_impact_force")
+            .unwrap_or(usize::MAX);
         let _ = write!(out, "| tool | completed without contact | diverged |");
         for &f in factors {
             let _ = write!(out, " {} |", study.factors[f].title);
@@ -355,10 +393,7 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
             let untouched = s
                 .runs
                 .iter()
-                .filter(|r| {
-                    r.status == Status::Completed
-                        && peak.is_some_and(|p| r.metrics.get(p).is_some_and(|&x| x <= 0.0))
-                })
+                .filter(|r| never_reached(environment, peak, r))
                 .count();
             let _ = write!(
                 out,
@@ -394,6 +429,18 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
             let _ = writeln!(out);
         }
         let _ = writeln!(out);
+        // The paired ratios are over the points every tool's run reached the wall at, so
+        // that each compares the same contact.
+        let all_reach = reaching_all(environment, peak, &sweeps);
+        let points = sweeps[0].runs.len();
+        let _ = writeln!(
+            out,
+            "Points at which the tip reached the wall for all {} tools: {} of {points} \
+             ({:.1} %); the paired ratios below are over those.\n",
+            sweeps.len(),
+            all_reach.len(),
+            100.0 * all_reach.len() as f64 / points.max(1) as f64
+        );
         let rigid = sweeps.iter().find(|s| s.tool == 0);
         if let Some(rigid) = rigid {
             for other in sweeps.iter().filter(|s| s.tool != 0) {
@@ -421,7 +468,9 @@ fn hypercube_section(out: &mut String, study: &Study, figures: &[(String, String
                     let ratios: Vec<f64> = pairs
                         .iter()
                         .filter(|(a, b)| {
-                            a.status == Status::Completed && b.status == Status::Completed
+                            a.status == Status::Completed
+                                && b.status == Status::Completed
+                                && all_reach.contains(&a.point)
                         })
                         .map(|(a, b)| b.metrics[m] / a.metrics[m])
                         .filter(|x| x.is_finite())
@@ -500,13 +549,29 @@ pub fn report(study: &Study, figures: &[(String, String)]) -> String {
         } else {
             String::new()
         };
-        let _ = writeln!(
-            out,
-            "- {}: scenarios {}, {} s per run{shortened}.",
-            capitalize(&environment.title),
-            environment.scenarios.join(", "),
-            num(environment.stop)
-        );
+        let _ = match &environment.window {
+            Some(w) => writeln!(
+                out,
+                "- {}: scenarios {}, each run lasting from its first contact for {} s (the \
+                 rigid baseline's contact time: its {} s less its first contact at {} s), \
+                 the metrics after first contact over that same window whatever the approach \
+                 speed; at most {} s per run ({}).",
+                capitalize(&environment.title),
+                environment.scenarios.join(", "),
+                num(w.duration),
+                num(environment.scenario_stop),
+                num(w.baseline_contact),
+                num(environment.stop),
+                w.longest
+            ),
+            None => writeln!(
+                out,
+                "- {}: scenarios {}, {} s per run{shortened}.",
+                capitalize(&environment.title),
+                environment.scenarios.join(", "),
+                num(environment.stop)
+            ),
+        };
     }
     let _ = writeln!(
         out,
