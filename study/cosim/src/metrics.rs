@@ -10,8 +10,8 @@ use cosim_engine::sweep::{After, Metric, Statistic};
 /// Band around the desired force within which the force counts as settled (N).
 pub const SETTLED_BAND: f64 = 1.0;
 
-/// Where "after first contact" starts.
-const PENETRATION: &str = "environment.penetration";
+/// Where "after first contact" starts (and a fixed-wall run's contact window).
+pub const PENETRATION: &str = "environment.penetration";
 
 /// One metric of the paper: its name, what it computes, and its words.
 pub struct PaperMetric {

@@ -59,6 +59,9 @@ pub struct FactorDef {
     pub display: Display,
     /// The level without the imperfection: the baseline run's.
     pub neutral: f64,
+    /// Why the factor changes no run by construction (MODEL.md's statement), if it does
+    /// not; the report states it as the finding and checks the runs against it.
+    pub by_construction: Option<&'static str>,
     pub levels: LevelsDef,
     /// The levels of `--quick`.
     pub quick: &'static [f64],
@@ -88,6 +91,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "controller model masses and inertias / plant's − 1",
         display: Display::Percent,
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: -0.5,
             high: 0.5,
@@ -127,6 +131,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "K̂_env / K_env",
         display: Display::Ratio,
         neutral: 1.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: 0.1,
             high: 10.0,
@@ -148,6 +153,10 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "controller wall.x − environment wall.x (mm)",
         display: Display::Millimetre,
         neutral: 0.0,
+        by_construction: Some(
+            "MODEL.md §4: the force-controlled approach needs no wall position; the \
+             controller reports `wall.x` as x_D but no command uses it",
+        ),
         levels: LevelsDef::Range {
             low: -0.005,
             high: 0.005,
@@ -169,6 +178,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "force-sensor noise std (N)",
         display: Display::Newton,
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: 0.0,
             high: 1.0,
@@ -190,6 +200,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "force-sensor delay (ms)",
         display: Display::Millisecond,
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: 0.0,
             high: 0.005,
@@ -211,6 +222,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "controller sample period (ms; 0 = continuous)",
         display: Display::Millisecond,
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: 0.0,
             high: 0.01,
@@ -232,6 +244,7 @@ pub const FACTORS: &[FactorDef] = &[
         axis: "actuator time constant (ms)",
         display: Display::Millisecond,
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::Range {
             low: 0.0,
             high: 0.01,
@@ -255,6 +268,7 @@ pub const FACTORS: &[FactorDef] = &[
         display: Display::Ratio,
         // No limit (the robot's 0).
         neutral: 0.0,
+        by_construction: None,
         levels: LevelsDef::List(&[1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0]),
         quick: &[1.0, 2.0],
         lhs: (1.0, 4.0, Scale::Linear),

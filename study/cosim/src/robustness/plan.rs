@@ -5,6 +5,7 @@ use super::factors::{FactorDef, NOISE_SEED};
 use super::translate::{Bases, levels, lhs_range};
 use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
+use cosim_engine::observer::StopAfter;
 use cosim_engine::sweep::{Base, DesignKind, Repeats, Sweep};
 use std::path::PathBuf;
 
@@ -16,6 +17,10 @@ pub struct Environment {
     pub family: Family,
     /// The stop time of the full study (None: the scenarios' own).
     pub stop: Option<f64>,
+    /// Each run lasts from its first contact for the baseline's contact time (bounded by
+    /// a longest stop), so that its metrics after first contact cover the same window
+    /// whatever its approach speed; false: every run lasts to the stop time.
+    pub contact_window: bool,
 }
 
 /// The wall standing still and the wall with the disturbance (MODEL.md §7).
@@ -25,17 +30,24 @@ pub const ENVIRONMENTS: [Environment; 2] = [
         title: "fixed wall",
         family: Family::Fixed,
         stop: None,
+        contact_window: true,
     },
     Environment {
         key: "variable",
         title: "disturbed wall",
         family: Family::Variable,
         stop: None,
+        contact_window: false,
     },
 ];
 
 /// `--quick`: the fixed wall only, this long (first contact at about 1.35 s).
 pub const QUICK_STOP: f64 = 1.6;
+/// The longest stop's margin over the slowest approach the K̂ range allows: the baseline's
+/// approach time × K̂_max/K_env (the free-space speed bound k_NP f_D / (k_NV K̂_env) falls
+/// as 1/K̂_env, MODEL.md §4), lengthened by a quarter for the approaches that model and
+/// friction errors slow further.
+pub const APPROACH_MARGIN: f64 = 1.25;
 /// `--quick`: the Latin hypercube's points.
 pub const QUICK_POINTS: usize = 4;
 /// The Latin hypercube's points by default.
@@ -98,11 +110,47 @@ pub struct Planned {
     pub factors: Vec<usize>,
 }
 
-fn sweep(name: &str, scenario: &Scenario, stop: f64) -> Sweep {
+/// The contact window of an environment's runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    /// How long a run lasts after its first contact (s): the rigid baseline's contact
+    /// time, its stop less its first contact.
+    pub duration: f64,
+    /// The rigid baseline's first contact (s).
+    pub baseline_contact: f64,
+    /// The longest a run lasts (s).
+    pub longest: f64,
+    /// The largest K̂_env/K_env of the study, which sets `longest`.
+    pub kenv_max: f64,
+}
+
+impl Window {
+    /// The window of an environment whose rigid baseline first touched the wall at
+    /// `baseline_contact` in a run to `stop`: with `kenv_max` (the largest K̂_env/K_env
+    /// the study sets) the longest stop is the slowest approach with its margin plus the
+    /// window; `--quick` keeps its short stop.
+    pub fn of(size: Size, stop: f64, baseline_contact: f64, kenv_max: f64) -> Window {
+        let duration = stop - baseline_contact;
+        let longest = if size.quick {
+            QUICK_STOP
+        } else {
+            // Whole milliseconds: the stop is a multiple of the step.
+            (1e3 * (APPROACH_MARGIN * kenv_max.max(1.0) * baseline_contact + duration)).ceil() / 1e3
+        };
+        Window {
+            duration,
+            baseline_contact,
+            longest,
+            kenv_max,
+        }
+    }
+}
+
+fn sweep(name: &str, scenario: &Scenario, stop: f64, window: Option<Window>) -> Sweep {
     Sweep {
         file: PathBuf::from(format!("cosim robustness, sweep {name}")),
         base: Base::Scenario(scenario.name.to_owned()),
-        stop: Some(stop),
+        stop: Some(window.map_or(stop, |w| w.longest)),
         step: None,
         design: DesignKind::Grid,
         points: 0,
@@ -111,7 +159,11 @@ fn sweep(name: &str, scenario: &Scenario, stop: f64) -> Sweep {
         repeats: None,
         metrics: crate::metrics::paper_metrics(),
         step_control: None,
-        stop_after: None,
+        stop_after: window.map(|w| StopAfter {
+            signal: crate::metrics::PENETRATION.to_owned(),
+            above: 0.0,
+            duration: w.duration,
+        }),
     }
 }
 
@@ -125,12 +177,13 @@ fn repeats(seeds: &[i64]) -> Repeats {
 }
 
 /// Every sweep of the study over `factors`, given each scenario's bases
-/// (`bases(environment index, tool)`).
+/// (`bases(environment index, tool)`) and each environment's contact window.
 pub fn plan(
     factors: &[&'static FactorDef],
     size: Size,
     out: &std::path::Path,
     bases: impl Fn(usize, usize) -> Bases,
+    windows: &[Option<Window>],
 ) -> Result<Vec<Planned>, MasterError> {
     let mut planned = Vec::new();
     let environments = size.environments();
@@ -139,7 +192,12 @@ pub fn plan(
         for (i, def) in factors.iter().enumerate() {
             for (tool, scenario) in scenarios.iter().enumerate() {
                 let name = format!("{}-{}", def.key, scenario.name);
-                let mut s = sweep(&name, scenario, size.stop(environment, scenario));
+                let mut s = sweep(
+                    &name,
+                    scenario,
+                    size.stop(environment, scenario),
+                    windows[e],
+                );
                 s.factors = vec![bases(e, tool).factor(def, levels(def, size.quick))?];
                 s.repeats = def.seeds.map(|(_, seeds)| repeats(seeds));
                 planned.push(Planned {
@@ -154,7 +212,12 @@ pub fn plan(
         if LHS_FAMILIES.contains(&environment.family) {
             for (tool, scenario) in scenarios.iter().enumerate() {
                 let name = format!("lhs-{}", scenario.name);
-                let mut s = sweep(&name, scenario, size.stop(environment, scenario));
+                let mut s = sweep(
+                    &name,
+                    scenario,
+                    size.stop(environment, scenario),
+                    windows[e],
+                );
                 s.design = DesignKind::LatinHypercube;
                 s.points = size.points;
                 s.seed = LHS_SEED;

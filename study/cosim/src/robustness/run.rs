@@ -3,8 +3,8 @@
 //! them runs, then run one after the other on the local cores; the tables read back into
 //! the report's data.
 
-use super::factors::{APPLIED_TAU1, APPLIED_TAU2, FACTORS, FactorDef, Rule};
-use super::plan::{Planned, Size, plan, scenarios};
+use super::factors::{APPLIED_TAU1, APPLIED_TAU2, FACTORS, FactorDef, LevelsDef, Rule};
+use super::plan::{Planned, Size, Window, plan, scenarios};
 use super::translate::Bases;
 use crate::catalogue::Scenarios;
 use crate::metrics::{PAPER_METRICS, PaperMetric, paper_metrics};
@@ -79,6 +79,8 @@ fn scenarios_of(o: &RobustnessOptions) -> Scenarios {
 struct Baseline {
     bases: Bases,
     metrics: Vec<f64>,
+    /// The first recorded instant with the tip in the wall.
+    first_contact: Option<f64>,
 }
 
 fn baseline(fmu_dir: &Path, scenario: &Scenario, stop: f64) -> Result<Baseline, MasterError> {
@@ -105,10 +107,35 @@ fn baseline(fmu_dir: &Path, scenario: &Scenario, stop: f64) -> Result<Baseline, 
             ))
         })?;
     bases.add_needs(&kept.table, &[APPLIED_TAU1, APPLIED_TAU2])?;
+    let first_contact = kept
+        .table
+        .column(crate::metrics::PENETRATION)
+        .and_then(|p| p.iter().position(|&d| d > 0.0))
+        .map(|i| kept.table.time[i]);
     Ok(Baseline {
+        first_contact,
         bases,
         metrics: paper_metrics().iter().map(|m| m.of(&kept.table)).collect(),
     })
+}
+
+/// The key of the wall-stiffness estimate's factor, whose largest level sets the longest
+/// stop.
+const KENV: &str = "kenv";
+
+/// How the longest stop of a contact window was chosen, in words.
+fn longest_stop(size: Size, kenv_max: f64) -> String {
+    if size.quick {
+        format!("--quick's stop, {} s", super::plan::QUICK_STOP)
+    } else {
+        format!(
+            "the free-space approach speed is bounded by k_NP f_D / (k_NV K̂_env), MODEL.md \
+             §4, so the slowest approach of the study, at K̂_env = ×{kenv_max} K_env, takes \
+             about ×{kenv_max} the baseline's; the longest stop is that ×{} margin for the \
+             approaches model and friction errors slow further, plus the window",
+            super::plan::APPROACH_MARGIN
+        )
+    }
 }
 
 /// A factor's parameters in words, for the report.
@@ -164,6 +191,13 @@ fn read_table(
         .map(|m| column(m.name))
         .collect::<Result<_, _>>()?;
     let (status, at) = (column("status")?, column("diverged_at")?);
+    // A contact window's table has the instant of each run's first contact.
+    let triggered = planned
+        .sweep
+        .stop_after
+        .as_ref()
+        .map(|_| column(cosim_engine::sweep::TRIGGERED_AT))
+        .transpose()?;
     let wall = column("wall_seconds")?;
     let mut seconds = 0.0;
     let mut runs = Vec::new();
@@ -180,6 +214,7 @@ fn read_table(
                 "diverged" => report::Status::Diverged(number(at)),
                 _ => report::Status::Failed,
             },
+            first_contact: triggered.map(number).filter(|t| t.is_finite()),
         });
     }
     Ok((runs, seconds))
@@ -192,6 +227,8 @@ struct Prepared {
     /// Each baseline's environment index, tool, scenario and stop time.
     jobs: Vec<(usize, usize, &'static Scenario, f64)>,
     baselines: Vec<Baseline>,
+    /// Each environment's contact window, if its runs have one.
+    windows: Vec<Option<Window>>,
     planned: Vec<Planned>,
     /// The runs of all the sweeps.
     total: usize,
@@ -233,7 +270,42 @@ fn prepare(o: &RobustnessOptions) -> Result<Prepared, MasterError> {
             .expect("a baseline per scenario");
         baselines[i].bases.clone()
     };
-    let planned = plan(&o.factors, size, &o.out, find)?;
+    // The largest K̂_env/K_env the study sets: its slowest approach.
+    let kenv_max = o
+        .factors
+        .iter()
+        .filter(|f| f.key == KENV)
+        .map(|f| {
+            let one_factor = match f.levels {
+                LevelsDef::List(l) => l.iter().copied().fold(0.0, f64::max),
+                LevelsDef::Range { high, .. } => high,
+            };
+            f.lhs.1.max(one_factor)
+        })
+        .fold(1.0, f64::max);
+    let windows = size
+        .environments()
+        .iter()
+        .enumerate()
+        .map(|(e, environment)| {
+            if !environment.contact_window {
+                return Ok(None);
+            }
+            let (i, &(_, _, scenario, stop)) = jobs
+                .iter()
+                .enumerate()
+                .find(|(_, j)| j.0 == e && j.1 == 0)
+                .expect("a rigid baseline per environment");
+            let contact = baselines[i].first_contact.ok_or_else(|| {
+                MasterError(format!(
+                    "the baseline run of {} never touches the wall: no contact window",
+                    scenario.name
+                ))
+            })?;
+            Ok(Some(Window::of(size, stop, contact, kenv_max)))
+        })
+        .collect::<Result<Vec<_>, MasterError>>()?;
+    let planned = plan(&o.factors, size, &o.out, find, &windows)?;
     // Every sweep checked before any runs: a factor the FMUs do not declare is refused now.
     for p in &planned {
         check_sweep(&p.sweep, &scenarios_of(o)).map_err(|e| {
@@ -248,6 +320,7 @@ fn prepare(o: &RobustnessOptions) -> Result<Prepared, MasterError> {
         size,
         jobs,
         baselines,
+        windows,
         planned,
         total,
     })
@@ -297,6 +370,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
         size,
         jobs,
         baselines,
+        windows,
         planned,
         total,
     } = prepare(o)?;
@@ -364,6 +438,7 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
                 axis: f.axis.to_owned(),
                 display: f.display,
                 log: f.lhs.2 == Scale::Log,
+                by_construction: f.by_construction.map(str::to_owned),
                 sets: sets(f),
                 neutral: f.neutral,
             })
@@ -378,14 +453,20 @@ pub fn run_robustness(o: &RobustnessOptions) -> Result<RobustnessSummary, Master
             .collect(),
         environments: environments
             .iter()
-            .map(|e| {
+            .zip(&windows)
+            .map(|(e, window)| {
                 let s = scenarios(e.family)?;
                 Ok(report::Environment {
                     key: e.key.to_owned(),
                     title: e.title.to_owned(),
                     scenarios: s.map(|s| s.name.to_owned()),
-                    stop: size.stop(e, s[0]),
-                    scenario_stop: s[0].stop_time,
+                    stop: window.map_or(size.stop(e, s[0]), |w| w.longest),
+                    scenario_stop: size.stop(e, s[0]),
+                    window: window.map(|w| report::Window {
+                        duration: w.duration,
+                        baseline_contact: w.baseline_contact,
+                        longest: longest_stop(size, w.kenv_max),
+                    }),
                 })
             })
             .collect::<Result<_, MasterError>>()?,
