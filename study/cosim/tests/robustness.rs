@@ -157,7 +157,31 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
         report.contains("cosim robustness --out") && !report.contains("--factors"),
         "the command is stated, every factor run"
     );
-    assert!(report.contains("1.6 s per run, shortened from the scenarios' 2 s"));
+    // The fixed wall's runs last their first contact plus the rigid baseline's contact
+    // time (its 1.6 s less its contact at 1.352 s), at most 1.6 s: K̂ ×10 approaches at a
+    // tenth of the speed and never gets there.
+    assert!(
+        report.contains(
+            "each run lasting from its first contact for 0.248 s (the rigid baseline's \
+             contact time: its 1.6 s less its first contact at 1.35 s)"
+        ) && report.contains("at most 1.6 s per run"),
+        "{report}"
+    );
+    assert!(
+        report.contains(
+            "rigid: none of 2 runs diverged; 1 never reached the wall by the longest stop \
+             (1.6 s), at ×10"
+        ),
+        "{report}"
+    );
+    assert!(
+        report.contains("Points at which the tip reached the wall for all 3 tools: "),
+        "{report}"
+    );
+    assert!(
+        report.contains("Finding: this factor changes no run by construction (MODEL.md §4"),
+        "{report}"
+    );
 }
 
 /// The lines of a table without their last field (the wall time, the machine's).

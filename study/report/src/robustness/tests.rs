@@ -314,7 +314,7 @@ fn a_contact_window_names_the_runs_that_never_reach_the_wall_and_pairs_over_the_
     );
     // The rigid run at ×10 diverged: not counted as never reaching the wall.
     assert!(
-        !report.contains("rigid: 1 of 3 runs diverged, at ×10; "),
+        report.contains("rigid: 1 of 3 runs diverged, at ×10; spring: none"),
         "{report}"
     );
     // Hypercube: point 2 is out for the spring, so out of every pairing.
