@@ -281,6 +281,7 @@ static NO_SUCH: FactorDef = FactorDef {
     axis: "none",
     display: factors::Display::Ratio,
     neutral: 0.0,
+    by_construction: None,
     levels: LevelsDef::List(&[1.0]),
     quick: &[0.0, 1.0],
     lhs: (0.0, 1.0, Scale::Linear),
