@@ -3,7 +3,7 @@
 
 use crate::MasterError;
 use crate::observer::{Flow, Observer};
-use crate::system::System;
+use crate::system::{System, Termination};
 
 /// The observers of a run and the row they are handed.
 pub(crate) struct Feed<'o, 'a> {
@@ -11,6 +11,8 @@ pub(crate) struct Feed<'o, 'a> {
     /// Whether any observer reads the values (else no row is read from the FMUs).
     reads: bool,
     row: Vec<f64>,
+    /// The String columns' texts, read only when an observer reads them.
+    texts: Option<Vec<String>>,
     /// Output instants so far.
     pub rows: u64,
 }
@@ -24,13 +26,18 @@ impl<'o, 'a> Feed<'o, 'a> {
         stop: f64,
     ) -> Result<Feed<'o, 'a>, MasterError> {
         let reads = observers.iter().any(|o| o.reads_values());
+        let strings = &system.columns().strings;
+        let texts = (!strings.is_empty() && observers.iter().any(|o| o.reads_strings()))
+            .then(|| vec![String::new(); strings.len()]);
         for o in observers.iter_mut() {
             o.start(system.headers(), start, stop)?;
+            o.columns(system.columns())?;
         }
         Ok(Feed {
             observers,
             reads,
             row: vec![0.0; if reads { system.headers().len() } else { 0 }],
+            texts,
             rows: 0,
         })
     }
@@ -41,6 +48,12 @@ impl<'o, 'a> Feed<'o, 'a> {
         if self.reads {
             system.record(time, &mut self.row)?;
         }
+        if let Some(texts) = self.texts.as_mut() {
+            system.record_strings(time, texts)?;
+            for o in self.observers.iter_mut() {
+                o.observe_strings(time, texts)?;
+            }
+        }
         let mut flow = Flow::Continue;
         for o in self.observers.iter_mut() {
             if o.observe(time, &self.row)? == Flow::Stop {
@@ -49,6 +62,17 @@ impl<'o, 'a> Feed<'o, 'a> {
         }
         self.rows += 1;
         Ok(flow)
+    }
+
+    /// The run ends at an FMU's terminate request: the row at its last successful time,
+    /// whatever the output grid, read as the FMUs stand (FMI 2.0 allows only getters
+    /// after the discarded step, so nothing is settled).
+    pub(crate) fn terminated(
+        &mut self,
+        system: &mut System,
+        end: &Termination,
+    ) -> Result<(), MasterError> {
+        self.output(system, end.time).map(|_| ())
     }
 
     /// Finishes every observer, and gives back `result`, a failure with the observers'

@@ -60,13 +60,15 @@ fn watched(system: &System, event: &Event) -> Result<(usize, u32), MasterError> 
     let var = system.fmus[index]
         .variable(&event.output)
         .map_err(|e| MasterError(format!("{what}: {e}")))?;
-    if var.causality != Causality::Output || var.kind != Some(crate::fmu::Kind::Real) {
+    if var.causality != Causality::Output
+        || var.kind != crate::fmu::AnyType::Scalar(crate::fmu::Kind::Real)
+    {
         return Err(MasterError(format!(
             "{what}: `{}.{}` is not a Real output (causality {:?}, type {})",
             event.component,
             event.output,
             var.causality,
-            var.kind.map_or("String", |k| k.as_str())
+            var.kind.as_str()
         )));
     }
     Ok((index, var.value_reference))
@@ -126,7 +128,12 @@ pub(crate) fn run(
     let counts = controlled.feed.finish(result)?;
     let (rows, do_steps) = (controlled.feed.rows, controlled.do_steps);
     drop(controlled);
-    let end = counts.stopped_at.unwrap_or(stop);
+    let end = counts
+        .terminated
+        .as_ref()
+        .map(|t| t.time)
+        .or(counts.stopped_at)
+        .unwrap_or(stop);
     system.terminate(end)?;
     Ok(RunSummary {
         steps: 2 * counts.accepted,
@@ -134,6 +141,7 @@ pub(crate) fn run(
         wall: started.elapsed(),
         stop_time: end,
         stopped_early: counts.stopped_at.is_some(),
+        terminated: counts.terminated,
         rejected: counts.rejected,
         discarded: counts.discarded,
         rollbacks: counts.rollbacks,
