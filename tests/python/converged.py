@@ -28,7 +28,7 @@ COLUMNS = [
     "robot.event.firstOnset", "robot.event.lastOnset", "robot.event.lastLiftOff",
     "controller.ref.x", "controller.ref.y", "controller.ref.vy", "controller.ref.fx",
     "controller.taskForce.fx", "controller.taskForce.fy",
-    "controller.tau1", "controller.tau2",
+    "robot.applied.tau1", "robot.applied.tau2",
 ]
 
 
@@ -88,31 +88,30 @@ def differing(stats):
 
 
 # What a Jacobi master (libcosim's fixed step, FMPy's simulate_ssp with its start-up
-# settled) gets at h = 1e-3 s beyond the rule, measured, by scenario: every one is a row
-# computed from the controller's outputs (tau, and the task-space force J^-T tau), which
-# such a master records one step behind the robot (its row at 1 ms holds the torque of
-# the start, -131.7 N.m, where the loop has -112.3 N.m), or an extreme of the impact,
-# where the torque model the robot evaluates was taken a step earlier than in `cosim`.
+# settled) gets at h = 1e-3 s beyond the rule, measured, by scenario (65 / 59 / 66 of 72
+# agree): the torques are compared where they act, the robot's `applied.tau1/2`, so what
+# is left is the task-space force J^-T tau, computed from the controller's torque, which
+# such a master records one step behind the robot (its row at 1 ms holds the start's
+# J^-T tau), and on the spring tool the extremes of the impact, where the torque model the
+# robot evaluates was taken a step earlier than in `cosim`.
 JACOBI_DIFFERENCES = {
     "fixed-rigid": {
         "FANDFE [f] min", "FANDFT [J⁻ᵀτ] max", "FATDFT [J⁻ᵀτ] min", "FATDFT [J⁻ᵀτ] std",
-        "FANDFE [J⁻ᵀτ] min", "FATDFE [J⁻ᵀτ] max", "FATDFE [J⁻ᵀτ] std", "FAFJT min",
-        "FAFJT std", "FASJT min",
+        "FANDFE [J⁻ᵀτ] min", "FATDFE [J⁻ᵀτ] max", "FATDFE [J⁻ᵀτ] std",
     },
     "fixed-spring": {
         "SANDFT [f] max", "SANDFE [f] min", "SANDFT [J⁻ᵀτ] max", "SANDFT [J⁻ᵀτ] min",
         "SATDFT [J⁻ᵀτ] min", "SATDFT [J⁻ᵀτ] std", "SANDFE [J⁻ᵀτ] max", "SANDFE [J⁻ᵀτ] min",
-        "SATDFE [J⁻ᵀτ] max", "SATDFE [J⁻ᵀτ] std", "SAFJT max", "SAFJT min", "SAFJT std",
-        "SASJT max", "SASJT min",
+        "SATDFE [J⁻ᵀτ] max", "SATDFE [J⁻ᵀτ] std", "SAFJT max", "SASJT max", "SASJT min",
     },
     "fixed-spring-damper": {
         "TANDFT [J⁻ᵀτ] max", "TATDFT [J⁻ᵀτ] min", "TATDFT [J⁻ᵀτ] std", "TANDFE [J⁻ᵀτ] min",
-        "TATDFE [J⁻ᵀτ] max", "TATDFE [J⁻ᵀτ] std", "TAFJT min", "TAFJT std", "TASJT min",
+        "TATDFE [J⁻ᵀτ] max", "TATDFE [J⁻ᵀτ] std",
     },
 }
 
-# The rows computed from the controller's outputs.
-CONTROLLER_ROWS = ("[J⁻ᵀτ]", "FJT", "SJT")
+# The rows computed from the controller's outputs (the task-space force J^-T tau).
+CONTROLLER_ROWS = ("[J⁻ᵀτ]",)
 
 
 def names(stats):

@@ -123,9 +123,9 @@ def test_libcosim_at_1_ms_gets_the_converged_answer(scenario, tmp_path):
     """libcosim's fixed-step master at the SSD's default step of 1e-3 s, the interface
     models connected by the SSP: every statistic of Tables V-VIII agrees with the
     reference by MODEL.md section 8's rule, but those a Jacobi master records one step
-    late or moves at the impact (converged.JACOBI_DIFFERENCES, measured: 10 / 15 / 9 of
-    72; every one of them from the controller's outputs, the torques and the task-space
-    force, or an extreme of the impact)."""
+    late or moves at the impact (converged.JACOBI_DIFFERENCES, measured: 7 / 13 / 6 of
+    72; every one of them the task-space force, from the controller's outputs, or an
+    extreme of the impact)."""
     if not SSP.is_file():
         pytest.fail(f"{SSP} is missing: package the FMUs with `{PACKER}`")
     converged.build_cosim()
@@ -141,7 +141,7 @@ def test_libcosim_at_1_ms_gets_the_converged_answer(scenario, tmp_path):
     assert converged.names(differing) == converged.JACOBI_DIFFERENCES[scenario], (
         "\n".join(str(s) for s in differing))
     for s in differing:
-        assert s.row.endswith(converged.CONTROLLER_ROWS) or s.row.endswith("[f]"), s
+        assert s.row.endswith(converged.CONTROLLER_ROWS) or s.stat in ("max", "min"), s
 
 
 def test_the_example_names_a_bad_scenario_and_a_bad_step():

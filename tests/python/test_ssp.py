@@ -170,7 +170,7 @@ def test_simulate_ssp_at_1_ms_as_shipped_is_moved_by_its_start_up(ssp, scenario,
     controller computes its torque model for q = 0, a stretched arm, and the robot
     applies it over the second step at its real pose (the tip leaves at up to 21 m/s).
     That start-up, not the step, is what moves the statistics the settled run has right
-    (measured: 44 / 40 / 45 of them for rigid / spring / spring-damper; the first onset
+    (measured: 46 / 41 / 47 of them for rigid / spring / spring-damper; the first onset
     comes 176 / 205 / 198 ms late); the run still reaches the wall and presses on it."""
     stats, elapsed = run_at_1_ms(ssp, scenario, tmp_path, settled=False)
     settled, _ = run_at_1_ms(ssp, scenario, tmp_path, settled=True)

@@ -47,6 +47,9 @@ pub const COLUMNS: &[(&str, Reading)] = &[
     ("controller.taskForce.fy", |s| s.control.task_force.y),
     ("controller.tau1", |s| s.control.tau.x),
     ("controller.tau2", |s| s.control.tau.y),
+    // Read with the plant's actuator limit and lag in `run`.
+    ("robot.applied.tau1", |_| f64::NAN),
+    ("robot.applied.tau2", |_| f64::NAN),
 ];
 
 /// The event columns, as the robot outputs them (`event.*`).
@@ -82,11 +85,14 @@ pub fn run(
     let mut time = Vec::with_capacity(samples + 1);
     for k in 0..=samples {
         let s = system.signals();
+        let acting = system.params.plant.acting_torque(&s.state, s.control.tau);
         time.push(k as f64 * INTERVAL);
         for (j, (name, get)) in COLUMNS.iter().enumerate() {
             columns[j].push(match *name {
                 "controller.ref.x" => wall_x,
                 "controller.ref.fx" => force_ref,
+                "robot.applied.tau1" => acting.x,
+                "robot.applied.tau2" => acting.y,
                 _ => get(&s),
             });
         }

@@ -78,8 +78,10 @@ impl Col {
             Col::RefFx => "controller.ref.fx",
             Col::TaskFx => "controller.taskForce.fx",
             Col::TaskFy => "controller.taskForce.fy",
-            Col::Tau1 => "controller.tau1",
-            Col::Tau2 => "controller.tau2",
+            // The torques where they act (MODEL.md §8): a Jacobi master records the
+            // controller's own `tau1/2` a step behind the robot.
+            Col::Tau1 => "robot.applied.tau1",
+            Col::Tau2 => "robot.applied.tau2",
             Col::Onsets => "robot.event.onsets",
             Col::LiftOffs => "robot.event.liftOffs",
             Col::FirstOnset => "robot.event.firstOnset",

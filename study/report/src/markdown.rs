@@ -165,7 +165,9 @@ fn signals_section(o: &mut String) {
            paper's tangential \"force\" is evidently (b): a frictionless wall carries no \
            tangential force, so (a) is identically zero there, while the paper's tangential \
            force has a mean of about 10 N, the weight the controller holds up.\n\
-         - Torques: the commanded `controller.tau1` (FJT) and `controller.tau2` (SJT).\n\n\
+         - Torques: those acting on the joints, `robot.applied.tau1` (FJT) and \
+           `robot.applied.tau2` (SJT), the controller's command after the actuators' \
+           limit and lag (without either, the command itself).\n\n\
          Each figure beside a table has the three tools side by side ((a) rigid, (b) \
          spring, (c) spring-damper); time series with many samples are thinned by keeping \
          each bucket's minimum and maximum, so spikes stay visible.\n"

@@ -92,7 +92,7 @@ pub enum Signal {
     Desired(Quantity, Axis),
     /// Desired − actual, at the tool tip.
     Error(Quantity, Axis),
-    /// Joint torque τ1 (0) or τ2 (1).
+    /// Joint torque τ1 (0) or τ2 (1), as applied by the robot's actuators.
     Torque(usize),
 }
 
