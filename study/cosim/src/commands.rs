@@ -2,7 +2,7 @@
 //! has read the command line (the binary is the command line and nothing else).
 
 use crate::paper::{self, DEFAULT_OUTPUT_INTERVAL, DEFAULT_STEP, Job};
-use contact_report::{HuntCrossleyRuns, ReportInputs, ScenarioResult, write_report};
+use contact_report::{HuntCrossleyRuns, ReportInputs, RestTimeRun, ScenarioResult, write_report};
 use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::StepControl;
@@ -207,6 +207,20 @@ pub fn paper(o: &Options) -> Result<ExitCode, MasterError> {
             interface_models,
         });
     }
+    // The variable scenarios at shorter `contact.restTime` (the resting contact's study).
+    for (scenario, rest_time, csv, _) in rest_time_runs(o).into_iter().filter(|r| r.3) {
+        let mut overrides = o.sets.clone();
+        overrides.push(paper::rest_time_override(rest_time));
+        jobs.push(Job {
+            scenario,
+            step: step_of(o),
+            output_interval: paper_interval(o),
+            csv,
+            overrides,
+            progress: !o.quiet,
+            interface_models: true,
+        });
+    }
     let results = paper::run_jobs(&o.fmu_dir, &jobs, o.jobs);
     let mut failed = false;
     for (job, result) in jobs.iter().zip(&results) {
@@ -242,6 +256,24 @@ fn hunt_crossley_csvs(o: &Options) -> [(PathBuf, bool); 2] {
     ]
 }
 
+/// The resting contact's study (`paper::REST_TIME_DIVISORS`): each variable scenario's
+/// runs as (scenario, `contact.restTime`, CSV, whether `paper` runs it for the study), the
+/// scenario's own run first.
+fn rest_time_runs(o: &Options) -> Vec<(&'static Scenario, f64, PathBuf, bool)> {
+    let base = paper::rest_time(&o.sets);
+    let dir = o.results.join("rest-time");
+    let mut runs = Vec::new();
+    for s in SCENARIOS.iter().filter(|s| s.family == Family::Variable) {
+        runs.push((s, base, o.results.join(format!("{}.csv", s.name)), false));
+        for divisor in paper::REST_TIME_DIVISORS {
+            let rest_time = base / divisor;
+            let csv = dir.join(format!("{}-{rest_time:e}.csv", s.name));
+            runs.push((s, rest_time, csv, true));
+        }
+    }
+    runs
+}
+
 /// Writes the report from the CSVs of a `paper` run.
 pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
     let results = SCENARIOS
@@ -267,6 +299,15 @@ pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
                 let [(models, _), (held, _)] = hunt_crossley_csvs(o);
                 (models.exists() && held.exists()).then_some(HuntCrossleyRuns { models, held })
             },
+            rest_time: rest_time_runs(o)
+                .into_iter()
+                .filter(|(_, _, csv, _)| csv.exists())
+                .map(|(scenario, rest_time, csv, _)| RestTimeRun {
+                    scenario,
+                    rest_time,
+                    csv,
+                })
+                .collect(),
             references: &paper::References,
         },
     )

@@ -274,6 +274,34 @@ pub fn hunt_crossley() -> Assignment {
     }
 }
 
+/// How much shorter than the scenario's own `robot.contact.restTime` the resting-contact
+/// study runs the variable scenarios again (MODEL.md §7: each statistic converged in it).
+pub const REST_TIME_DIVISORS: [f64; 2] = [10.0, 100.0];
+
+/// The variable runs' `robot.contact.restTime` (s): the one `overrides` set, else the
+/// robot's default.
+pub fn rest_time(overrides: &[Assignment]) -> f64 {
+    overrides
+        .iter()
+        .rev()
+        .filter(|a| a.component == "robot" && a.variable == "contact.restTime")
+        .find_map(|a| match &a.value {
+            ParamValue::Typed(Value::Real(x)) => Some(*x),
+            ParamValue::Text(t) => t.trim().parse().ok(),
+            ParamValue::Typed(_) => None,
+        })
+        .unwrap_or(fmu_robot::DEFAULT_REST_TIME)
+}
+
+/// The override that sets the robot's `contact.restTime` to `seconds`.
+pub fn rest_time_override(seconds: f64) -> Assignment {
+    Assignment {
+        component: "robot".to_owned(),
+        variable: "contact.restTime".to_owned(),
+        value: ParamValue::Typed(Value::Real(seconds)),
+    }
+}
+
 /// The report's converged references, run in process by [`crate::reference`] (the report
 /// crate runs nothing itself: it cannot depend on the master).
 pub struct References;

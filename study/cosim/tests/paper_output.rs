@@ -50,9 +50,34 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
         "Communication step",
         "The converged answer",
         "A Hunt–Crossley wall at 1 ms",
+        "The resting contact, the converged answer",
     ] {
         assert!(report.contains(title), "report lacks {title}");
     }
+    // The resting contact's study: each variable scenario again at a tenth and a
+    // hundredth of its `contact.restTime`, the rigid tool's statistics converged in it
+    // (MODEL.md §7), and the sentence the onset counts contradict gone.
+    for s in SCENARIOS
+        .iter()
+        .filter(|s| s.family == contact_system::Family::Variable)
+    {
+        for rest_time in ["1e-5", "1e-6"] {
+            let csv = results
+                .join("rest-time")
+                .join(format!("{}-{rest_time}.csv", s.name));
+            assert!(csv.is_file(), "no {}", csv.display());
+            assert!(
+                report.contains(&format!("| {} | {rest_time} |", s.name)),
+                "the study's table lacks {} at {rest_time} s",
+                s.name
+            );
+        }
+    }
+    assert!(
+        report.contains("variable-rigid: 72 of 72 statistics agree between 1e-5 s and 1e-6 s"),
+        "the rigid tool's resting contact is not converged in contact.restTime"
+    );
+    assert!(!report.contains("convergent series"));
     // MODEL.md §8's halving rule from 1 ms to 0.5 ms: every statistic of every fixed and
     // variable run agrees (a knife-edge extreme left out is named, and counts as agreeing
     // only when its event agrees).

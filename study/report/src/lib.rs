@@ -32,6 +32,7 @@ mod figures;
 mod markdown;
 pub(crate) mod metrics;
 mod paper;
+mod rest_time;
 pub mod robustness;
 pub(crate) mod stats;
 mod step_study;
@@ -78,6 +79,15 @@ pub struct ScenarioResult {
     pub halved_csv: Option<PathBuf>,
 }
 
+/// A variable scenario's run at one `robot.contact.restTime` (the resting contact's
+/// regularization, MODEL.md §7); the study includes the scenario's own run.
+pub struct RestTimeRun {
+    pub scenario: &'static Scenario,
+    /// The run's `robot.contact.restTime` (s).
+    pub rest_time: f64,
+    pub csv: PathBuf,
+}
+
 /// What the report is made from.
 pub struct ReportInputs<'a> {
     /// Output interval of the CSVs (s).
@@ -87,6 +97,8 @@ pub struct ReportInputs<'a> {
     pub wall_seconds: f64,
     /// fixed-rigid with a Hunt–Crossley wall, with the interface models and held.
     pub hunt_crossley: Option<HuntCrossleyRuns>,
+    /// The variable scenarios at several `contact.restTime` values (none: no study).
+    pub rest_time: Vec<RestTimeRun>,
     /// Runs the converged references.
     pub references: &'a dyn ReferenceRunner,
 }
@@ -315,7 +327,15 @@ pub fn write_report(out_dir: &Path, inputs: &ReportInputs) -> Result<Vec<PathBuf
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
-    let text = markdown::report(inputs, &runs, &references, &figure_list, out_dir);
+    let rest_times = rest_time::load(&inputs.rest_time)?;
+    let text = markdown::report(
+        inputs,
+        &runs,
+        &references,
+        &rest_times,
+        &figure_list,
+        out_dir,
+    );
     let path = out_dir.join("report.md");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     written.insert(0, path);

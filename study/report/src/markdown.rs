@@ -7,6 +7,7 @@ use super::discussion::discussion;
 use super::facts::{SETTLE_TOLERANCE, approach_speed_bound, setting};
 use super::metrics::{ARM_NAMES, ForceSource, Quantity, rows};
 use super::paper::{self, PaperTable};
+use super::rest_time;
 use super::stats::{STAT_NAMES, Stats, fmt_percent, fmt_value, percent_change, relative_change};
 use super::step_study;
 use super::{FamilyData, Loaded, ReportInputs, Runs, family_slug, family_title};
@@ -24,6 +25,7 @@ pub(crate) fn report(
     inputs: &ReportInputs,
     runs: &Runs,
     references: &References,
+    rest_times: &[rest_time::Loaded],
     figures: &FigureList,
     out_dir: &Path,
 ) -> String {
@@ -45,7 +47,7 @@ pub(crate) fn report(
     runs_section(o, inputs, loaded, out_dir);
     signals_section(o);
     for family in [Family::Fixed, Family::Variable] {
-        family_section(o, &runs.family(family), figures);
+        family_section(o, &runs.family(family), figures, rest_times);
     }
     table_xiii_section(o, runs);
     published_gains_section(o, &runs.family(Family::VariablePublishedGains), figures);
@@ -440,7 +442,13 @@ pub(super) fn v4(s: Option<Stats>, f: impl Fn(&Stats) -> f64) -> String {
         .unwrap_or_else(|| "—".to_owned())
 }
 
-fn family_section(o: &mut String, fd: &FamilyData, figures: &FigureList) {
+/// One family's tables; the variable family's with the resting-contact study beside them.
+fn family_section(
+    o: &mut String,
+    fd: &FamilyData,
+    figures: &FigureList,
+    rest_times: &[rest_time::Loaded],
+) {
     let family = fd.family;
     let numbers: Vec<&str> = Quantity::ALL
         .iter()
@@ -473,6 +481,9 @@ fn family_section(o: &mut String, fd: &FamilyData, figures: &FigureList) {
          drives ẋ towards k_NP f_D / (k_NV K̂_env) = {bound:.4} m/s: that is the approach \
          speed bound in the table above.\n"
     );
+    if family == Family::Variable {
+        rest_time::section(o, rest_times);
+    }
     figure(o, fd, figures, "xy-path");
     for q in Quantity::ALL {
         let p = paper::table(family, q);

@@ -171,11 +171,13 @@ fn family_note(o: &mut String, family: Family, runs: &[(&Loaded, &Run, Vec<Compa
                 o,
                 "Here the gated disturbance (B = 50 N, more than f_D = 10 N) pushes the tip \
                  out of the wall whenever it penetrates, and the tip bounces (onsets/lift-offs \
-                 at h: {}; at h/2: {}). The bounces of each approach shrink without end, \
-                 their durations a convergent series; the robot ends the series once a \
-                 bounce lasts less than `contact.restTime`, and the tip then rests at δ = 0, \
-                 the wall carrying just the force the controller presses with, until that \
-                 force would pull (Filippov's sliding solution; README, resting contact). \
+                 at h: {}; at h/2: {}). The bounces of each approach shrink without a \
+                 lower bound and die out exponentially in time; the robot ends them once a \
+                 bounce would last less than `contact.restTime`, and the tip then rests at \
+                 δ = 0, the wall carrying just the force the controller presses with, until \
+                 that force would pull (Filippov's sliding solution, the converged answer: \
+                 see the resting contact beside Tables IX–XII, where that regularization is \
+                 shown converged). \
                  Every onset and lift-off is located inside the robot's steps, so these runs \
                  meet the rule as the fixed ones do.\n",
                 onsets(false),

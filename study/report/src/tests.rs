@@ -91,6 +91,7 @@ fn write_report_refuses_a_clash_before_reading_any_csv() {
         ],
         wall_seconds: 0.0,
         hunt_crossley: None,
+        rest_time: Vec::new(),
         references: &NoReferences,
     };
     let out = dir.path().join("out");
@@ -114,6 +115,7 @@ fn a_bad_csv_is_an_error_naming_it() {
         }],
         wall_seconds: 0.0,
         hunt_crossley: None,
+        rest_time: Vec::new(),
         references: &NoReferences,
     };
     let e = write_report(&dir.path().join("out"), &inputs).unwrap_err();

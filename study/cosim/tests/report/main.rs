@@ -47,6 +47,7 @@ fn synthetic_inputs(
         results,
         wall_seconds: 1.0,
         hunt_crossley: None,
+        rest_time: Vec::new(),
         references: &References,
     }
 }
@@ -222,6 +223,7 @@ fn missing_runs_and_half_steps_are_reported_not_fatal() {
         }],
         wall_seconds: 0.1,
         hunt_crossley: None,
+        rest_time: Vec::new(),
         references: &References,
     };
     let written = write_report(&dir.path().join("out"), &inputs).unwrap();
