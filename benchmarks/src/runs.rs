@@ -77,6 +77,7 @@ pub(crate) fn cosim_run_ssp(
             fmus: Vec::new(),
             leave_out: cosim::paper::interface_model_inputs(),
             loops: cosim_engine::loops::Loops::Refuse,
+            ..SspOptions::default()
         },
     )
     .map_err(|e| e.0)?;

@@ -6,6 +6,7 @@ use cosim::commands::{self, Options};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::{Event, StepControl};
 use cosim_engine::check::Tolerance;
+use cosim_engine::fmu::{Loading, LogCategories};
 use cosim_engine::loops::{LoopSettings, Loops};
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -61,6 +62,10 @@ enum Command {
         step_control: StepControlArgs,
         #[command(flatten)]
         loops: LoopArgs,
+        // Boxed: the run's options are the largest variant by far (clippy's
+        // large_enum_variant), and this one is read once.
+        #[command(flatten)]
+        loading: Box<LoadingArgs>,
         #[command(flatten)]
         quiet: Quiet,
     },
@@ -228,6 +233,19 @@ enum Record {
     All,
 }
 
+/// How `cosim run` loads the FMUs.
+#[derive(Args)]
+struct LoadingArgs {
+    /// Turn on the FMUs' logging and print their messages of these categories (a
+    /// comma-separated list, or all), each with the instance name
+    #[arg(long, value_name = "CATEGORIES|all", value_parser = log_categories)]
+    log: Option<LogCategories>,
+    /// The Python interpreter whose shared library a PythonFMU FMU is given (its
+    /// binary leaves the Py* symbols undefined) (default: python3 on the PATH)
+    #[arg(long, value_name = "PYTHON", env = "COSIM_PYTHON")]
+    python: Option<PathBuf>,
+}
+
 #[derive(Args)]
 struct ScenarioArg {
     /// A scenario of the paper's system (`cosim list`): its parameter set and stop time
@@ -328,26 +346,29 @@ enum LoopPolicy {
 #[derive(Args)]
 struct LoopArgs {
     /// What to do with an algebraic loop (outputs that depend directly on each other's
-    /// inputs around a cycle of connections) (default: refuse)
+    /// inputs around a cycle of connections, declared or implied by outputs that declare
+    /// no `dependencies`) (default: solve, with a warning naming each loop)
     #[arg(long, value_name = "POLICY", value_enum)]
     loops: Option<LoopPolicy>,
     /// A loop is settled when every connection's |output − input| ≤ TOL · (1 + |input|)
     /// (default: 1e-10)
-    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true, requires = "loops")]
+    #[arg(long, value_name = "TOL", value_parser = positive, allow_hyphen_values = true)]
     loop_tolerance: Option<f64>,
     /// Iterations per loop and communication point before the run stops (default: 50)
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "loops")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     loop_iterations: Option<u32>,
 }
 
 impl LoopArgs {
     fn loops(self) -> Result<Loops, MasterError> {
-        match self.loops.unwrap_or(LoopPolicy::Refuse) {
+        match self.loops.unwrap_or(LoopPolicy::Solve) {
             LoopPolicy::Refuse
                 if self.loop_tolerance.is_some() || self.loop_iterations.is_some() =>
             {
                 Err(MasterError(
-                    "--loop-tolerance and --loop-iterations need --loops solve".to_owned(),
+                    "--loop-tolerance and --loop-iterations are for solved loops, and \
+                     --loops refuse refuses them"
+                        .to_owned(),
                 ))
             }
             LoopPolicy::Refuse => Ok(Loops::Refuse),
@@ -415,6 +436,10 @@ fn assignment(text: &str) -> Result<Assignment, String> {
 
 fn fmu_override(text: &str) -> Result<(String, PathBuf), String> {
     cosim_engine::ssp::load::parse_fmu_override(text).map_err(|e| e.0)
+}
+
+fn log_categories(text: &str) -> Result<LogCategories, String> {
+    LogCategories::parse(text).map_err(|e| e.0)
 }
 
 fn event(text: &str) -> Result<Event, String> {
@@ -506,6 +531,7 @@ fn main() -> ExitCode {
             output,
             step_control,
             loops,
+            loading,
             quiet,
         } => loops.loops().and_then(|loops| {
             commands::run(&Options {
@@ -522,6 +548,10 @@ fn main() -> ExitCode {
                 quiet: quiet.quiet,
                 step_control: step_control.control(),
                 loops,
+                loading: Loading {
+                    log: loading.log,
+                    python: loading.python,
+                },
                 ..o.system(system).timing(timing).output(output)
             })
         }),

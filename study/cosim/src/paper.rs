@@ -191,10 +191,12 @@ fn run_job_in(
                 interface_model_inputs()
             },
             loops: cosim_engine::loops::Loops::Refuse,
+            ..SspOptions::default()
         },
     )?;
     assignments.extend(job.overrides.iter().cloned());
-    let mut csv = CsvFile::new(&job.csv);
+    // The paper's results keep the form they were published in: every number a Real.
+    let mut csv = CsvFile::all_reals(&job.csv);
     let mut progress = job.progress.then(|| Progress::new(bar(&label(job), group)));
     let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
     if let Some(p) = progress.as_mut() {

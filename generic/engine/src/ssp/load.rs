@@ -3,11 +3,12 @@
 
 use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
-use crate::fmu::{Fmu, Kind};
+use crate::fmu::{AnyType, Fmu, Kind, Loading};
 use crate::loops::Loops;
 use crate::system::System;
 use crate::system::{Assignment, Connection, ParamValue, SystemSpec};
 use fmi_rs::model_description::fmi2::Causality;
+use fmi_values::AnyValue;
 use fmu_archive::{Archive, Limits};
 use ssp_format::ssd::ConnectorType;
 use ssp_format::ssv::ParameterSet;
@@ -46,6 +47,8 @@ pub struct SspOptions {
     pub leave_out: Vec<(String, String)>,
     /// What to do with an algebraic loop.
     pub loops: Loops,
+    /// How its FMUs are loaded.
+    pub loading: Loading,
 }
 
 impl Default for SspOptions {
@@ -54,7 +57,8 @@ impl Default for SspOptions {
             parameter_set: ParameterSetChoice::Bound,
             fmus: Vec::new(),
             leave_out: Vec::new(),
-            loops: Loops::Refuse,
+            loops: Loops::default(),
+            loading: Loading::default(),
         }
     }
 }
@@ -65,6 +69,8 @@ pub struct LoadedSsp {
     /// Component bindings first, then the system's (a higher level overrides a lower).
     pub assignments: Vec<Assignment>,
     pub ssp: Ssp,
+    /// What the user should know: each parameter a set names twice.
+    pub warnings: Vec<String>,
 }
 
 /// `--fmu COMPONENT=FILE.fmu` as written.
@@ -135,23 +141,26 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
                     || (c.to.0 == component && c.to.1 == connector)
             })
     };
-    let system = System::load_with(
+    let system = System::load_as(
         &SystemSpec {
             components,
             connections: connections.clone(),
         },
         options.loops,
+        &options.loading,
     )
     .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     check_connectors(&ssp, &system.fmus, &unused)
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let mut assignments = Vec::new();
+    let mut warnings = Vec::new();
     for (c, sets) in ssp.components.iter().zip(&ssp.component_bindings) {
         for set in sets {
+            warnings.extend(repeated(set));
             assignments.extend(set.parameters.iter().map(|p| Assignment {
                 component: c.name.clone(),
                 variable: p.name.clone(),
-                value: ParamValue::Typed(p.value),
+                value: param_value(&p.value),
             }));
         }
     }
@@ -161,6 +170,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
         ParameterSetChoice::File(file) => vec![read_set_from_disk(file)?],
     };
     for set in &system_sets {
+        warnings.extend(repeated(set));
         for p in &set.parameters {
             let component = ssp
                 .components
@@ -183,7 +193,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
             assignments.push(Assignment {
                 component: component.name.clone(),
                 variable: p.name[component.name.len() + 1..].to_owned(),
-                value: ParamValue::Typed(p.value),
+                value: param_value(&p.value),
             });
         }
     }
@@ -193,6 +203,7 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
         system,
         assignments,
         ssp,
+        warnings,
     })
 }
 
@@ -245,13 +256,13 @@ fn check_connectors(
             let fits = matches!(
                 (k.connector_type, v.kind),
                 (None, _)
-                    | (Some(ConnectorType::Real), Some(Kind::Real))
+                    | (Some(ConnectorType::Real), AnyType::Scalar(Kind::Real))
                     | (
                         Some(ConnectorType::Integer | ConnectorType::Enumeration),
-                        Some(Kind::Integer)
+                        AnyType::Scalar(Kind::Integer)
                     )
-                    | (Some(ConnectorType::Boolean), Some(Kind::Boolean))
-                    | (Some(ConnectorType::String), None)
+                    | (Some(ConnectorType::Boolean), AnyType::Scalar(Kind::Boolean))
+                    | (Some(ConnectorType::String), AnyType::String)
             );
             if !fits {
                 return Err(MasterError(format!(
@@ -260,7 +271,7 @@ fn check_connectors(
                     k.name,
                     c.name,
                     k.connector_type.expect("a type"),
-                    v.kind.map_or("String", |k| k.as_str())
+                    v.kind.as_str()
                 )));
             }
         }
@@ -275,18 +286,21 @@ pub struct LoadedFmu {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
+    /// The DefaultExperiment's tolerance, for `fmi2SetupExperiment`.
+    pub tolerance: Option<f64>,
 }
 
-pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
+pub fn load_fmu(path: &Path, loops: Loops, loading: &Loading) -> Result<LoadedFmu, MasterError> {
     let name = path
         .file_stem()
         .map_or("fmu".to_owned(), |s| s.to_string_lossy().into_owned());
-    let system = System::load_with(
+    let system = System::load_as(
         &SystemSpec {
             components: vec![(name, path.to_path_buf())],
             connections: Vec::new(),
         },
         loops,
+        loading,
     )?;
     let experiment = system.fmus[0].model_description.defaultExperiment.as_ref();
     let read = |what: &str, text: Option<&String>| {
@@ -304,18 +318,50 @@ pub fn load_fmu(path: &Path, loops: Loops) -> Result<LoadedFmu, MasterError> {
         })
         .transpose()
     };
-    let (start_time, stop_time, step_size) = match experiment {
+    let (start_time, stop_time, step_size, tolerance) = match experiment {
         Some(e) => (
             read("startTime", e.startTime.as_ref())?,
             read("stopTime", e.stopTime.as_ref())?,
             read("stepSize", e.stepSize.as_ref())?,
+            read("tolerance", e.tolerance.as_ref())?,
         ),
-        None => (None, None, None),
+        None => (None, None, None, None),
     };
     Ok(LoadedFmu {
         system,
         start_time,
         stop_time,
         step_size,
+        tolerance,
     })
+}
+
+/// A warning for each parameter `set` names twice, with both places (the later value is
+/// the one set, the assignments being made in order).
+fn repeated(set: &ParameterSet) -> Vec<String> {
+    set.repeated()
+        .into_iter()
+        .map(|(first, later)| {
+            format!(
+                "parameter '{}' of set '{}' is given twice, at {} and at {}: the later \
+                 value ({}) is the one set",
+                later.name,
+                set.name,
+                first.at,
+                later.at,
+                match &later.value {
+                    AnyValue::Scalar(v) => format!("{v:?}"),
+                    AnyValue::String(s) => format!("{s:?}"),
+                }
+            )
+        })
+        .collect()
+}
+
+/// A parameter set's value as an assignment's.
+fn param_value(value: &AnyValue) -> ParamValue {
+    match value {
+        AnyValue::Scalar(v) => ParamValue::Typed(*v),
+        AnyValue::String(text) => ParamValue::String(text.clone()),
+    }
 }

@@ -9,16 +9,19 @@ mod plan;
 mod recorded;
 mod spec;
 mod states;
+mod stepping;
 mod wiring;
 
 pub use assignment::{Assignment, ParamValue, apply, convert};
-pub use recorded::Recording;
+pub use recorded::{Column, Columns, Recording};
 pub use spec::{Affine, Connection, SystemSpec};
 pub(crate) use states::States;
+pub(crate) use stepping::StepOutcome;
+pub use stepping::Termination;
 
 use crate::MasterError;
 use crate::call::check;
-use crate::fmu::Fmu;
+use crate::fmu::{Fmu, Loading};
 use crate::loops::Loops;
 use plan::Plan;
 use recorded::Recorder;
@@ -28,6 +31,10 @@ pub struct System {
     pub fmus: Vec<Fmu>,
     plan: Plan,
     recorder: Recorder,
+    /// The tolerance every FMU is given in `fmi2SetupExperiment` (None: undefined).
+    tolerance: Option<f64>,
+    /// What the user should know of how the system was loaded (a loop solved).
+    warnings: Vec<String>,
 }
 
 impl System {
@@ -39,6 +46,16 @@ impl System {
 
     /// [`System::load`], with algebraic loops refused or solved as `loops` says.
     pub fn load_with(spec: &SystemSpec, loops: Loops) -> Result<System, MasterError> {
+        Self::load_as(spec, loops, &Loading::default())
+    }
+
+    /// [`System::load_with`], every FMU loaded as `loading` says (its logging, the
+    /// Python runtime a PythonFMU binary is given).
+    pub fn load_as(
+        spec: &SystemSpec,
+        loops: Loops,
+        loading: &Loading,
+    ) -> Result<System, MasterError> {
         let mut fmus = Vec::new();
         for (name, path) in &spec.components {
             if fmus.iter().any(|f: &Fmu| &f.name == name) {
@@ -46,7 +63,7 @@ impl System {
                     "component name '{name}' is used twice"
                 )));
             }
-            let fmu = Fmu::load(name, path)?;
+            let fmu = Fmu::load_as(name, path, loading)?;
             // An FMU that may be instantiated once per process cannot be a component twice.
             let once = fmu
                 .model_description
@@ -65,12 +82,14 @@ impl System {
             fmus.push(fmu);
         }
         let (links, wires) = wiring::wire(&fmus, &spec.connections)?;
-        let plan = Plan::new(&fmus, &links, &wires, loops)?;
+        let (plan, warnings) = Plan::new(&fmus, &links, &wires, loops)?;
         let recorder = Recorder::new(&fmus, Recording::Outputs);
         Ok(System {
             fmus,
             plan,
             recorder,
+            tolerance: None,
+            warnings,
         })
     }
 
@@ -79,9 +98,21 @@ impl System {
         self.recorder = Recorder::new(&self.fmus, which);
     }
 
+    /// What the user should know of how the system was loaded: each algebraic loop
+    /// solved, with its connections and where its feedthrough comes from.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The relative tolerance handed to every FMU in `fmi2SetupExperiment` from the next
+    /// run on (a file's DefaultExperiment tolerance; None leaves it undefined).
+    pub fn set_tolerance(&mut self, tolerance: Option<f64>) {
+        self.tolerance = tolerance;
+    }
+
     /// "<component>.<variable>" of every recorded column, in the order of a row.
     pub fn headers(&self) -> &[String] {
-        &self.recorder.columns
+        &self.recorder.headers
     }
 
     /// Brings every FMU back to its state after instantiation (`fmi2Reset`), so the same
@@ -107,7 +138,7 @@ impl System {
                 "fmi2SetupExperiment",
                 start_time,
                 fmu.instance
-                    .setupExperiment(None, start_time, Some(stop_time)),
+                    .setupExperiment(self.tolerance, start_time, Some(stop_time)),
             )?;
         }
         apply(&self.fmus, assignments)?;
@@ -142,13 +173,18 @@ impl System {
         self.recorder.read(&self.fmus, time, row)
     }
 
-    /// Steps every FMU from `time` by `h` with its inputs as they are; any status but
-    /// OK or Warning fails the run (no step is taken back).
-    pub(crate) fn step(&self, time: f64, h: f64) -> Result<(), MasterError> {
-        for fmu in &self.fmus {
-            check(fmu, "fmi2DoStep", time, fmu.instance.doStep(time, h, 1))?;
-        }
-        Ok(())
+    /// Reads the recorded String columns at `time` into `texts`, one per column.
+    pub(crate) fn record_strings(
+        &mut self,
+        time: f64,
+        texts: &mut [String],
+    ) -> Result<(), MasterError> {
+        self.recorder.read_strings(&self.fmus, time, texts)
+    }
+
+    /// Every recorded column with its type, and the String columns.
+    pub fn columns(&self) -> &Columns {
+        &self.recorder.columns
     }
 
     /// Ends the run of every FMU at `time` (`fmi2Terminate`).
