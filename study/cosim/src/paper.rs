@@ -290,7 +290,7 @@ pub fn rest_time(overrides: &[Assignment]) -> f64 {
         .find_map(|a| match &a.value {
             ParamValue::Typed(Value::Real(x)) => Some(*x),
             ParamValue::Text(t) => t.trim().parse().ok(),
-            ParamValue::Typed(_) => None,
+            ParamValue::Typed(_) | ParamValue::String(_) => None,
         })
         .unwrap_or(fmu_robot::DEFAULT_REST_TIME)
 }

@@ -22,12 +22,20 @@ fn set_times(dir: &std::path::Path, time: SystemTime) {
 #[test]
 fn packaged_fmus_are_stale_by_their_sources_not_by_the_running_program() {
     let dir = tempfile::tempdir().unwrap();
-    assert!(fmus_stale(dir.path()).unwrap(), "an empty folder has no FMUs");
+    assert!(
+        fmus_stale(dir.path()).unwrap(),
+        "an empty folder has no FMUs"
+    );
     ensure_fmus(dir.path(), "cosim").unwrap();
     assert!(!fmus_stale(dir.path()).unwrap(), "just packaged");
 
     // Older than this test binary, which was built after every source it is made of.
-    let program = std::env::current_exe().unwrap().metadata().unwrap().modified().unwrap();
+    let program = std::env::current_exe()
+        .unwrap()
+        .metadata()
+        .unwrap()
+        .modified()
+        .unwrap();
     set_times(dir.path(), program - Duration::from_millis(1));
     assert!(
         !fmus_stale(dir.path()).unwrap(),
@@ -35,5 +43,8 @@ fn packaged_fmus_are_stale_by_their_sources_not_by_the_running_program() {
     );
 
     set_times(dir.path(), SystemTime::UNIX_EPOCH + Duration::from_secs(1));
-    assert!(fmus_stale(dir.path()).unwrap(), "FMUs older than their sources are stale");
+    assert!(
+        fmus_stale(dir.path()).unwrap(),
+        "FMUs older than their sources are stale"
+    );
 }
