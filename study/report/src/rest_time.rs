@@ -8,6 +8,7 @@ use super::data::{Col, Run};
 use super::metrics::{ForceSource, Quantity, Row, arm_rows};
 use super::paper;
 use super::stats::Stats;
+use super::step_study;
 use super::{RestTimeRun, arm_of};
 use contact_system::{Family, Scenario};
 use std::fmt::Write;
@@ -128,19 +129,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded]) {
             continue;
         };
         let agree = comparisons.iter().filter(|c| c.agrees()).count();
-        let largest = comparisons
-            .iter()
-            .filter(|c| c.left_out.is_none())
-            .max_by(|a, b| a.share_of_allowed().total_cmp(&b.share_of_allowed()))
-            .map(|c| {
-                format!(
-                    "{} {}, {:.0} % of the allowed difference",
-                    c.label,
-                    c.stat_name().to_lowercase(),
-                    100.0 * c.share_of_allowed()
-                )
-            })
-            .unwrap_or_else(|| "—".to_owned());
+        let largest = step_study::closest_to_limit(&comparisons);
         let moved = comparisons.len() - agree;
         let std_of = |r: &Loaded| fx_std(&r.run);
         let (before, after) = (std_of(runs[runs.len() - 2]), std_of(runs[runs.len() - 1]));
