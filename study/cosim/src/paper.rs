@@ -332,3 +332,28 @@ impl ReferenceRunner for References {
         crate::reference::SETTINGS.tolerance
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rest_time_is_the_last_one_set_else_the_robots_default() {
+        assert_eq!(rest_time(&[]), fmu_robot::DEFAULT_REST_TIME);
+        let text = |component: &str, value: &str| Assignment {
+            component: component.to_owned(),
+            variable: "contact.restTime".to_owned(),
+            value: ParamValue::Text(value.to_owned()),
+        };
+        assert_eq!(rest_time(&[text("robot", "2e-5")]), 2e-5);
+        assert_eq!(
+            rest_time(&[text("robot", "2e-5"), rest_time_override(3e-6)]),
+            3e-6
+        );
+        // Another component's variable of that name is not the robot's.
+        assert_eq!(
+            rest_time(&[text("controller", "2e-5")]),
+            fmu_robot::DEFAULT_REST_TIME
+        );
+    }
+}
