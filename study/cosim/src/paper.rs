@@ -276,6 +276,34 @@ pub fn hunt_crossley() -> Assignment {
     }
 }
 
+/// How much shorter than the scenario's own `robot.contact.restTime` the resting-contact
+/// study runs the variable scenarios again (MODEL.md §7: each statistic converged in it).
+pub const REST_TIME_DIVISORS: [f64; 2] = [10.0, 100.0];
+
+/// The variable runs' `robot.contact.restTime` (s): the one `overrides` set, else the
+/// robot's default.
+pub fn rest_time(overrides: &[Assignment]) -> f64 {
+    overrides
+        .iter()
+        .rev()
+        .filter(|a| a.component == "robot" && a.variable == "contact.restTime")
+        .find_map(|a| match &a.value {
+            ParamValue::Typed(Value::Real(x)) => Some(*x),
+            ParamValue::Text(t) => t.trim().parse().ok(),
+            ParamValue::Typed(_) | ParamValue::String(_) => None,
+        })
+        .unwrap_or(fmu_robot::DEFAULT_REST_TIME)
+}
+
+/// The override that sets the robot's `contact.restTime` to `seconds`.
+pub fn rest_time_override(seconds: f64) -> Assignment {
+    Assignment {
+        component: "robot".to_owned(),
+        variable: "contact.restTime".to_owned(),
+        value: ParamValue::Typed(Value::Real(seconds)),
+    }
+}
+
 /// The report's converged references, run in process by [`crate::reference`] (the report
 /// crate runs nothing itself: it cannot depend on the master).
 pub struct References;
@@ -302,5 +330,30 @@ impl ReferenceRunner for References {
 
     fn tolerance(&self) -> f64 {
         crate::reference::SETTINGS.tolerance
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rest_time_is_the_last_one_set_else_the_robots_default() {
+        assert_eq!(rest_time(&[]), fmu_robot::DEFAULT_REST_TIME);
+        let text = |component: &str, value: &str| Assignment {
+            component: component.to_owned(),
+            variable: "contact.restTime".to_owned(),
+            value: ParamValue::Text(value.to_owned()),
+        };
+        assert_eq!(rest_time(&[text("robot", "2e-5")]), 2e-5);
+        assert_eq!(
+            rest_time(&[text("robot", "2e-5"), rest_time_override(3e-6)]),
+            3e-6
+        );
+        // Another component's variable of that name is not the robot's.
+        assert_eq!(
+            rest_time(&[text("controller", "2e-5")]),
+            fmu_robot::DEFAULT_REST_TIME
+        );
     }
 }
