@@ -233,8 +233,8 @@ impl Model for Controller {
         model_identifier: "controller",
         model_name: "Hybrid force/position controller",
         description: "Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities.",
-        default_stop_time: 2.0,
-        default_step_size: 1e-3,
+        default_stop_time: fmu_interface::DEFAULT_STOP_TIME,
+        default_step_size: fmu_interface::DEFAULT_STEP_SIZE,
         can_interpolate_inputs: false,
         producer: fmi_export::producer_from_manifest!(),
     };

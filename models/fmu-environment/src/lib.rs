@@ -8,9 +8,6 @@ use fmi_export::{
 use fmu_interface::normal_law;
 use nalgebra::Vector2;
 
-/// The communication step the environment expects until it has taken one (s).
-const DEFAULT_STEP: f64 = 1e-3;
-
 fmi_export::declare_variables! {
     real {
         TIP_X = Variable::real("tip.x", Input, Continuous, 0.3649).unit("m")
@@ -60,7 +57,8 @@ fmi_export::declare_variables! {
         LAW_V_EPS = Variable::real(normal_law::V_EPS, Output, Continuous, 0.0).unit("m/s")
             .describe("Interface model: velocity scale of the friction law")
             .depends_on_nothing(),
-        LAW_HORIZON = Variable::real("law.horizon", Local, Continuous, DEFAULT_STEP).unit("s")
+        // Until the first step the horizon is the communication step the FMU declares.
+        LAW_HORIZON = Variable::real("law.horizon", Local, Continuous, fmu_interface::DEFAULT_STEP_SIZE).unit("s")
             .describe("The last communication step: how far ahead the free-space Hunt-Crossley chord looks"),
         WALL_X = Variable::real("wall.x", Parameter, Fixed, 0.5).unit("m")
             .describe("Position of the wall surface (the wall occupies x > wall.x)"),
@@ -128,8 +126,8 @@ impl Model for Environment {
         model_identifier: "environment",
         model_name: "Contact environment",
         description: "A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction.",
-        default_stop_time: 2.0,
-        default_step_size: DEFAULT_STEP,
+        default_stop_time: fmu_interface::DEFAULT_STOP_TIME,
+        default_step_size: fmu_interface::DEFAULT_STEP_SIZE,
         can_interpolate_inputs: false,
         producer: fmi_export::producer_from_manifest!(),
     };
@@ -163,7 +161,7 @@ impl Model for Environment {
     }
 
     fn start(&mut self, v: &mut Values, _time: f64) {
-        v[LAW_HORIZON] = DEFAULT_STEP;
+        v[LAW_HORIZON] = fmu_interface::DEFAULT_STEP_SIZE;
     }
 
     fn update_outputs(&mut self, v: &mut Values, time: f64, _log: &mut Log) {

@@ -16,3 +16,10 @@ pub mod normal_law;
 pub mod torque_model;
 
 pub use names::{concat, declared_names};
+
+/// The stop time every FMU's DefaultExperiment declares (s): the fixed scenarios' 2 s.
+pub const DEFAULT_STOP_TIME: f64 = 2.0;
+
+/// The communication step every FMU's DefaultExperiment declares (s), the study's step:
+/// the interface models make 1 ms enough (docs/model.md §11).
+pub const DEFAULT_STEP_SIZE: f64 = 1e-3;

@@ -430,8 +430,8 @@ impl Model for Robot {
         model_identifier: "robot",
         model_name: "Two-link robot arm with passive compliant tool",
         description: "A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force.",
-        default_stop_time: 2.0,
-        default_step_size: 1e-3,
+        default_stop_time: fmu_interface::DEFAULT_STOP_TIME,
+        default_step_size: fmu_interface::DEFAULT_STEP_SIZE,
         can_interpolate_inputs: true,
         producer: fmi_export::producer_from_manifest!(),
     };

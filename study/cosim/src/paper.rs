@@ -20,8 +20,8 @@ use std::sync::Mutex;
 use std::time::SystemTime;
 
 pub use contact_system::COMMUNICATION_STEP as DEFAULT_STEP;
-/// Sampling of the result files and the statistics (MODEL.md §8).
-pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
+/// Sampling of the result files and the statistics.
+pub use contact_system::SAMPLE_INTERVAL as DEFAULT_OUTPUT_INTERVAL;
 
 fn modified(path: &Path) -> Option<SystemTime> {
     std::fs::metadata(path).and_then(|m| m.modified()).ok()

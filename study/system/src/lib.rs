@@ -111,4 +111,8 @@ const fn model(from: &'static str, signal: &'static str) -> Connection {
 /// models of MODEL.md §11 make the answer independent of it down to the statistics'
 /// tolerance (the report's step study halves it); with held inputs the fixed runs need
 /// steps of about 1e-6 s.
-pub const COMMUNICATION_STEP: f64 = 1e-3;
+pub const COMMUNICATION_STEP: f64 = fmu_interface::DEFAULT_STEP_SIZE;
+
+/// The grid the result files and the statistics are sampled on (s): docs/model.md §8's 1 ms,
+/// whatever the communication step (the step study halves the step, not the grid).
+pub const SAMPLE_INTERVAL: f64 = 1e-3;

@@ -18,8 +18,8 @@ use ssp_format::ssd::{
 use ssp_format::ssv::{Parameter, ParameterSet};
 use std::collections::BTreeSet;
 
-/// Spacing of the rows OMSimulator writes (s): the 1 ms grid of MODEL.md §8.
-const RESULT_INTERVAL: f64 = 1e-3;
+/// Spacing of the rows OMSimulator writes (s): the grid of the statistics.
+const RESULT_INTERVAL: f64 = contact_system::SAMPLE_INTERVAL;
 
 /// The description OMSimulator gives its fixed-step master algorithm.
 const OMS_FIXED_STEP_DESCRIPTION: &str = "oms-ma";
