@@ -28,7 +28,7 @@ fn an_unsupported_child_is_named_with_its_line() {
 #[test]
 fn a_dtd_is_refused() {
     let e = parse("x.ssd", "<!DOCTYPE a [<!ENTITY e \"x\">]><a>&e;</a>").unwrap_err();
-    assert!(e.0.starts_with("x.ssd: not well-formed XML"), "{e}");
+    assert!(e.0.starts_with("x.ssd: line 1: has a DTD"), "{e}");
 }
 
 #[test]
@@ -36,6 +36,13 @@ fn a_document_past_the_bound_is_refused_unparsed() {
     let text = format!("<a>{}</a>", " ".repeat(MAX_DOCUMENT_BYTES as usize));
     let e = parse("big.ssv", &text).unwrap_err();
     assert!(e.0.contains("more than the"), "{e}");
+}
+
+#[test]
+fn a_document_of_too_many_elements_is_refused_before_its_tree_is_built() {
+    let text = format!("<a>{}</a>", "<b/>".repeat(xml_bounds::UNTRUSTED.elements as usize));
+    let e = parse("many.ssd", &text).unwrap_err();
+    assert!(e.0.starts_with("many.ssd: line 1: more than 500000 elements"), "{e}");
 }
 
 #[test]
