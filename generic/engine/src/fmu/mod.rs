@@ -1,10 +1,17 @@
-//! One FMU loaded through the fmi-rs importer: unzipped, its modelDescription parsed, its
-//! shared library instantiated for Co-Simulation, its log messages captured.
+//! One FMU loaded through the fmi-rs importer: unzipped, its modelDescription read as
+//! untrusted (`description`), its shared library found and checked before it is loaded
+//! (`binary`), instantiated for Co-Simulation, its log messages captured.
+
+pub mod binary;
+mod description;
+
+pub use description::MAX_MODEL_DESCRIPTION_BYTES;
 
 use crate::MasterError;
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2};
+use fmi_rs::sim::SimulationError;
 use fmi_rs::model_description::fmi2::{
     Causality, ModelDescription, ScalarVariable, Variability, VariableType,
 };
@@ -80,10 +87,6 @@ fn kind_of(v: &ScalarVariable) -> Option<Kind> {
     }
 }
 
-/// The largest modelDescription.xml the master parses: one of ten thousand variables is
-/// a few MB, and the whole file is held in memory while it is parsed.
-pub const MAX_MODEL_DESCRIPTION_BYTES: u64 = 64 << 20;
-
 /// FMI platform folder of the machine the master runs on.
 pub const PLATFORM: &str = fmi_rs::fmi2::PLATFORM;
 
@@ -106,33 +109,14 @@ impl Fmu {
         if !md_path.is_file() {
             return Err(fail("the archive has no modelDescription.xml".to_owned()));
         }
-        let md_bytes = std::fs::metadata(&md_path).map(|m| m.len()).unwrap_or(0);
-        if md_bytes > MAX_MODEL_DESCRIPTION_BYTES {
-            return Err(fail(format!(
-                "modelDescription.xml has {md_bytes} bytes, more than the {MAX_MODEL_DESCRIPTION_BYTES} the master reads"
-            )));
-        }
-        match fmi_rs::model_description::peek_fmi_version(&md_path) {
-            Ok(version) if version == "2.0" => {}
-            Ok(version) => {
-                return Err(fail(format!(
-                    "fmiVersion \"{version}\": the master runs FMI 2.0 Co-Simulation FMUs"
-                )));
-            }
-            Err(e) => return Err(fail(format!("invalid modelDescription.xml: {e}"))),
-        }
-        let model_description = ModelDescription::from_path(&md_path)
-            .map_err(|e| fail(format!("invalid modelDescription.xml: {e}")))?;
+        let model_description = description::read(&md_path).map_err(fail)?;
         let co_simulation = model_description
             .coSimulation
             .as_ref()
             .ok_or_else(|| fail("the FMU does not support Co-Simulation".to_owned()))?;
         let identifier = co_simulation.modelIdentifier.clone();
         let binaries = unzipped.path().join("binaries");
-        let binary = binaries
-            .join(PLATFORM)
-            .join(format!("{identifier}{}", fmi_rs::SHARED_LIBRARY_EXTENSION));
-        if !binary.is_file() {
+        let Some(binary) = binary::locate(unzipped.path(), &identifier).map_err(fail)? else {
             let available: Vec<String> = std::fs::read_dir(&binaries)
                 .map(|d| {
                     d.filter_map(|e| e.ok())
@@ -141,15 +125,16 @@ impl Fmu {
                 })
                 .unwrap_or_default();
             return Err(fail(format!(
-                "no binary for platform {PLATFORM} (binaries/{PLATFORM}/{identifier}{}); the FMU has: {}",
-                fmi_rs::SHARED_LIBRARY_EXTENSION,
+                "no binary for platform {PLATFORM} ({}); the FMU has: {}",
+                binary::relative_path(&identifier),
                 if available.is_empty() {
                     "none".to_owned()
                 } else {
                     available.join(", ")
                 }
             )));
-        }
+        };
+        binary::check_library(&binary).map_err(|e| fail(binary::cannot_load(&identifier, e)))?;
         let logger = Arc::new(CapturingLogger::default());
         let instance = FMU2::<CS>::new(
             unzipped.path(),
@@ -162,12 +147,7 @@ impl Fmu {
             logger.clone(),
             !co_simulation.canNotUseMemoryManagementFunctions,
         )
-        .map_err(|e| {
-            fail(format!(
-                "fmi2Instantiate failed ({e}); the FMU said: {}",
-                logger.messages().join(" | ")
-            ))
-        })?;
+        .map_err(|e| fail(load_failure(&identifier, &e, &logger.messages())))?;
         Ok(Fmu {
             name: name.to_owned(),
             path: path.to_path_buf(),
@@ -246,6 +226,29 @@ impl Fmu {
             .getRealStatus(&fmi2StatusKind::LastSuccessfulTime, &mut t)
             == fmi2Status::Ok)
             .then_some(t)
+    }
+}
+
+/// The message of a failed `FMU2::new`: the loader's own reason when the library or one
+/// of its functions could not be loaded, else the instantiation's failure with what the
+/// FMU logged.
+fn load_failure(identifier: &str, e: &SimulationError, messages: &[String]) -> String {
+    match e {
+        SimulationError::Library { .. } => binary::cannot_load(
+            identifier,
+            format!("the loader said: {}", binary::loader_reason(e)),
+        ),
+        SimulationError::Symbol { name, .. } => binary::cannot_load(
+            identifier,
+            format!(
+                "it does not export {name} (the loader said: {})",
+                binary::loader_reason(e)
+            ),
+        ),
+        _ => format!(
+            "fmi2Instantiate failed ({e}); the FMU said: {}",
+            messages.join(" | ")
+        ),
     }
 }
 
