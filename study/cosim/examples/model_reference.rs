@@ -105,7 +105,7 @@ fn main() {
                     w.row(table.time[k + 1], &outputs(&state, &u)).unwrap();
                 }
             }
-            w.flush().unwrap();
+            w.finish().unwrap();
         }
         "controller" => {
             let v = values::<controller::Controller>(settings);
@@ -168,7 +168,7 @@ fn main() {
                         .unwrap();
                 }
             }
-            w.flush().unwrap();
+            w.finish().unwrap();
         }
         other => panic!("unknown model {other}"),
     }

@@ -146,18 +146,15 @@ pub fn at_times(table: Table, times: &[f64]) -> Result<Table, String> {
 
 /// Writes `table` as a master's CSV.
 pub fn write(table: &Table, path: &Path) -> Result<(), MasterError> {
-    let mut w = CsvWriter::create(path, &table.headers)
-        .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+    let mut w = CsvWriter::create(path, &table.headers)?;
     let mut row = vec![0.0; table.headers.len()];
     for (i, &t) in table.time.iter().enumerate() {
         for (slot, column) in row.iter_mut().zip(&table.columns) {
             *slot = column[i];
         }
-        w.row(t, &row)
-            .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+        w.row(t, &row)?;
     }
-    w.flush()
-        .map_err(|e| MasterError(format!("{}: {e}", path.display())))
+    w.finish()
 }
 
 #[cfg(test)]

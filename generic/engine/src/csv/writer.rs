@@ -1,48 +1,61 @@
 //! Writing result files.
 
-use std::fs::File;
-use std::io::{self, BufWriter};
+use super::staged::Staged;
+use crate::MasterError;
 use std::path::Path;
 
-/// Writes rows as they come; flushed on drop so a failed run keeps what it had. The
-/// numbers are in their shortest form that reads back bit-identical.
+/// Writes rows as they come, to a temporary file beside the target (or to standard
+/// output for `-`), renamed onto it by [`CsvWriter::finish`]: a run that is dropped
+/// unfinished leaves nothing, two runs on one target leave one of them whole. The numbers
+/// are in their shortest form that reads back bit-identical.
 pub struct CsvWriter {
-    out: csv::Writer<BufWriter<File>>,
+    out: csv::Writer<Staged>,
     number: ryu::Buffer,
 }
 
 impl CsvWriter {
-    pub fn create(path: &Path, headers: &[String]) -> io::Result<CsvWriter> {
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)?;
-        }
-        let file = BufWriter::new(File::create(path)?);
+    pub fn create(path: &Path, headers: &[String]) -> Result<CsvWriter, MasterError> {
+        let staged = Staged::create(path)?;
         let mut out = csv::WriterBuilder::new()
             .quote_style(csv::QuoteStyle::Never)
-            .from_writer(file);
+            .buffer_capacity(1 << 16)
+            .from_writer(staged);
         // The header as the FMI cross-check has it: every name double-quoted.
         let quoted: Vec<String> = std::iter::once("time".to_owned())
             .chain(headers.iter().cloned())
             .map(|h| format!("\"{}\"", h.replace('"', "\"\"")))
             .collect();
-        out.write_record(&quoted).map_err(io::Error::other)?;
+        out.write_record(&quoted)
+            .map_err(|e| out.get_ref().error(e))?;
         Ok(CsvWriter {
             out,
             number: ryu::Buffer::new(),
         })
     }
 
-    pub fn row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+    pub fn row(&mut self, time: f64, values: &[f64]) -> Result<(), MasterError> {
         let CsvWriter { out, number } = self;
         for &v in std::iter::once(&time).chain(values) {
-            out.write_field(number.format(v))
-                .map_err(io::Error::other)?;
+            if let Err(e) = out.write_field(number.format(v)) {
+                return Err(out.get_ref().error(e));
+            }
         }
-        out.write_record(None::<&[u8]>).map_err(io::Error::other)
+        out.write_record(None::<&[u8]>)
+            .map_err(|e| out.get_ref().error(e))
     }
 
-    pub fn flush(&mut self) -> io::Result<()> {
-        self.out.flush()
+    /// The target as messages name it.
+    pub fn shown(&self) -> &str {
+        self.out.get_ref().shown()
+    }
+
+    /// Flushes every row and puts the file in place.
+    pub fn finish(self) -> Result<(), MasterError> {
+        let staged = self.out.into_inner().map_err(|e| {
+            let error = e.error().to_string();
+            e.into_inner().get_ref().error(error)
+        })?;
+        staged.commit()
     }
 }
 
@@ -56,22 +69,21 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.csv");
         let values = [0.1 + 0.2, -1.5e-12, 1e300, 0.0, 12345678.9];
-        {
-            let mut w = CsvWriter::create(
-                &path,
-                &[
-                    "robot.tip.x".into(),
-                    "a\"b".into(),
-                    "c".into(),
-                    "d".into(),
-                    "e".into(),
-                ],
-            )
-            .unwrap();
-            w.row(0.0, &values).unwrap();
-            w.row(1e-5, &values).unwrap();
-            w.flush().unwrap();
-        }
+        let mut w = CsvWriter::create(
+            &path,
+            &[
+                "robot.tip.x".into(),
+                "a\"b".into(),
+                "c".into(),
+                "d".into(),
+                "e".into(),
+            ],
+        )
+        .unwrap();
+        w.row(0.0, &values).unwrap();
+        w.row(1e-5, &values).unwrap();
+        assert!(!path.exists(), "the target appears only when finished");
+        w.finish().unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(
             text.starts_with("\"time\",\"robot.tip.x\",\"a\"\"b\",\"c\""),
@@ -82,5 +94,35 @@ mod tests {
         for (j, v) in values.iter().enumerate() {
             assert_eq!(table.columns[j][1].to_bits(), v.to_bits());
         }
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
+    }
+
+    #[test]
+    fn an_unfinished_file_leaves_the_target_as_it_was_and_nothing_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        std::fs::write(&path, "before").unwrap();
+        let mut w = CsvWriter::create(&path, &["x".into()]).unwrap();
+        w.row(0.0, &[1.0]).unwrap();
+        drop(w);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "before");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn two_writers_of_one_target_leave_one_of_them_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        let mut a = CsvWriter::create(&path, &["x".into()]).unwrap();
+        let mut b = CsvWriter::create(&path, &["x".into()]).unwrap();
+        for k in 0..10_000 {
+            a.row(k as f64, &[1.0]).unwrap();
+            b.row(k as f64, &[2.0]).unwrap();
+        }
+        a.finish().unwrap();
+        b.finish().unwrap();
+        let table = read(&path).unwrap();
+        assert_eq!(table.time.len(), 10_000);
+        assert!(table.columns[0].iter().all(|&x| x == 2.0));
     }
 }

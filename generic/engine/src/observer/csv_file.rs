@@ -5,8 +5,10 @@ use crate::MasterError;
 use crate::csv::CsvWriter;
 use std::path::{Path, PathBuf};
 
-/// Writes every row to `path` (its header once the run starts); a failed run keeps the
-/// rows written before the failure, and its message says where they are.
+/// Writes every row for `path` (its header once the run starts) to a temporary file
+/// beside it, renamed onto `path` when the run ends: completed, stopped, failed or
+/// interrupted, the file holds whole rows of one run; a failed run's message says where
+/// the rows before the failure are.
 pub struct CsvFile {
     path: PathBuf,
     writer: Option<CsvWriter>,
@@ -27,17 +29,13 @@ impl CsvFile {
 impl Observer for CsvFile {
     fn start(&mut self, columns: &[String], _start: f64, _stop: f64) -> Result<(), MasterError> {
         self.rows = 0;
-        self.writer = Some(
-            CsvWriter::create(&self.path, columns)
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display())))?,
-        );
+        self.writer = Some(CsvWriter::create(&self.path, columns)?);
         Ok(())
     }
 
     fn observe(&mut self, time: f64, row: &[f64]) -> Result<Flow, MasterError> {
         if let Some(w) = self.writer.as_mut() {
-            w.row(time, row)
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display())))?;
+            w.row(time, row)?;
             self.rows += 1;
         }
         Ok(Flow::Continue)
@@ -45,9 +43,7 @@ impl Observer for CsvFile {
 
     fn finish(&mut self) -> Result<(), MasterError> {
         match self.writer.take() {
-            Some(mut w) => w
-                .flush()
-                .map_err(|e| MasterError(format!("{}: {e}", self.path.display()))),
+            Some(w) => w.finish(),
             None => Ok(()),
         }
     }
@@ -56,7 +52,11 @@ impl Observer for CsvFile {
         Some(format!(
             "(the {} rows computed before the failure are in {})",
             self.rows,
-            self.path.display()
+            if self.path == Path::new(crate::csv::STDOUT) {
+                "standard output".to_owned()
+            } else {
+                self.path.display().to_string()
+            }
         ))
     }
 }

@@ -149,5 +149,5 @@ pub fn write_csv(scenario: &Scenario, stop: f64, h: f64, interval: f64, path: &P
             system.step_sample_and_hold(h);
         }
     }
-    csv.flush().unwrap();
+    csv.finish().unwrap();
 }
