@@ -6,7 +6,7 @@
 //! of parameter values. It knows nothing of any particular model.
 //!
 //! From the bottom up: [`fmu`] (one FMU loaded), [`order`] and [`loops`] (the settling
-//! order and the loop solver), [`system`] (the coupling of a loaded system), [`observer`]
+//! order and the loop solver), [`interrupt`] (a stop asked for by a signal), [`system`] (the coupling of a loaded system), [`observer`]
 //! and [`algorithm`] (who records a run and what runs it), [`ssp`] (a system read from an
 //! SSP), [`sweep`] and [`command`] (many runs, and the generic part of a front end's
 //! `run` and `sweep` commands).
@@ -17,6 +17,7 @@ pub mod check;
 pub mod command;
 pub mod csv;
 pub mod fmu;
+pub mod interrupt;
 pub mod loops;
 pub mod observer;
 pub mod order;

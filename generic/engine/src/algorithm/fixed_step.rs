@@ -3,7 +3,7 @@
 //! output instant (a whole number of steps apart).
 
 use super::feed::Feed;
-use super::options::{RunOptions, RunSummary, interval, positive};
+use super::options::{RunOptions, RunSummary};
 use crate::MasterError;
 use crate::observer::{Flow, Observer};
 use crate::system::{Assignment, System};
@@ -23,24 +23,10 @@ pub(crate) fn run(
         start_time,
         stop_time,
         step,
-        output_interval,
         ..
     } = *options;
-    positive("communication step", step)?;
-    interval(start_time, stop_time)?;
-    let steps = ((stop_time - start_time) / step).round();
-    if (steps * step - (stop_time - start_time)).abs() > 1e-9 * stop_time.abs().max(1.0) {
-        return Err(MasterError(format!(
-            "stop time {stop_time} is not a whole number of communication steps of {step} s"
-        )));
-    }
-    let every = (output_interval / step).round();
-    if !(every >= 1.0 && (every * step - output_interval).abs() <= 1e-9 * output_interval) {
-        return Err(MasterError(format!(
-            "output interval {output_interval} must be a whole multiple of the communication step {step}"
-        )));
-    }
-    let (steps, every) = (steps as u64, every as u64);
+    let (steps, every) = options.fixed_grid()?;
+    system.check_interrupt(start_time)?;
     system.initialize(assignments, start_time, stop_time)?;
     let mut feed = Feed::start(system, observers, start_time, stop_time)?;
     let mut taken = 0;
@@ -54,6 +40,7 @@ pub(crate) fn run(
             if k == steps {
                 break;
             }
+            system.check_interrupt(time)?;
             system.step(time, step)?;
             taken += 1;
         }

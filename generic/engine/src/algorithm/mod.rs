@@ -9,7 +9,7 @@ mod fixed_step;
 mod options;
 pub mod step_control;
 
-pub use options::{RunOptions, RunSummary};
+pub use options::{MAX_STEPS, RunOptions, RunSummary};
 
 use crate::MasterError;
 use crate::observer::Observer;

@@ -32,6 +32,47 @@ impl RunOptions {
     }
 }
 
+impl RunOptions {
+    /// What a fixed-step run of these options takes: its steps and the steps between two
+    /// output instants, or why it cannot run (a step or interval that is not a finite
+    /// positive number, more than [`MAX_STEPS`] steps, a stop that is not a whole number
+    /// of steps, an output interval that is not a multiple of the step).
+    pub(crate) fn fixed_grid(&self) -> Result<(u64, u64), MasterError> {
+        let RunOptions {
+            start_time,
+            stop_time,
+            step,
+            output_interval,
+            ..
+        } = *self;
+        positive("communication step", step)?;
+        interval(start_time, stop_time)?;
+        bounded("communication steps", step, start_time, stop_time)?;
+        let steps = ((stop_time - start_time) / step).round();
+        if (steps * step - (stop_time - start_time)).abs() > 1e-9 * stop_time.abs().max(1.0) {
+            return Err(MasterError(format!(
+                "stop time {stop_time} is not a whole number of communication steps of {step} s"
+            )));
+        }
+        let every = (output_interval / step).round();
+        if !(every >= 1.0 && (every * step - output_interval).abs() <= 1e-9 * output_interval) {
+            return Err(MasterError(format!(
+                "output interval {output_interval} must be a whole multiple of the communication step {step}"
+            )));
+        }
+        Ok((steps as u64, every as u64))
+    }
+
+    /// Checks what the options alone decide (the algorithm checks them again, and the
+    /// system's part, when it runs): what a sweep checks before its first run.
+    pub fn check(&self) -> Result<(), MasterError> {
+        match &self.step_control {
+            None => self.fixed_grid().map(drop),
+            Some(control) => super::step_control::check_options(self, control),
+        }
+    }
+}
+
 /// What a run did.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
@@ -55,6 +96,23 @@ pub struct RunSummary {
     pub do_steps: u64,
     /// Step ends placed on a zero crossing of the watched output (`--event`), in order.
     pub events: Vec<f64>,
+}
+
+/// The most communication steps (or, under step control, output rows) a run may take: a
+/// billion steps of even the cheapest system are hours of the master's time, so a run
+/// past it is a mistyped step (`1e-300`) or stop, refused before the FMUs start.
+pub const MAX_STEPS: f64 = 1e9;
+
+/// Refuses a run of more than [`MAX_STEPS`] `what` of `h` from `start` to `stop`.
+pub(crate) fn bounded(what: &str, h: f64, start: f64, stop: f64) -> Result<(), MasterError> {
+    let n = (stop - start) / h;
+    if n > MAX_STEPS {
+        return Err(MasterError(format!(
+            "{n:.3e} {what} of {h} s from t = {start} to {stop}: more than the {MAX_STEPS:e} a \
+             run may take (refused before the FMUs start; give a larger step or an earlier stop)"
+        )));
+    }
+    Ok(())
 }
 
 /// Refuses a quantity that is not a finite positive number, naming it.

@@ -6,6 +6,7 @@
 use crate::MasterError;
 use crate::algorithm::step_control::StepControl;
 use crate::algorithm::{RunOptions, RunSummary};
+use crate::interrupt::Interrupt;
 use crate::loops::Loops;
 use crate::observer::{CsvFile, Observer, Progress, bar};
 use crate::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load, load_fmu};
@@ -37,6 +38,8 @@ pub struct RunRequest {
     pub out: PathBuf,
     /// The label of a progress bar; None draws none.
     pub progress: Option<String>,
+    /// Stops the run at the end of a step once set (SIGINT, SIGTERM).
+    pub interrupt: Interrupt,
 }
 
 /// A label for a run of `system` with `parameter_set`: the set's name, else the file's
@@ -99,7 +102,15 @@ fn loaded(r: &RunRequest) -> Result<(System, Vec<Assignment>, Experiment), Maste
 
 /// Runs the request; the summary and the interval it ran.
 pub fn run(r: &RunRequest) -> Result<(RunSummary, f64, f64), MasterError> {
+    // The output must not be one of the files the run reads.
+    let mut inputs: Vec<&Path> = vec![&r.system];
+    inputs.extend(r.fmus.iter().map(|(_, f)| f.as_path()));
+    if let ParameterSetChoice::File(f) = &r.parameter_set {
+        inputs.push(f);
+    }
+    crate::csv::refuse_input_as_output(&r.out, &inputs)?;
     let (mut system, mut assignments, (start, stop, step)) = loaded(r)?;
+    system.set_interrupt(r.interrupt.clone());
     assignments.extend(r.sets.iter().cloned());
     system.set_recording(r.recording);
     let missing = |option: &str, what: &str| {

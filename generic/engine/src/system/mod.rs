@@ -19,6 +19,7 @@ pub(crate) use states::States;
 use crate::MasterError;
 use crate::call::check;
 use crate::fmu::Fmu;
+use crate::interrupt::Interrupt;
 use crate::loops::Loops;
 use plan::Plan;
 use recorded::Recorder;
@@ -28,6 +29,8 @@ pub struct System {
     pub fmus: Vec<Fmu>,
     plan: Plan,
     recorder: Recorder,
+    /// Looked at after every step: a run stops at the end of the step it is in.
+    interrupt: Interrupt,
 }
 
 impl System {
@@ -71,7 +74,25 @@ impl System {
             fmus,
             plan,
             recorder,
+            interrupt: Interrupt::new(),
         })
+    }
+
+    /// Lets `interrupt` stop this system's runs at the end of a step.
+    pub fn set_interrupt(&mut self, interrupt: Interrupt) {
+        self.interrupt = interrupt;
+    }
+
+    /// Refuses to go on once a stop was asked for, saying where the run stopped.
+    #[inline(always)]
+    pub(crate) fn check_interrupt(&self, time: f64) -> Result<(), MasterError> {
+        match self.interrupt.signal() {
+            None => Ok(()),
+            Some(_) => Err(MasterError(format!(
+                "interrupted by {} at t = {time} s: the run stopped at the end of its step there",
+                self.interrupt.requested().unwrap_or_default()
+            ))),
+        }
     }
 
     /// Chooses which variables a run records.

@@ -40,6 +40,7 @@ impl Coupled for Controlled<'_, '_, '_> {
     }
 
     fn step(&mut self, t: f64, h: f64) -> Result<Stepped, MasterError> {
+        self.system.check_interrupt(t)?;
         for fmu in &self.system.fmus {
             self.do_steps += 1;
             // noSetFMUStatePriorToCurrentPoint = false: the step may be rolled back.

@@ -26,7 +26,7 @@ mod drive;
 mod run;
 mod settings;
 
-pub(crate) use run::run;
+pub(crate) use run::{check_options, run};
 pub use settings::{DEFAULT_EVENT_TOLERANCE, DEFAULT_MIN_STEP, Event, StepControl};
 
 #[cfg(test)]

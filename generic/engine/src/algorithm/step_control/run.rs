@@ -7,7 +7,7 @@ use super::drive::{Grid, drive};
 use super::settings::{Event, StepControl};
 use crate::MasterError;
 use crate::algorithm::feed::Feed;
-use crate::algorithm::options::{RunOptions, RunSummary, interval, positive};
+use crate::algorithm::options::{RunOptions, RunSummary, bounded, interval, positive};
 use crate::observer::Observer;
 use crate::system::{Assignment, States, System};
 use fmi_rs::model_description::fmi2::Causality;
@@ -72,15 +72,8 @@ fn watched(system: &System, event: &Event) -> Result<(usize, u32), MasterError> 
     Ok((index, var.value_reference))
 }
 
-/// `System::run` under `control`.
-pub(crate) fn run(
-    system: &mut System,
-    assignments: &[Assignment],
-    options: &RunOptions,
-    control: &StepControl,
-    observers: &mut [&mut dyn Observer],
-) -> Result<RunSummary, MasterError> {
-    let started = Instant::now();
+/// Checks the options of a run under `control` that need no system.
+pub(crate) fn check_options(options: &RunOptions, control: &StepControl) -> Result<(), MasterError> {
     let (start, stop) = (options.start_time, options.stop_time);
     positive("--step-control tolerance", control.tolerance)?;
     positive("minimum step", control.min_step)?;
@@ -93,6 +86,20 @@ pub(crate) fn run(
     positive("first communication step", options.step)?;
     positive("output interval", options.output_interval)?;
     interval(start, stop)?;
+    bounded("output rows", options.output_interval, start, stop)
+}
+
+/// `System::run` under `control`.
+pub(crate) fn run(
+    system: &mut System,
+    assignments: &[Assignment],
+    options: &RunOptions,
+    control: &StepControl,
+    observers: &mut [&mut dyn Observer],
+) -> Result<RunSummary, MasterError> {
+    let started = Instant::now();
+    let (start, stop) = (options.start_time, options.stop_time);
+    check_options(options, control)?;
     capable(system)?;
     let event = match &control.event {
         Some(e) => {
@@ -101,6 +108,7 @@ pub(crate) fn run(
         }
         None => None,
     };
+    system.check_interrupt(start)?;
     system.initialize(assignments, start, stop)?;
     let feed = Feed::start(system, observers, start, stop)?;
     let names = system.connected_names();
