@@ -7,4 +7,4 @@ mod run;
 mod sweep;
 
 pub use run::{RunRequest, default_label, run, summary};
-pub use sweep::{count_runs, sweep};
+pub use sweep::{count_runs, sweep, sweep_worker};

@@ -52,112 +52,170 @@ fn at(low: f64, high: f64, scale: Scale, u: f64) -> f64 {
     }
 }
 
-/// The levels a grid takes of a factor.
-fn grid_levels(factor: &Factor) -> Vec<Level> {
+/// How many levels a grid takes of a factor.
+fn grid_count(factor: &Factor) -> usize {
     match &factor.levels {
-        Levels::List(levels) => levels.clone(),
-        Levels::Range {
-            low,
-            high,
-            count,
-            scale,
-        } => {
-            let count = count.unwrap_or(2);
-            (0..count)
-                .map(|i| Level::Number(spaced(*low, *high, *scale, i, count)))
-                .collect()
-        }
+        Levels::List(levels) => levels.len(),
+        Levels::Range { count, .. } => count.unwrap_or(2),
     }
 }
 
-/// The design's points, each one level per factor.
-pub fn points(sweep: &Sweep) -> Vec<Vec<Level>> {
-    match sweep.design {
-        DesignKind::Grid => {
-            // The first factor varies slowest, as nested loops written in file order.
-            let mut points = vec![Vec::new()];
-            for factor in &sweep.factors {
-                let levels = grid_levels(factor);
-                points = points
-                    .into_iter()
-                    .flat_map(|p| {
-                        levels.iter().map(move |l| {
-                            let mut q = p.clone();
-                            q.push(*l);
-                            q
-                        })
+/// Level `i` a grid takes of a factor, computed, not listed.
+fn grid_level(factor: &Factor, i: usize) -> Level {
+    match &factor.levels {
+        Levels::List(levels) => levels[i],
+        Levels::Range {
+            low, high, scale, ..
+        } => Level::Number(spaced(*low, *high, *scale, i, grid_count(factor))),
+    }
+}
+
+/// The most points a Latin hypercube may have: its strata are paired by permutations held
+/// in memory (4 bytes a point and factor, 40 MB for ten factors at this bound), and a
+/// million runs are months of a 2-core machine.
+pub const MAX_HYPERCUBE_POINTS: usize = 1_000_000;
+
+/// A sweep's design, its runs computed one at a time from their index: a grid's point
+/// by its digits in the factors' level counts, a hypercube's from its permutations. So a
+/// design of 1e12 runs is counted in the memory of its factors.
+pub struct Design<'s> {
+    sweep: &'s Sweep,
+    seeds: Vec<Option<i64>>,
+    points: usize,
+    /// A hypercube's stratum of each point, per factor (empty for a grid).
+    strata: Vec<Vec<u32>>,
+}
+
+impl<'s> Design<'s> {
+    /// The design of `sweep`, refused when its runs cannot be counted in a machine word
+    /// or its hypercube is past [`MAX_HYPERCUBE_POINTS`].
+    pub fn new(sweep: &'s Sweep) -> Result<Design<'s>, String> {
+        let seeds: Vec<Option<i64>> = match &sweep.repeats {
+            Some(r) => r.seeds.iter().copied().map(Some).collect(),
+            None => vec![None],
+        };
+        let too_many = || {
+            format!(
+                "the design has more than {} runs, which cannot be counted",
+                usize::MAX
+            )
+        };
+        let points = match sweep.design {
+            DesignKind::Grid => sweep
+                .factors
+                .iter()
+                .try_fold(1usize, |n, f| n.checked_mul(grid_count(f)))
+                .ok_or_else(too_many)?,
+            DesignKind::LatinHypercube if sweep.points > MAX_HYPERCUBE_POINTS => {
+                return Err(format!(
+                    "a Latin hypercube of {} points: more than the {MAX_HYPERCUBE_POINTS} a sweep may have",
+                    sweep.points
+                ));
+            }
+            DesignKind::LatinHypercube => sweep.points,
+        };
+        points.checked_mul(seeds.len()).ok_or_else(too_many)?;
+        let strata = match sweep.design {
+            DesignKind::Grid => Vec::new(),
+            DesignKind::LatinHypercube => (0..sweep.factors.len())
+                .map(|j| permutation(sweep.seed, j as u64, points))
+                .collect(),
+        };
+        Ok(Design {
+            sweep,
+            seeds,
+            points,
+            strata,
+        })
+    }
+
+    /// The number of runs.
+    pub fn len(&self) -> usize {
+        self.points * self.seeds.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The levels of point `point` (below the number of points).
+    pub fn point(&self, point: usize) -> Vec<Level> {
+        let factors = &self.sweep.factors;
+        match self.sweep.design {
+            DesignKind::Grid => {
+                // The first factor varies slowest, as nested loops written in file order.
+                let mut rest = point;
+                let mut levels: Vec<Level> = factors
+                    .iter()
+                    .rev()
+                    .map(|f| {
+                        let n = grid_count(f);
+                        let level = grid_level(f, rest % n);
+                        rest /= n;
+                        level
                     })
                     .collect();
+                levels.reverse();
+                levels
             }
-            points
+            DesignKind::LatinHypercube => {
+                let (n, seed) = (self.points, self.sweep.seed);
+                factors
+                    .iter()
+                    .zip(&self.strata)
+                    .enumerate()
+                    .map(|(j, (factor, stratum))| {
+                        let j = j as u64;
+                        let u = (stratum[point] as f64 + uniform(seed, 2 * j + 1, point as u64))
+                            / n as f64;
+                        match &factor.levels {
+                            Levels::Range {
+                                low, high, scale, ..
+                            } => Level::Number(at(*low, *high, *scale, u)),
+                            Levels::List(levels) => {
+                                levels[((u * levels.len() as f64) as usize).min(levels.len() - 1)]
+                            }
+                        }
+                    })
+                    .collect()
+            }
         }
-        DesignKind::LatinHypercube => latin_hypercube(sweep),
+    }
+
+    /// Run `index` (below [`Design::len`]): points in order, the seeds of a point
+    /// together.
+    pub fn run(&self, index: usize) -> Run {
+        let point = index / self.seeds.len();
+        Run {
+            index,
+            point,
+            seed: self.seeds[index % self.seeds.len()],
+            levels: self.point(point),
+        }
     }
 }
 
-/// `n` points; each factor's range is cut in `n` strata and every stratum holds one point,
-/// the strata of the factors paired by independent random permutations.
-fn latin_hypercube(sweep: &Sweep) -> Vec<Vec<Level>> {
-    let n = sweep.points;
-    let columns: Vec<Vec<Level>> = sweep
-        .factors
-        .iter()
-        .enumerate()
-        .map(|(j, factor)| {
-            let j = j as u64;
-            // A uniformly random permutation: the order of n random keys.
-            let mut stratum: Vec<usize> = (0..n).collect();
-            stratum.sort_by(|&a, &b| {
-                uniform(sweep.seed, 2 * j, a as u64).total_cmp(&uniform(
-                    sweep.seed,
-                    2 * j,
-                    b as u64,
-                ))
-            });
-            (0..n)
-                .map(|i| {
-                    let u =
-                        (stratum[i] as f64 + uniform(sweep.seed, 2 * j + 1, i as u64)) / n as f64;
-                    match &factor.levels {
-                        Levels::Range {
-                            low, high, scale, ..
-                        } => Level::Number(at(*low, *high, *scale, u)),
-                        Levels::List(levels) => {
-                            levels[((u * levels.len() as f64) as usize).min(levels.len() - 1)]
-                        }
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    (0..n)
-        .map(|i| columns.iter().map(|c| c[i]).collect())
-        .collect()
+/// A uniformly random permutation of `n` strata for factor `j`: the order of `n` random
+/// keys (the i-th point lies in stratum `permutation[i]`).
+fn permutation(seed: u64, j: u64, n: usize) -> Vec<u32> {
+    let mut stratum: Vec<u32> = (0..n as u32).collect();
+    stratum.sort_by(|&a, &b| {
+        uniform(seed, 2 * j, a as u64).total_cmp(&uniform(seed, 2 * j, b as u64))
+    });
+    stratum
 }
 
-/// Every run of the sweep, in table order.
+/// The design's points, each one level per factor (listed: for small designs).
+pub fn points(sweep: &Sweep) -> Vec<Vec<Level>> {
+    let design = Design::new(sweep).expect("a design small enough to list");
+    (0..design.points).map(|p| design.point(p)).collect()
+}
+
+/// Every run of the sweep, in table order (listed: for small designs; a sweep itself
+/// takes its runs one at a time from [`Design`]).
 pub fn runs(sweep: &Sweep) -> Vec<Run> {
-    let seeds: Vec<Option<i64>> = match &sweep.repeats {
-        Some(r) => r.seeds.iter().copied().map(Some).collect(),
-        None => vec![None],
-    };
-    points(sweep)
-        .into_iter()
-        .enumerate()
-        .flat_map(|(point, levels)| {
-            let seeds = seeds.clone();
-            seeds
-                .into_iter()
-                .map(move |seed| (point, seed, levels.clone()))
-        })
-        .enumerate()
-        .map(|(index, (point, seed, levels))| Run {
-            index,
-            point,
-            seed,
-            levels,
-        })
-        .collect()
+    let design = Design::new(sweep).expect("a design small enough to list");
+    (0..design.len()).map(|i| design.run(i)).collect()
 }
 
 #[cfg(test)]

@@ -6,10 +6,12 @@
 mod catalogue;
 mod check;
 pub mod design;
+mod drive;
 mod file;
 mod metric;
 mod model;
 mod parse;
+mod process;
 mod run;
 mod table;
 pub mod values;
@@ -20,6 +22,9 @@ pub use metric::{After, Metric, Statistic};
 pub use model::{
     Base, DesignKind, Factor, Level, Levels, Map, MapKind, Repeats, Scale, Sweep, Target,
 };
-pub use run::{SweepOptions, SweepSummary, check_sweep, run_sweep};
+pub use drive::{Isolation, SweepOptions, SweepSummary, run_sweep, run_sweep_until};
+pub use process::WorkerProgram;
+pub use run::check_sweep;
+pub(crate) use {process::serve, run::prepare};
 pub use table::{Outcome, Row};
 pub use write::to_toml;

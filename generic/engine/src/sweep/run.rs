@@ -1,56 +1,26 @@
-//! Running a sweep: its system resolved (a file's SSP, or a system the front end's
+//! One run of a sweep: its system resolved (a file's SSP, or a system the front end's
 //! catalogue names) and its defaults taken from the SSP, the system loaded once per worker
-//! and reset between its runs, the runs spread over the local cores (fixed step or step
-//! control), each run's metrics computed on its rows kept in memory and its row of the
-//! table written as it ends.
+//! and reset between its runs (fixed step or step control), the run's metrics computed on
+//! its rows kept in memory.
 
 use super::catalogue::Catalogue;
 use super::check::check_loaded;
-use super::design::{self, Run};
+use super::design::Run;
 use super::model::{Base, Sweep};
-use super::table::{Outcome, Row, TableFile};
+use super::table::{Outcome, Row, fields};
 use crate::MasterError;
 use crate::algorithm::RunOptions;
+use crate::interrupt::Interrupt;
 use crate::observer::InMemory;
 use crate::ssp::Ssp;
 use crate::ssp::load::{LoadedSsp, ParameterSetChoice, SspOptions, load};
 use crate::system::Assignment;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::{Duration, Instant};
-
-/// How to run a sweep.
-#[derive(Clone, Debug)]
-pub struct SweepOptions {
-    /// The table (`sweep.csv`).
-    pub out: PathBuf,
-    /// Runs at once (one system each).
-    pub jobs: usize,
-    /// Only these runs (by index): a worker's share of the sweep.
-    pub runs: Option<Range<usize>>,
-    /// Replace the table instead of resuming it.
-    pub restart: bool,
-    pub quiet: bool,
-}
-
-/// What a sweep did.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepSummary {
-    /// Runs of the sweep (or of the share asked for).
-    pub runs: usize,
-    /// Runs made now (the others were in the table already).
-    pub ran: usize,
-    pub completed: usize,
-    pub diverged: usize,
-    pub failed: usize,
-    pub wall: Duration,
-}
+use std::time::Instant;
 
 /// Where a sweep's system comes from and how long and at what step it runs, resolved.
-struct Resolved {
-    ssp: PathBuf,
+pub(crate) struct Resolved {
+    pub(crate) ssp: PathBuf,
     parameter_set: ParameterSetChoice,
     start: f64,
     stop: f64,
@@ -70,7 +40,10 @@ fn load_system(ssp: &Path, parameter_set: &ParameterSetChoice) -> Result<LoadedS
 /// The sweep's system loaded, and its SSP, parameter set, interval and step: the file's
 /// stop and step, else the catalogue's for a named system, else the SSP's
 /// (DefaultExperiment, the fixed-step annotation), as `run` takes them.
-fn resolve(sweep: &Sweep, catalogue: &dyn Catalogue) -> Result<(Resolved, LoadedSsp), MasterError> {
+pub(crate) fn resolve(
+    sweep: &Sweep,
+    catalogue: &dyn Catalogue,
+) -> Result<(Resolved, LoadedSsp), MasterError> {
     let at_fault = |e: String| MasterError(format!("{}: {e}", sweep.file.display()));
     let (ssp, parameter_set, stop, step) = match &sweep.base {
         Base::Scenario(name) => {
@@ -145,14 +118,50 @@ fn assignments(
     Ok(all)
 }
 
+/// The options of every run of the sweep.
+pub(crate) fn run_options(sweep: &Sweep, r: &Resolved) -> RunOptions {
+    RunOptions {
+        start_time: r.start,
+        stop_time: r.stop,
+        step: r.step,
+        output_interval: r.step,
+        step_control: sweep.step_control.clone(),
+    }
+}
+
 /// A worker's loaded system, kept between its runs and reset before each, and the rows of
 /// its last run.
-struct Worker {
+#[derive(Default)]
+pub(crate) struct Worker {
     loaded: Option<LoadedSsp>,
     kept: InMemory,
 }
 
-fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
+impl Worker {
+    /// The fields of run `run`'s row, or None when `interrupt` stopped it (abandoned:
+    /// not a row).
+    pub(crate) fn fields(
+        &mut self,
+        sweep: &Sweep,
+        r: &Resolved,
+        run: &Run,
+        interrupt: &Interrupt,
+    ) -> Result<Option<Vec<String>>, MasterError> {
+        let row = one_run(sweep, r, self, run, interrupt);
+        if interrupt.signal().is_some() {
+            return Ok(None);
+        }
+        fields(sweep, &row).map(Some)
+    }
+}
+
+pub(crate) fn one_run(
+    sweep: &Sweep,
+    r: &Resolved,
+    worker: &mut Worker,
+    run: &Run,
+    interrupt: &Interrupt,
+) -> Row {
     let started = Instant::now();
     let failed = |reason: String, started: Instant| Row {
         run: run.clone(),
@@ -167,7 +176,10 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
     if ready.is_err() {
         worker.loaded = None;
         match load_system(&r.ssp, &r.parameter_set) {
-            Ok(loaded) => worker.loaded = Some(loaded),
+            Ok(mut loaded) => {
+                loaded.system.set_interrupt(interrupt.clone());
+                worker.loaded = Some(loaded);
+            }
             Err(e) => return failed(e.0, started),
         }
     }
@@ -176,13 +188,7 @@ fn one_run(sweep: &Sweep, r: &Resolved, worker: &mut Worker, run: &Run) -> Row {
         Ok(a) => a,
         Err(e) => return failed(e.0, started),
     };
-    let options = RunOptions {
-        start_time: r.start,
-        stop_time: r.stop,
-        step: r.step,
-        output_interval: r.step,
-        step_control: sweep.step_control.clone(),
-    };
+    let options = run_options(sweep, r);
     match loaded
         .system
         .run(&assignments, &options, &mut [&mut worker.kept])
@@ -233,90 +239,23 @@ pub fn check_sweep(sweep: &Sweep, catalogue: &dyn Catalogue) -> Result<(), Maste
     check_loaded(sweep, &loaded).map(drop)
 }
 
-/// Runs `sweep` (or the share `options.runs`) into `options.out`.
-pub fn run_sweep(
+/// `sweep` ready to run: its system resolved, checked against the FMUs (the checked
+/// sweep is returned) and its interval and step checked before the first run (a stop
+/// that is not a whole number of steps would fail every run).
+pub(crate) fn prepare(
     sweep: &Sweep,
     catalogue: &dyn Catalogue,
-    options: &SweepOptions,
-) -> Result<SweepSummary, MasterError> {
-    let started = Instant::now();
-    // Loaded once up front: a wrong name or level is refused before any run.
+) -> Result<(Resolved, Sweep), MasterError> {
     let (r, first) = resolve(sweep, catalogue)?;
-    let sweep = &check_loaded(sweep, &first)?;
-    let all = design::runs(sweep);
-    let share = match &options.runs {
-        Some(range) if range.start >= range.end || range.end > all.len() => {
-            return Err(MasterError(format!(
-                "--runs {}..{}: the sweep has runs 0..{}",
-                range.start,
-                range.end,
-                all.len()
-            )));
-        }
-        Some(range) => all[range.clone()].to_vec(),
-        None => all.clone(),
-    };
-    let table = TableFile::open(&options.out, sweep, &all, options.restart)?;
-    let todo: Vec<Run> = share
-        .iter()
-        .filter(|run| !table.has(run.index))
-        .cloned()
-        .collect();
-    let table = Mutex::new(table);
-    let bar = if options.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        crate::observer::bar(&format!("sweep {}", sweep.file.display()), None)
-    };
-    bar.set_length(todo.len() as u64);
-    let counts = Mutex::new((0, 0, 0));
-    // The up-front system is dropped: FMU instances stay on the thread that made them, so
-    // each worker thread loads its own once and takes runs from a shared counter.
-    drop(first);
-    let next = AtomicUsize::new(0);
-    let written: Result<(), MasterError> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..options.jobs.clamp(1, todo.len().max(1)))
-            .map(|_| {
-                scope.spawn(|| -> Result<(), MasterError> {
-                    let mut worker = Worker {
-                        loaded: None,
-                        kept: InMemory::new(),
-                    };
-                    loop {
-                        let Some(run) = todo.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                            return Ok(());
-                        };
-                        let row = one_run(sweep, &r, &mut worker, run);
-                        {
-                            let mut c = counts.lock().expect("no panic holds it");
-                            match row.outcome {
-                                Outcome::Completed => c.0 += 1,
-                                Outcome::Diverged { .. } => c.1 += 1,
-                                Outcome::Failed { .. } => c.2 += 1,
-                            }
-                        }
-                        table.lock().expect("no panic holds it").push(sweep, &row)?;
-                        bar.inc(1);
-                    }
-                })
-            })
-            .collect();
-        workers.into_iter().try_for_each(|w| {
-            w.join()
-                .unwrap_or_else(|_| Err(MasterError("a sweep worker panicked".into())))
-        })
-    });
-    bar.finish_and_clear();
-    let table = table.into_inner().expect("no panic holds it");
-    written?;
-    table.finish()?;
-    let (completed, diverged, failed) = counts.into_inner().expect("no panic holds it");
-    Ok(SweepSummary {
-        runs: share.len(),
-        ran: todo.len(),
-        completed,
-        diverged,
-        failed,
-        wall: started.elapsed(),
-    })
+    run_options(sweep, &r).check().map_err(|e| {
+        MasterError(format!(
+            "{}: stop {} and step {}: {e}",
+            sweep.file.display(),
+            r.stop,
+            r.step
+        ))
+    })?;
+    let checked = check_loaded(sweep, &first)?;
+    Ok((r, checked))
 }
+

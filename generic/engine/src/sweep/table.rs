@@ -1,13 +1,14 @@
 //! The sweep's table: one row per run, written as each run ends (so an interrupted sweep
 //! keeps what it had) and sorted by run when the sweep ends; a sweep started again on its
-//! table runs only what is missing.
+//! table runs only what is missing, and a second sweep on a table being written is
+//! refused by its lock.
 
-use super::design::Run;
+use super::design::{Design, Run};
 use super::model::{Level, Sweep};
 use crate::MasterError;
 use std::collections::BTreeMap;
-use std::fs::{File, OpenOptions};
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 /// How a run ended.
@@ -85,124 +86,167 @@ pub fn fields(sweep: &Sweep, row: &Row) -> Result<Vec<String>, MasterError> {
     Ok(f)
 }
 
+/// Whether `fields` (a row read back, of `header`'s length) is a whole row: every field
+/// that is always written holds what it must (a number, a status), so a row cut or
+/// emptied by an interruption or a hand edit is run again, not kept.
+fn whole(header: &[String], fields: &csv::StringRecord) -> bool {
+    let n = header.len();
+    let number = |f: &str| !f.is_empty() && f.parse::<f64>().is_ok();
+    let (status, diverged_at, wall) = (&fields[n - 4], &fields[n - 3], &fields[n - 1]);
+    let outcome = match status {
+        "completed" | "failed" => diverged_at.is_empty(),
+        "diverged" => number(diverged_at),
+        _ => false,
+    };
+    outcome
+        && number(wall)
+        && fields[0].parse::<usize>().is_ok()
+        && fields[1].parse::<usize>().is_ok()
+        // The run's identity (levels) is compared with the design's; the metrics are
+        // numbers, NaN included.
+        && (2..n - 4).all(|j| !fields[j].is_empty())
+}
+
 /// The table being written: the rows already there (from an earlier, interrupted start)
-/// by run index, and the file the new ones are appended to.
+/// by run index, and the file the new ones are appended to, locked for as long as this
+/// sweep writes it, so that a second sweep on the same table is refused instead of
+/// interleaving its rows.
 pub struct TableFile {
     path: PathBuf,
     header: Vec<String>,
     /// Every row's fields by run index, the old ones and the new.
     rows: BTreeMap<usize, Vec<String>>,
-    out: csv::Writer<BufWriter<File>>,
+    /// The table, locked; rows are appended through it.
+    out: csv::Writer<File>,
 }
 
 impl TableFile {
     /// Opens `path` for `sweep`: a new table, or (unless `restart`) the rows an earlier
     /// start of the same sweep left, whose runs are then not run again. A table of another
-    /// sweep (another header) is refused, never overwritten.
+    /// sweep (another header) is refused, never overwritten; one that another sweep is
+    /// writing (it holds the lock) is refused.
     pub fn open(
         path: &Path,
         sweep: &Sweep,
-        runs: &[Run],
+        design: &Design,
         restart: bool,
     ) -> Result<TableFile, MasterError> {
+        let at = |e: &dyn std::fmt::Display| MasterError(format!("{}: {e}", path.display()));
+        if path == Path::new(crate::csv::STDOUT) {
+            return Err(at(&"a sweep's table must be a file (it is resumed and sorted in place)"));
+        }
+        if let Some(parent) = path.parent()
+            && !parent.as_os_str().is_empty()
+        {
+            std::fs::create_dir_all(parent).map_err(|e| at(&e))?;
+        }
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(|e| at(&e))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return Err(at(&"another sweep is writing this table (it holds its lock): \
+                     wait for it to end, or give another --out"));
+            }
+            Err(TryLockError::Error(e)) => return Err(at(&format!("cannot lock it: {e}"))),
+        }
         let header = header(sweep);
         let mut rows = BTreeMap::new();
-        if path.exists() && !restart {
-            let mut reader = csv::ReaderBuilder::new()
-                .flexible(true)
-                .from_path(path)
-                .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
+        let mut text = String::new();
+        if !restart {
+            file.read_to_string(&mut text).map_err(|e| at(&e))?;
+        }
+        // What an interrupted start left after its last whole line is cut off.
+        let keep = text.rfind('\n').map_or(0, |i| i + 1);
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .from_reader(text[..keep].as_bytes());
+        if keep > 0 {
             let found: Vec<String> = reader
                 .headers()
-                .map_err(|e| MasterError(format!("{}: {e}", path.display())))?
+                .map_err(|e| at(&e))?
                 .iter()
                 .map(String::from)
                 .collect();
             if found != header {
-                return Err(MasterError(format!(
-                    "{}: this table is not of {} (its columns are {}; the sweep's are {}): \
+                return Err(at(&format!(
+                    "this table is not of {} (its columns are {}; the sweep's are {}): \
                      give another --out, or --restart to replace it",
-                    path.display(),
                     sweep.file.display(),
                     found.join(","),
                     header.join(",")
                 )));
             }
-            for record in reader.records() {
-                // A row cut short by the interruption is run again.
-                let Ok(record) = record else { continue };
-                if record.len() != header.len() {
-                    continue;
-                }
-                let Some(run) = record[0].parse::<usize>().ok().and_then(|i| runs.get(i)) else {
-                    return Err(MasterError(format!(
-                        "{}: run '{}' is not a run of {} (runs 0..{}): give another --out, \
-                         or --restart to replace it",
-                        path.display(),
-                        &record[0],
-                        sweep.file.display(),
-                        runs.len()
-                    )));
-                };
-                // Same columns is not same sweep: the run's point, seed and levels must be
-                // the ones the sweep file gives it now.
-                let identity = fields(
-                    sweep,
-                    &Row {
-                        run: run.clone(),
-                        metrics: Vec::new(),
-                        outcome: Outcome::Completed,
-                        wall_seconds: 0.0,
-                    },
-                )?;
-                let n = identity.len() - 4;
-                if record
-                    .iter()
-                    .take(n)
-                    .ne(identity.iter().take(n).map(String::as_str))
-                {
-                    return Err(MasterError(format!(
-                        "{}: this table is not of {} as it is now: its run {} has \
-                         ({}) where the sweep has ({}): give another --out, or --restart to \
-                         replace it",
-                        path.display(),
-                        sweep.file.display(),
-                        run.index,
-                        record.iter().take(n).collect::<Vec<_>>().join(","),
-                        identity[..n].join(",")
-                    )));
-                }
-                rows.insert(run.index, record.iter().map(String::from).collect());
+        }
+        for record in reader.records() {
+            // A row that is not whole is run again.
+            let Ok(record) = record else { continue };
+            if record.len() != header.len() || !whole(&header, &record) {
+                continue;
             }
+            let Some(run) = record[0]
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i < design.len())
+                .map(|i| design.run(i))
+            else {
+                return Err(at(&format!(
+                    "run '{}' is not a run of {} (runs 0..{}): give another --out, \
+                     or --restart to replace it",
+                    &record[0],
+                    sweep.file.display(),
+                    design.len()
+                )));
+            };
+            // Same columns is not same sweep: the run's point, seed and levels must be
+            // the ones the sweep file gives it now.
+            let identity = fields(
+                sweep,
+                &Row {
+                    run: run.clone(),
+                    metrics: Vec::new(),
+                    outcome: Outcome::Completed,
+                    wall_seconds: 0.0,
+                },
+            )?;
+            let n = identity.len() - 4;
+            if record
+                .iter()
+                .take(n)
+                .ne(identity.iter().take(n).map(String::as_str))
+            {
+                return Err(at(&format!(
+                    "this table is not of {} as it is now: its run {} has \
+                     ({}) where the sweep has ({}): give another --out, or --restart to \
+                     replace it",
+                    sweep.file.display(),
+                    run.index,
+                    record.iter().take(n).collect::<Vec<_>>().join(","),
+                    identity[..n].join(",")
+                )));
+            }
+            rows.insert(run.index, record.iter().map(String::from).collect());
         }
-        if let Some(parent) = path.parent()
-            && !parent.as_os_str().is_empty()
-        {
-            std::fs::create_dir_all(parent)?;
+        file.set_len(keep as u64).map_err(|e| at(&e))?;
+        file.seek(SeekFrom::End(0)).map_err(|e| at(&e))?;
+        let mut out = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(file);
+        if keep == 0 {
+            out.write_record(&header).map_err(|e| at(&e))?;
+            out.flush().map_err(|e| at(&e))?;
         }
-        // Rewritten with the complete rows only, then appended to.
-        let mut table = TableFile {
+        Ok(TableFile {
             path: path.to_owned(),
             header,
             rows,
-            out: csv::Writer::from_writer(BufWriter::new(File::create(path)?)),
-        };
-        table.write_all()?;
-        let file = OpenOptions::new().append(true).open(path)?;
-        table.out = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(BufWriter::new(file));
-        Ok(table)
-    }
-
-    fn write_all(&mut self) -> Result<(), MasterError> {
-        let io = |e: csv::Error| MasterError(format!("{}: {e}", self.path.display()));
-        self.out.write_record(&self.header).map_err(io)?;
-        for fields in self.rows.values() {
-            self.out.write_record(fields).map_err(io)?;
-        }
-        self.out.flush()?;
-        Ok(())
+            out,
+        })
     }
 
     /// Whether run `index` is already in the table.
@@ -210,35 +254,39 @@ impl TableFile {
         self.rows.contains_key(&index)
     }
 
-    /// Appends a row and flushes it to the disk.
-    pub fn push(&mut self, sweep: &Sweep, row: &Row) -> Result<(), MasterError> {
-        let fields = fields(sweep, row)?;
-        let path = self.path.display().to_string();
-        self.out
-            .write_record(&fields)
-            .map_err(|e| MasterError(format!("{path}: {e}")))?;
-        self.out.flush()?;
-        self.rows.insert(row.run.index, fields);
+    /// How many runs of `range` are in the table.
+    pub fn count_in(&self, range: std::ops::Range<usize>) -> usize {
+        self.rows.range(range).count()
+    }
+
+    /// Appends the fields of run `index`'s row and flushes them to the disk.
+    pub fn push_fields(&mut self, index: usize, fields: Vec<String>) -> Result<(), MasterError> {
+        let at = |e: &dyn std::fmt::Display| MasterError(format!("{}: {e}", self.path.display()));
+        self.out.write_record(&fields).map_err(|e| at(&e))?;
+        self.out.flush().map_err(|e| at(&e))?;
+        self.rows.insert(index, fields);
         Ok(())
     }
 
-    /// Rewrites the table sorted by run (to a file beside it, then renamed over it, so an
-    /// interruption now leaves the unsorted table, not half of one).
+    /// Rewrites the table sorted by run: to a temporary file beside it, renamed over it,
+    /// so an interruption or a write error leaves the unsorted table, not half of one,
+    /// and nothing beside it.
     pub fn finish(mut self) -> Result<usize, MasterError> {
-        self.out.flush()?;
-        let sorted = self.path.with_extension("csv.sorting");
+        let at = |e: &dyn std::fmt::Display| MasterError(format!("{}: {e}", self.path.display()));
+        self.out.flush().map_err(|e| at(&e))?;
+        let mut sorted = crate::csv::Staged::create(&self.path)?;
         {
-            let mut out = csv::Writer::from_writer(BufWriter::new(File::create(&sorted)?));
-            let io = |e: csv::Error| MasterError(format!("{}: {e}", sorted.display()));
-            out.write_record(&self.header).map_err(io)?;
+            let mut out = csv::Writer::from_writer(&mut sorted);
+            out.write_record(&self.header).map_err(|e| at(&e))?;
             for fields in self.rows.values() {
-                out.write_record(fields).map_err(io)?;
+                out.write_record(fields).map_err(|e| at(&e))?;
             }
-            out.into_inner()
-                .map_err(|e| MasterError(e.to_string()))?
-                .flush()?;
+            out.flush().map_err(|e| at(&e))?;
         }
-        std::fs::rename(&sorted, &self.path)?;
+        sorted.commit()?;
         Ok(self.rows.len())
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -87,3 +87,34 @@ fn the_generator_is_splitmix64_over_seed_stream_and_counter() {
         assert!(expected > 0.0 && expected < 1.0);
     }
 }
+
+#[test]
+fn a_huge_grid_is_counted_without_listing_it_and_its_last_run_computed() {
+    // 1e8 × 1e8 × 3 runs: counted from the factors alone.
+    let s = sweep(
+        "scenario = \"x\"\n[[factor]]\nname = \"a.p\"\nrange = [0, 1]\ncount = 100000000\n\
+         [[factor]]\nname = \"b.q\"\nrange = [1, 2]\ncount = 100000000\n\
+         [repeats]\nparameter = \"a.seed\"\nseeds = [1, 2, 3]",
+    );
+    let design = Design::new(&s).unwrap();
+    assert_eq!(design.len(), 30_000_000_000_000_000);
+    let last = design.run(design.len() - 1);
+    assert_eq!((last.point, last.seed), (design.len() / 3 - 1, Some(3)));
+    assert_eq!(last.levels, vec![Level::Number(1.0), Level::Number(2.0)]);
+    let first = design.run(0);
+    assert_eq!(first.levels, vec![Level::Number(0.0), Level::Number(1.0)]);
+}
+
+#[test]
+fn designs_that_cannot_be_counted_or_held_are_refused() {
+    let factor = |n: usize| format!("[[factor]]\nname = \"a.p{n}\"\nrange = [0, 1]\ncount = 4294967296\n");
+    let s = sweep(&format!("scenario = \"x\"\n{}{}{}", factor(1), factor(2), factor(3)));
+    let e = Design::new(&s).err().unwrap();
+    assert!(e.contains("cannot be counted"), "{e}");
+    let s = sweep(
+        "scenario = \"x\"\ndesign = \"latin-hypercube\"\npoints = 1000001\nseed = 3\n\
+         [[factor]]\nname = \"a.p\"\nrange = [-5, 5]",
+    );
+    let e = Design::new(&s).err().unwrap();
+    assert!(e.contains("more than the 1000000"), "{e}");
+}
