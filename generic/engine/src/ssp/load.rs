@@ -1,6 +1,7 @@
 //! An SSP made runnable: its FMUs extracted (or replaced with `--fmu`), checked against
 //! their modelDescriptions, its parameter bindings turned into assignments.
 
+use super::units::in_variable_unit;
 use super::{Ssp, read_set_from_disk};
 use crate::MasterError;
 use crate::fmu::{Fmu, Kind};
@@ -146,13 +147,23 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
     check_connectors(&ssp, &system.fmus, &unused)
         .map_err(|e| MasterError(format!("{}: {e}", path.display())))?;
     let mut assignments = Vec::new();
-    for (c, sets) in ssp.components.iter().zip(&ssp.component_bindings) {
+    let at_path = |e: MasterError| MasterError(format!("{}: {e}", path.display()));
+    for ((c, sets), fmu) in ssp
+        .components
+        .iter()
+        .zip(&ssp.component_bindings)
+        .zip(&system.fmus)
+    {
         for set in sets {
-            assignments.extend(set.parameters.iter().map(|p| Assignment {
-                component: c.name.clone(),
-                variable: p.name.clone(),
-                value: ParamValue::Typed(p.value),
-            }));
+            for p in &set.parameters {
+                assignments.push(Assignment {
+                    component: c.name.clone(),
+                    variable: p.name.clone(),
+                    value: ParamValue::Typed(
+                        in_variable_unit(fmu, &p.name, p, &set.units).map_err(at_path)?,
+                    ),
+                });
+            }
         }
     }
     let system_sets: Vec<ParameterSet> = match &options.parameter_set {
@@ -180,10 +191,18 @@ pub fn load(path: &Path, options: &SspOptions) -> Result<LoadedSsp, MasterError>
                         set.name
                     ))
                 })?;
+            let variable = &p.name[component.name.len() + 1..];
+            let fmu = system
+                .fmus
+                .iter()
+                .find(|f| f.name == component.name)
+                .expect("one FMU per component");
             assignments.push(Assignment {
                 component: component.name.clone(),
-                variable: p.name[component.name.len() + 1..].to_owned(),
-                value: ParamValue::Typed(p.value),
+                variable: variable.to_owned(),
+                value: ParamValue::Typed(
+                    in_variable_unit(fmu, variable, p, &set.units).map_err(at_path)?,
+                ),
             });
         }
     }

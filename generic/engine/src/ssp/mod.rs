@@ -7,6 +7,7 @@
 //! files the SSD refers to are found in the archive and the parameter bindings applied.
 
 pub mod load;
+mod units;
 
 use crate::MasterError;
 use crate::system::Connection;
