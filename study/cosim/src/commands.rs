@@ -7,6 +7,7 @@ use contact_system::{Family, SCENARIOS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::StepControl;
 use cosim_engine::check::{Tolerance, compare};
+use cosim_engine::interrupt::Interrupt;
 use cosim_engine::loops::Loops;
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -42,6 +43,9 @@ pub struct Options {
     pub step_control: Option<StepControl>,
     /// `run --loops`: algebraic loops refused or solved.
     pub loops: Loops,
+    /// Set by SIGINT or SIGTERM for the commands that stop cleanly on them (`run`,
+    /// `sweep`): the run stops at the end of its step.
+    pub interrupt: Interrupt,
 }
 
 impl Options {
@@ -56,7 +60,8 @@ impl Options {
             recording: Recording::Outputs,
             fmu_dir: root.join("dist"),
             fmu_dir_given: false,
-            results: root.join("results"),
+            // Under the current folder, as the help says, wherever the build tree is.
+            results: PathBuf::from("results"),
             step: None,
             stop: None,
             output_interval: None,
@@ -70,7 +75,21 @@ impl Options {
             interface_models: true,
             step_control: None,
             loops: Loops::Refuse,
+            interrupt: Interrupt::new(),
         }
+    }
+}
+
+/// A command's failure once `interrupt` was set: the message, and an exit status that
+/// names the signal (128 + its number) by a normal exit, so that everything the command
+/// held (FMUs, extracted files) was freed and removed on the way out.
+fn interrupted(interrupt: &Interrupt, e: MasterError) -> Result<ExitCode, MasterError> {
+    match interrupt.exit_status() {
+        Some(status) => {
+            eprintln!("cosim: {e}");
+            Ok(ExitCode::from(status))
+        }
+        None => Err(e),
     }
 }
 
@@ -155,8 +174,12 @@ pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
             .clone()
             .unwrap_or_else(|| o.results.join(format!("{label}.csv"))),
         progress: (!o.quiet).then_some(label),
+        interrupt: o.interrupt.clone(),
     };
-    let (summary, start, _) = command::run(&request)?;
+    let (summary, start, _) = match command::run(&request) {
+        Ok(done) => done,
+        Err(e) => return interrupted(&o.interrupt, e),
+    };
     eprintln!("{}", command::summary(&request, &summary, start));
     Ok(ExitCode::SUCCESS)
 }
@@ -490,9 +513,10 @@ pub fn sweep(
     runs: Option<std::ops::Range<usize>>,
     count: bool,
     restart: bool,
+    in_process: bool,
 ) -> Result<ExitCode, MasterError> {
     use cosim_engine::command;
-    use cosim_engine::sweep::SweepOptions;
+    use cosim_engine::sweep::{Isolation, SweepOptions, WorkerProgram};
     let names = catalogue(o);
     if count {
         println!("{}", command::count_runs(file, &names)?);
@@ -505,7 +529,24 @@ pub fn sweep(
         .out
         .clone()
         .unwrap_or_else(|| o.results.join(format!("{stem}.csv")));
-    let line = command::sweep(
+    // Each job's runs in a worker process of this program (`cosim sweep-worker`), on the
+    // FMUs this process resolved, so that an FMU binary that kills its process costs one
+    // row; --in-process keeps them in threads.
+    let isolation = if in_process {
+        Isolation::Threads
+    } else {
+        Isolation::Processes(WorkerProgram {
+            program: std::env::current_exe()
+                .map_err(|e| MasterError(format!("cannot find the cosim program: {e}")))?,
+            args: vec![
+                "sweep-worker".into(),
+                std::path::absolute(file)?.into(),
+                "--fmu-dir".into(),
+                std::path::absolute(&o.fmu_dir)?.into(),
+            ],
+        })
+    };
+    let line = match command::sweep(
         file,
         &names,
         &SweepOptions {
@@ -515,9 +556,23 @@ pub fn sweep(
             restart,
             quiet: o.quiet,
         },
-    )?;
+        &isolation,
+        &o.interrupt,
+    ) {
+        Ok(line) => line,
+        Err(e) => return interrupted(&o.interrupt, e),
+    };
     eprintln!("{line}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// `sweep-worker`: a worker process of `sweep` (its runs from standard input, their rows
+/// to standard output).
+pub fn sweep_worker(o: &Options, file: &std::path::Path) -> Result<ExitCode, MasterError> {
+    match cosim_engine::command::sweep_worker(file, &catalogue(o), &o.interrupt) {
+        Ok(()) => Ok(o.interrupt.exit_status().map_or(ExitCode::SUCCESS, ExitCode::from)),
+        Err(e) => interrupted(&o.interrupt, e),
+    }
 }
 
 /// `robustness`: the robustness study into `out` (its tables, figures and report.md), or

@@ -6,6 +6,7 @@ use cosim::commands::{self, Options};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::{Event, StepControl};
 use cosim_engine::check::Tolerance;
+use cosim_engine::interrupt::Interrupt;
 use cosim_engine::loops::{LoopSettings, Loops};
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -155,12 +156,25 @@ enum Command {
         /// Replace the table instead of resuming it
         #[arg(long)]
         restart: bool,
+        /// Make the runs in threads of this process instead of worker processes (an FMU
+        /// binary that crashes then ends the whole sweep)
+        #[arg(long)]
+        in_process: bool,
         #[command(flatten)]
         fmus: FmuDir,
         #[command(flatten)]
         results: Results,
         #[command(flatten)]
         quiet: Quiet,
+    },
+    /// A worker process of `cosim sweep`: runs the run indices read from standard input
+    /// and writes their rows on standard output
+    #[command(hide = true)]
+    SweepWorker {
+        #[arg(value_name = "SWEEP.toml")]
+        file: PathBuf,
+        #[command(flatten)]
+        fmus: FmuDir,
     },
     /// The robustness study: each imperfection (controller mass error, K̂_env/K_env,
     /// wall-position error, force-sensor noise and delay, sample period, torque limit)
@@ -374,14 +388,15 @@ struct Sets {
 
 #[derive(Args)]
 struct Results {
-    /// Where the CSVs and the report go (default: results/)
+    /// Where the CSVs and the report go (default: results/ under the current folder)
     #[arg(long, value_name = "DIR")]
     results: Option<PathBuf>,
 }
 
 #[derive(Args)]
 struct Output {
-    /// The CSV to write (default: a file named after the scenario under --results)
+    /// The CSV to write, whole when the run ends (default: a file named after the
+    /// scenario under --results; - for standard output)
     #[arg(long = "output", visible_alias = "out", value_name = "FILE.csv")]
     out: Option<PathBuf>,
     #[command(flatten)]
@@ -482,6 +497,13 @@ fn run_range(text: &str) -> Result<std::ops::Range<usize>, String> {
     Ok(a..b)
 }
 
+/// SIGINT and SIGTERM from now on stop the command at the end of its step instead of
+/// ending the process (for `run` and `sweep`, which then exit by themselves).
+fn stop_signals() -> Result<Interrupt, MasterError> {
+    Interrupt::on_termination_signals()
+        .map_err(|e| MasterError(format!("cannot handle SIGINT and SIGTERM: {e}")))
+}
+
 fn main() -> ExitCode {
     let o = Options::defaults();
     let result = match Cli::parse().command {
@@ -509,6 +531,7 @@ fn main() -> ExitCode {
             quiet,
         } => loops.loops().and_then(|loops| {
             commands::run(&Options {
+                interrupt: stop_signals()?,
                 scenario: scenario.scenario,
                 ssp,
                 parameter_set,
@@ -604,13 +627,16 @@ fn main() -> ExitCode {
             runs,
             count,
             restart,
+            in_process,
             fmus,
             results,
             quiet,
         } => {
             let o = o.fmus(fmus).results(results);
-            commands::sweep(
+            stop_signals().and_then(|interrupt| {
+                commands::sweep(
                 &Options {
+                    interrupt,
                     jobs: jobs.map_or(o.jobs, usize::from),
                     quiet: quiet.quiet,
                     out,
@@ -620,8 +646,19 @@ fn main() -> ExitCode {
                 runs,
                 count,
                 restart,
+                in_process,
             )
+            })
         }
+        Command::SweepWorker { file, fmus } => stop_signals().and_then(|interrupt| {
+            commands::sweep_worker(
+                &Options {
+                    interrupt,
+                    ..o.fmus(fmus)
+                },
+                &file,
+            )
+        }),
         Command::Robustness {
             out,
             jobs,
