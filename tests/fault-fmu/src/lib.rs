@@ -11,6 +11,7 @@
 //! | 1 | the model refuses the step | `fmi2DoStep` returns `fmi2Discard`, step failed state |
 //! | 2 | the model panics inside the step | `fmi2DoStep` returns `fmi2Error`, error state |
 //! | 3 | computing the outputs at or after `fault.time` panics | `fmi2GetReal` returns `fmi2Error` |
+//! | 4 | the step aborts the process (a crashing binary) | the importing process dies of SIGABRT |
 #![deny(unsafe_op_in_unsafe_fn)]
 
 use fmi_export::{
@@ -35,8 +36,8 @@ fmi_export::declare_variables! {
             .describe("The first step that would pass this time fails (finite)"),
     }
     integer {
-        FAULT_KIND = Variable::integer("fault.kind", Parameter, Fixed, 0).min(0.0).max(3.0)
-            .describe("How to fail: 0 never, 1 fmi2Discard, 2 panic in fmi2DoStep, 3 panic computing the outputs"),
+        FAULT_KIND = Variable::integer("fault.kind", Parameter, Fixed, 0).min(0.0).max(4.0)
+            .describe("How to fail: 0 never, 1 fmi2Discard, 2 panic in fmi2DoStep, 3 panic computing the outputs, 4 abort the process in fmi2DoStep"),
         STEPS = Variable::integer("steps", Output, Discrete, 0)
             .describe("Completed steps").depends_on_nothing(),
     }
@@ -105,6 +106,9 @@ impl Model for Fault {
                     )));
                 }
                 2 => panic!("injected panic in the step from t = {time}"),
+                // What a binary with a memory error does to its host: no status, no
+                // message, the process gone.
+                4 => std::process::abort(),
                 _ => {}
             }
         }
