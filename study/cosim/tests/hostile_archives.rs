@@ -202,3 +202,192 @@ fn an_fmu_of_another_version_or_twice_against_its_flags_is_refused() {
         "{e}"
     );
 }
+
+/// The modelDescription.xml of the packaged FMU `name`.
+fn model_description(name: &str) -> String {
+    let mut md = String::new();
+    zip::ZipArchive::new(fs::File::open(fmu_dir().join(name)).unwrap())
+        .unwrap()
+        .by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut md)
+        .unwrap();
+    md
+}
+
+/// The controller FMU with its modelDescription.xml replaced by `md`, in `dir`.
+fn controller_with_description(dir: &Path, md: &str) -> PathBuf {
+    fmu_with(
+        &fmu_dir().join("controller.fmu"),
+        dir,
+        &[("modelDescription.xml", md.as_bytes(), SimpleFileOptions::default())],
+    )
+}
+
+/// The temporary folders the master extracts into: none may be left by a refusal.
+fn extraction_folders() -> Vec<PathBuf> {
+    fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.is_dir()
+                && p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with(".tmp"))
+        })
+        .collect()
+}
+
+#[test]
+fn a_model_identifier_that_is_a_path_is_refused_and_nothing_outside_is_loaded() {
+    let dir = tempfile::tempdir().unwrap();
+    // A library outside the FMU that the identifier points at: it must never be loaded.
+    let evil = dir.path().join("evil");
+    fs::create_dir(&evil).unwrap();
+    fs::copy(
+        fmu_dir().join("controller.fmu"),
+        evil.join("unused.fmu"),
+    )
+    .unwrap();
+    let md = model_description("controller.fmu");
+    for identifier in [
+        "../../../../evil/controller",
+        "/abs/controller",
+        "controller/../controller",
+        "2controller",
+    ] {
+        let sub = tempfile::tempdir_in(dir.path()).unwrap();
+        let fmu = controller_with_description(
+            sub.path(),
+            &md.replace("modelIdentifier=\"controller\"", &format!("modelIdentifier=\"{identifier}\"")),
+        );
+        let e = load_error(&fmu);
+        assert!(
+            e.contains(&format!("modelIdentifier=\"{identifier}\" is not a C identifier")),
+            "{identifier}: {e}"
+        );
+    }
+}
+
+#[test]
+fn a_cut_or_foreign_binary_is_refused_by_name_without_a_signal() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = fmu_dir().join("controller.fmu");
+    let mut binary = Vec::new();
+    let entry = format!(
+        "binaries/{}/controller{}",
+        cosim_engine::fmu::PLATFORM,
+        fmi_rs_extension()
+    );
+    zip::ZipArchive::new(fs::File::open(&fmu).unwrap())
+        .unwrap()
+        .by_name(&entry)
+        .unwrap()
+        .read_to_end(&mut binary)
+        .unwrap();
+    let before = extraction_folders();
+    let cases: [(&str, &[u8], &str); 3] = [
+        ("cut", &binary[..4096], "is cut or corrupt"),
+        ("text", b"#!/bin/sh\necho a text file, not a library\n", "it is not a shared library"),
+        ("empty", b"", "it is not a shared library"),
+    ];
+    for (what, bytes, expected) in cases {
+        let sub = dir.path().join(what);
+        fs::create_dir(&sub).unwrap();
+        let bad = fmu_with(&fmu, &sub, &[(&entry, bytes, SimpleFileOptions::default())]);
+        let e = load_error(&bad);
+        assert!(
+            e.contains(&format!("cannot load {entry}: ")) && e.contains(expected),
+            "{what}: {e}"
+        );
+    }
+    assert_eq!(extraction_folders(), before, "a refused FMU left its extracted files");
+}
+
+/// A library that the checks pass but the loader refuses: its reason is in the message.
+#[cfg(target_os = "linux")]
+#[test]
+fn the_loaders_own_reason_is_in_every_load_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = fmu_dir().join("controller.fmu");
+    let entry = format!(
+        "binaries/{}/controller{}",
+        cosim_engine::fmu::PLATFORM,
+        fmi_rs_extension()
+    );
+    // A complete library of this machine that needs a library that is nowhere: the
+    // loader refuses it, naming the missing one.
+    let mut binary = Vec::new();
+    zip::ZipArchive::new(fs::File::open(&fmu).unwrap())
+        .unwrap()
+        .by_name(&entry)
+        .unwrap()
+        .read_to_end(&mut binary)
+        .unwrap();
+    let needed = b"libgcc_s.so.1";
+    let at = binary
+        .windows(needed.len())
+        .position(|w| w == needed)
+        .expect("the controller library needs libgcc_s.so.1");
+    binary[at..at + needed.len()].copy_from_slice(b"libnowhere.so");
+    let bad = fmu_with(&fmu, dir.path(), &[(&entry, &binary, SimpleFileOptions::default())]);
+    let e = load_error(&bad);
+    assert!(
+        e.contains(&format!("cannot load {entry}: the loader said: ")) && e.contains("libnowhere.so"),
+        "{e}"
+    );
+}
+
+fn fmi_rs_extension() -> &'static str {
+    if cfg!(windows) {
+        ".dll"
+    } else if cfg!(target_vendor = "apple") {
+        ".dylib"
+    } else {
+        ".so"
+    }
+}
+
+#[test]
+fn a_dtd_or_an_entity_in_a_model_description_is_refused_unexpanded() {
+    let dir = tempfile::tempdir().unwrap();
+    let md = model_description("controller.fmu");
+    // The billion laughs in small: expanded, it would be gigabytes.
+    let mut dtd = String::from("<!DOCTYPE fmiModelDescription [\n<!ENTITY a0 \"lol\">\n");
+    for i in 1..10 {
+        dtd.push_str(&format!(
+            "<!ENTITY a{i} \"{}\">\n",
+            format!("&a{};", i - 1).repeat(10)
+        ));
+    }
+    dtd.push_str("]>\n");
+    let at = md.find("<fmiModelDescription").unwrap();
+    let mut bomb = md.clone();
+    bomb.insert_str(at, &dtd);
+    let bomb = bomb.replacen("description=\"", "description=\"&a9;", 1);
+    let sub = dir.path().join("dtd");
+    fs::create_dir(&sub).unwrap();
+    let e = load_error(&controller_with_description(&sub, &bomb));
+    assert!(
+        e.contains("modelDescription.xml refused unparsed: line 2: has a DTD"),
+        "{e}"
+    );
+    let sub = dir.path().join("entity");
+    fs::create_dir(&sub).unwrap();
+    let e = load_error(&controller_with_description(
+        &sub,
+        &md.replacen("<ModelVariables>", "<ModelVariables>&e;", 1),
+    ));
+    assert!(e.contains("entity reference &e;"), "{e}");
+}
+
+#[test]
+fn a_model_description_of_too_many_elements_is_refused_before_it_is_parsed() {
+    let dir = tempfile::tempdir().unwrap();
+    let md = model_description("controller.fmu");
+    let at = md.find("<ModelVariables>").unwrap();
+    let mut many = md.clone();
+    many.insert_str(at, &"<Category name=\"x\"/>".repeat(600_000));
+    let e = load_error(&controller_with_description(dir.path(), &many));
+    assert!(e.contains("more than 500000 elements"), "{e}");
+}
