@@ -1,6 +1,7 @@
-//! The paper's runs: FMUs built when missing or stale, the nine scenarios in parallel,
+//! The paper's runs: FMUs built and packaged when missing or stale, the nine scenarios in parallel,
 //! the CSVs, and the converged references the report (contact-report) compares them with.
 
+use contact_physics::environment::WallModel;
 use contact_report::{ReferenceRunner, ReferenceWall, Table};
 use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
 use cosim_engine::MasterError;
@@ -11,7 +12,7 @@ use cosim_engine::ssp::{
     load::{LoadedSsp, ParameterSetChoice, SspOptions},
 };
 use cosim_engine::system::{Assignment, ParamValue, SystemSpec};
-use fmi_values::Value;
+use fmi_values::{Choice, Value};
 use fmu_packer::ssp::SSP_FILE;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
@@ -22,51 +23,69 @@ pub use contact_system::COMMUNICATION_STEP as DEFAULT_STEP;
 /// Sampling of the result files and the statistics (MODEL.md §8).
 pub const DEFAULT_OUTPUT_INTERVAL: f64 = 1e-3;
 
-fn newest_source(dir: &Path, newest: &mut SystemTime) {
+fn modified(path: &Path) -> Option<SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+}
+
+/// The newest time a file under `dir` was modified.
+fn newest_file(dir: &Path, newest: &mut SystemTime) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() {
-            newest_source(&path, newest);
-        } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
-            *newest = (*newest).max(modified);
+            newest_file(&path, newest);
+        } else if let Some(time) = modified(&path) {
+            *newest = (*newest).max(time);
         }
     }
 }
 
-/// Whether the packaged FMUs in `fmu_dir` are older than the sources they come from.
-pub fn fmus_stale(fmu_dir: &Path) -> bool {
-    let root = fmu_packer::workspace_root();
+/// Whether the packaged FMUs in `fmu_dir` (the registry's paper FMUs and the SSP) are
+/// missing or older than what they are made of: the sources of every workspace crate
+/// their libraries are built from and of the packer that writes the archives (which cargo
+/// says: those packages and their dependencies), and `Cargo.lock`. The time of the running
+/// program is not one of them: a test binary built after `dist/` was packaged (with a
+/// win64 DLL beside linux64, say) must not make it be packaged again without it.
+pub fn fmus_stale(fmu_dir: &Path) -> Result<bool, MasterError> {
+    let packages: Vec<&str> = contact_system::paper_fmus()
+        .map(|f| f.package)
+        .chain([fmu_packer::PACKAGE])
+        .collect();
+    let metadata = fmu_packer::cargo::Metadata::with_dependencies()
+        .map_err(|e| MasterError(format!("asking cargo what the FMUs are built from: {e}")))?;
+    let sources = metadata
+        .member_sources(&packages)
+        .map_err(|e| MasterError(format!("what the FMUs are built from: {e}")))?;
     let mut newest = SystemTime::UNIX_EPOCH;
-    // Everything the FMUs and the SSP are built from: the generic layer and the models
-    // (the sources of the FMU libraries), and the system and the packer (the archives).
-    for dir in ["generic", "models", "study/system", "study/packer"] {
-        newest_source(&root.join(dir), &mut newest);
+    for dir in &sources {
+        newest_file(dir, &mut newest);
     }
-    if let Ok(m) = std::fs::metadata(root.join("Cargo.lock")).and_then(|m| m.modified()) {
-        newest = newest.max(m);
+    if let Some(lock) = modified(&metadata.workspace_root.join("Cargo.lock")) {
+        newest = newest.max(lock);
     }
-    ["robot.fmu", "controller.fmu", "environment.fmu", SSP_FILE]
-        .iter()
-        .any(|f| {
-            std::fs::metadata(fmu_dir.join(f))
-                .and_then(|m| m.modified())
-                .map(|built| built < newest)
-                .unwrap_or(true)
-        })
+    let files = contact_system::paper_fmus()
+        .map(|f| format!("{}.fmu", f.model_identifier()))
+        .chain([SSP_FILE.to_owned()]);
+    Ok(files
+        .map(|f| modified(&fmu_dir.join(f)))
+        .any(|built| built.is_none_or(|built| built < newest)))
 }
 
-/// Builds and packages the FMUs into `fmu_dir` when they are missing or stale.
-pub fn ensure_fmus(fmu_dir: &Path) -> Result<(), MasterError> {
-    if !fmus_stale(fmu_dir) {
+/// Builds and packages the paper's FMUs into `fmu_dir` when [`fmus_stale`] says so, the
+/// libraries beside `beside`, the cargo package of the running program, so that cargo
+/// reuses the rlibs its build left ([`fmu_packer::build_libraries`]).
+pub fn ensure_fmus(fmu_dir: &Path, beside: &'static str) -> Result<(), MasterError> {
+    if !fmus_stale(fmu_dir)? {
         return Ok(());
     }
     eprintln!("building and packaging the FMUs into {}", fmu_dir.display());
     fmu_packer::package(&fmu_packer::PackOptions {
         out_dir: fmu_dir.to_path_buf(),
-        build: true,
+        libraries: fmu_packer::Libraries::Build {
+            beside: Some(beside),
+        },
         extra_binaries: Vec::new(),
     })
     .map(|_| ())
@@ -251,7 +270,7 @@ pub fn hunt_crossley() -> Assignment {
     Assignment {
         component: "environment".to_owned(),
         variable: "wall.model".to_owned(),
-        value: ParamValue::Typed(Value::Integer(3)),
+        value: ParamValue::Typed(Value::Integer(WallModel::HuntCrossley.value())),
     }
 }
 

@@ -12,7 +12,7 @@
 //! | 2 | the model panics inside the step | `fmi2DoStep` returns `fmi2Error`, error state |
 //! | 3 | computing the outputs at or after `fault.time` panics | `fmi2GetReal` returns `fmi2Error` |
 //! | 4 | the step aborts the process (a crashing binary) | the importing process dies of SIGABRT |
-#![deny(unsafe_op_in_unsafe_fn)]
+#![forbid(unsafe_code)]
 
 use fmi_export::{
     Causality::*, Log, Model, ModelError, ModelInfo, Values, Variability::*, Variable,
@@ -62,6 +62,7 @@ impl Model for Fault {
         default_stop_time: 1.0,
         default_step_size: 1e-5,
         can_interpolate_inputs: false,
+        producer: fmi_export::producer_from_manifest!(),
     };
 
     fn variables() -> Vec<Variable> {
@@ -120,6 +121,3 @@ impl Model for Fault {
         include_str!("equations.html")
     }
 }
-
-#[cfg(feature = "export")]
-fmi_export::export_fmu!(Fault);

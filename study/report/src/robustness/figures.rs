@@ -6,8 +6,8 @@
 //! DOF helps.
 
 use super::summary::{levels, paired};
-use super::text::capitalize;
 use super::{FIGURE_METRICS, Run, Status, Study, TOOLS};
+use crate::markdown::capitalize;
 use crate::svg::{
     Axis, ColourBar, Diverging, Figure, Key, Line, Marker, Panel, Point, Shape, Style,
 };
