@@ -81,8 +81,11 @@ fn edits() -> impl Strategy<Value = (Vec<(prop::sample::Index, usize)>, prop::sa
 fn mutated_model_descriptions_are_answered_and_bounded() {
     let dist = robustness::dist();
     for fmu in ["robot", "controller", "environment"] {
-        let text = String::from_utf8(entry(&dist.join(format!("{fmu}.fmu")), "modelDescription.xml"))
-            .unwrap();
+        let text = String::from_utf8(entry(
+            &dist.join(format!("{fmu}.fmu")),
+            "modelDescription.xml",
+        ))
+        .unwrap();
         runner(200)
             .run(&edits(), |(edits, cut)| {
                 let s = mutated(&text, &edits, cut);
@@ -121,7 +124,13 @@ fn mutated_and_cut_libraries_are_answered_and_a_cut_one_never_accepted() {
     let name = format!(
         "binaries/{}/controller{}",
         cosim_engine::fmu::PLATFORM,
-        if cfg!(windows) { ".dll" } else if cfg!(target_vendor = "apple") { ".dylib" } else { ".so" }
+        if cfg!(windows) {
+            ".dll"
+        } else if cfg!(target_vendor = "apple") {
+            ".dylib"
+        } else {
+            ".so"
+        }
     );
     let library = entry(&dist.join("controller.fmu"), &name);
     let dir = tempfile::tempdir().unwrap();

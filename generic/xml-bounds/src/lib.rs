@@ -141,13 +141,11 @@ pub fn check(text: &str, bounds: &Bounds) -> Result<Counts, Refusal> {
                         .to_owned(),
                 ));
             }
-            Event::GeneralRef(ref r) => {
-                if !r.is_char_ref() && !XML_ENTITIES.contains(&r.as_ref()) {
-                    return Err(refuse(format!(
-                        "entity reference &{};: only XML's own entities and character references are read (entity expansion is refused)",
-                        r.as_ref() as &str
-                    )));
-                }
+            Event::GeneralRef(ref r) if !r.is_char_ref() && !XML_ENTITIES.contains(&r.as_ref()) => {
+                return Err(refuse(format!(
+                    "entity reference &{};: only XML's own entities and character references are read (entity expansion is refused)",
+                    r.as_ref() as &str
+                )));
             }
             Event::Eof => return Ok(counts),
             _ => {}
@@ -158,7 +156,10 @@ pub fn check(text: &str, bounds: &Bounds) -> Result<Counts, Refusal> {
 /// The 1-based line of byte `at` of `text`.
 fn line_at(text: &str, at: u64) -> u64 {
     let end = (at as usize).min(text.len());
-    1 + text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() as u64
+    1 + text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count() as u64
 }
 
 #[cfg(test)]

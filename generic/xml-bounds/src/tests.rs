@@ -52,7 +52,11 @@ fn each_bound_is_enforced_one_past_it() {
     // Five elements pass, six do not.
     check("<a><b/><b/><b/><b/></a>", &SMALL).unwrap();
     refused("<a><b/><b/><b/><b/><b/></a>", "more than 5 elements");
-    check("<a><b x='1' y='2' z='3'/><c u='1' v='2' w='3'/></a>", &SMALL).unwrap();
+    check(
+        "<a><b x='1' y='2' z='3'/><c u='1' v='2' w='3'/></a>",
+        &SMALL,
+    )
+    .unwrap();
     refused(
         "<a><b x='1' y='2' z='3'/><c u='1' v='2' w='3'/><d s='1'/></a>",
         "more than 6 attributes",
@@ -60,7 +64,10 @@ fn each_bound_is_enforced_one_past_it() {
     refused("<a p='1' q='2' r='3' s='4'/>", "has 4 attributes");
     check("<a><b><c/></b></a>", &SMALL).unwrap();
     refused("<a><b><c><d/></c></b></a>", "nested more than 3 deep");
-    refused(&format!("<a>{}</a>", " ".repeat(1000)), "more than the 1000");
+    refused(
+        &format!("<a>{}</a>", " ".repeat(1000)),
+        "more than the 1000",
+    );
 }
 
 #[test]

@@ -570,7 +570,10 @@ pub fn sweep(
 /// to standard output).
 pub fn sweep_worker(o: &Options, file: &std::path::Path) -> Result<ExitCode, MasterError> {
     match cosim_engine::command::sweep_worker(file, &catalogue(o), &o.interrupt) {
-        Ok(()) => Ok(o.interrupt.exit_status().map_or(ExitCode::SUCCESS, ExitCode::from)),
+        Ok(()) => Ok(o
+            .interrupt
+            .exit_status()
+            .map_or(ExitCode::SUCCESS, ExitCode::from)),
         Err(e) => interrupted(&o.interrupt, e),
     }
 }

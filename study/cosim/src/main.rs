@@ -635,19 +635,19 @@ fn main() -> ExitCode {
             let o = o.fmus(fmus).results(results);
             stop_signals().and_then(|interrupt| {
                 commands::sweep(
-                &Options {
-                    interrupt,
-                    jobs: jobs.map_or(o.jobs, usize::from),
-                    quiet: quiet.quiet,
-                    out,
-                    ..o
-                },
-                &file,
-                runs,
-                count,
-                restart,
-                in_process,
-            )
+                    &Options {
+                        interrupt,
+                        jobs: jobs.map_or(o.jobs, usize::from),
+                        quiet: quiet.quiet,
+                        out,
+                        ..o
+                    },
+                    &file,
+                    runs,
+                    count,
+                    restart,
+                    in_process,
+                )
             })
         }
         Command::SweepWorker { file, fmus } => stop_signals().and_then(|interrupt| {

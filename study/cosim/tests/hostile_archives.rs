@@ -220,7 +220,11 @@ fn controller_with_description(dir: &Path, md: &str) -> PathBuf {
     fmu_with(
         &fmu_dir().join("controller.fmu"),
         dir,
-        &[("modelDescription.xml", md.as_bytes(), SimpleFileOptions::default())],
+        &[(
+            "modelDescription.xml",
+            md.as_bytes(),
+            SimpleFileOptions::default(),
+        )],
     )
 }
 
@@ -244,11 +248,7 @@ fn a_model_identifier_that_is_a_path_is_refused_and_nothing_outside_is_loaded() 
     // A library outside the FMU that the identifier points at: it must never be loaded.
     let evil = dir.path().join("evil");
     fs::create_dir(&evil).unwrap();
-    fs::copy(
-        fmu_dir().join("controller.fmu"),
-        evil.join("unused.fmu"),
-    )
-    .unwrap();
+    fs::copy(fmu_dir().join("controller.fmu"), evil.join("unused.fmu")).unwrap();
     let md = model_description("controller.fmu");
     for identifier in [
         "../../../../evil/controller",
@@ -259,11 +259,16 @@ fn a_model_identifier_that_is_a_path_is_refused_and_nothing_outside_is_loaded() 
         let sub = tempfile::tempdir_in(dir.path()).unwrap();
         let fmu = controller_with_description(
             sub.path(),
-            &md.replace("modelIdentifier=\"controller\"", &format!("modelIdentifier=\"{identifier}\"")),
+            &md.replace(
+                "modelIdentifier=\"controller\"",
+                &format!("modelIdentifier=\"{identifier}\""),
+            ),
         );
         let e = load_error(&fmu);
         assert!(
-            e.contains(&format!("modelIdentifier=\"{identifier}\" is not a C identifier")),
+            e.contains(&format!(
+                "modelIdentifier=\"{identifier}\" is not a C identifier"
+            )),
             "{identifier}: {e}"
         );
     }
@@ -288,7 +293,11 @@ fn a_cut_or_foreign_binary_is_refused_by_name_without_a_signal() {
     let before = extraction_folders();
     let cases: [(&str, &[u8], &str); 3] = [
         ("cut", &binary[..4096], "is cut or corrupt"),
-        ("text", b"#!/bin/sh\necho a text file, not a library\n", "it is not a shared library"),
+        (
+            "text",
+            b"#!/bin/sh\necho a text file, not a library\n",
+            "it is not a shared library",
+        ),
         ("empty", b"", "it is not a shared library"),
     ];
     for (what, bytes, expected) in cases {
@@ -301,7 +310,11 @@ fn a_cut_or_foreign_binary_is_refused_by_name_without_a_signal() {
             "{what}: {e}"
         );
     }
-    assert_eq!(extraction_folders(), before, "a refused FMU left its extracted files");
+    assert_eq!(
+        extraction_folders(),
+        before,
+        "a refused FMU left its extracted files"
+    );
 }
 
 /// A library that the checks pass but the loader refuses: its reason is in the message.
@@ -330,10 +343,15 @@ fn the_loaders_own_reason_is_in_every_load_failure() {
         .position(|w| w == needed)
         .expect("the controller library needs libgcc_s.so.1");
     binary[at..at + needed.len()].copy_from_slice(b"libnowhere.so");
-    let bad = fmu_with(&fmu, dir.path(), &[(&entry, &binary, SimpleFileOptions::default())]);
+    let bad = fmu_with(
+        &fmu,
+        dir.path(),
+        &[(&entry, &binary, SimpleFileOptions::default())],
+    );
     let e = load_error(&bad);
     assert!(
-        e.contains(&format!("cannot load {entry}: the loader said: ")) && e.contains("libnowhere.so"),
+        e.contains(&format!("cannot load {entry}: the loader said: "))
+            && e.contains("libnowhere.so"),
         "{e}"
     );
 }

@@ -104,7 +104,10 @@ fn a_signal_stops_a_run_at_a_step_with_whole_rows_and_nothing_left_behind() {
             stderr.contains(&format!("interrupted by SIG{signal} at t = ")),
             "{stderr}"
         );
-        assert!(stderr.contains("rows computed before the failure are in"), "{stderr}");
+        assert!(
+            stderr.contains("rows computed before the failure are in"),
+            "{stderr}"
+        );
         let times = whole_rows(&out);
         assert!(times.len() > 10 && *times.last().unwrap() < 100.0);
         assert_eq!(entries(&tmp), Vec::<PathBuf>::new(), "extracted files left");
@@ -186,7 +189,13 @@ fn dash_is_standard_output_and_the_default_folder_is_results_under_the_current_o
         .current_dir(dir.path())
         .arg("run")
         .arg(ssp())
-        .args(["--parameter-set", "fixed-rigid", "--stop", "0.01", "--quiet"])
+        .args([
+            "--parameter-set",
+            "fixed-rigid",
+            "--stop",
+            "0.01",
+            "--quiet",
+        ])
         .args(["--output", "-"])
         .output()
         .unwrap();
@@ -194,12 +203,22 @@ fn dash_is_standard_output_and_the_default_folder_is_results_under_the_current_o
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(text.starts_with("\"time\","), "{text}");
     assert_eq!(text.lines().count(), 12);
-    assert_eq!(entries(dir.path()), Vec::<PathBuf>::new(), "nothing written for -");
+    assert_eq!(
+        entries(dir.path()),
+        Vec::<PathBuf>::new(),
+        "nothing written for -"
+    );
     let o = Command::new(env!("CARGO_BIN_EXE_cosim"))
         .current_dir(dir.path())
         .arg("run")
         .arg(ssp())
-        .args(["--parameter-set", "fixed-rigid", "--stop", "0.01", "--quiet"])
+        .args([
+            "--parameter-set",
+            "fixed-rigid",
+            "--stop",
+            "0.01",
+            "--quiet",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -215,10 +234,10 @@ fn a_write_error_names_the_file_and_leaves_nothing_half_written() {
     let out = dir.path().join("out.csv");
     let o = Command::new("sh")
         .arg("-c")
-        .arg(format!(
+        .arg(
             "trap '' XFSZ; ulimit -f 200; exec \"$0\" run \"$1\" --parameter-set fixed-rigid \
-             --stop 2 --quiet --output \"$2\""
-        ))
+             --stop 2 --quiet --output \"$2\"",
+        )
         .arg(env!("CARGO_BIN_EXE_cosim"))
         .arg(ssp())
         .arg(&out)
@@ -228,10 +247,16 @@ fn a_write_error_names_the_file_and_leaves_nothing_half_written() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains(&format!("{}: ", out.display())), "{stderr}");
-    assert!(stderr.contains("too large") || stderr.contains("space"), "{stderr}");
+    assert!(
+        stderr.contains("too large") || stderr.contains("space"),
+        "{stderr}"
+    );
     assert_eq!(entries(dir.path()), Vec::<PathBuf>::new(), "left: {stderr}");
     // Standard output on a full device.
-    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_cosim"))
         .arg("run")
         .arg(ssp())
@@ -242,12 +267,21 @@ fn a_write_error_names_the_file_and_leaves_nothing_half_written() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("standard output: No space left on device"), "{stderr}");
+    assert!(
+        stderr.contains("standard output: No space left on device"),
+        "{stderr}"
+    );
     // A device is never replaced by an output.
     let o = Command::new(env!("CARGO_BIN_EXE_cosim"))
         .arg("run")
         .arg(ssp())
-        .args(["--parameter-set", "fixed-rigid", "--stop", "0.01", "--quiet"])
+        .args([
+            "--parameter-set",
+            "fixed-rigid",
+            "--stop",
+            "0.01",
+            "--quiet",
+        ])
         .args(["--output", "/dev/full"])
         .output()
         .unwrap();
@@ -259,12 +293,19 @@ fn a_write_error_names_the_file_and_leaves_nothing_half_written() {
 fn a_run_of_more_than_a_billion_steps_is_refused_before_it_starts() {
     let dir = tempfile::tempdir().unwrap();
     let started = Instant::now();
-    let o: Output = run_command(dir.path(), "fixed-rigid", &["--step", "1e-300", "--stop", "1"])
-        .output()
-        .unwrap();
+    let o: Output = run_command(
+        dir.path(),
+        "fixed-rigid",
+        &["--step", "1e-300", "--stop", "1"],
+    )
+    .output()
+    .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("more than the 1e9 a run may take"), "{stderr}");
+    assert!(
+        stderr.contains("more than the 1e9 a run may take"),
+        "{stderr}"
+    );
     assert!(started.elapsed() < Duration::from_secs(30));
     assert_eq!(entries(dir.path()), Vec::<PathBuf>::new());
 }
@@ -345,14 +386,23 @@ fn a_second_sweep_on_a_table_being_written_is_refused() {
     std::fs::create_dir(dir.path().join("tmp")).unwrap();
     std::fs::write(dir.path().join("sweep.toml"), SWEEP).unwrap();
     let table = dir.path().join("table.csv");
-    let mut first = sweep_command(dir.path(), &table, &["--jobs", "1"]).spawn().unwrap();
+    let mut first = sweep_command(dir.path(), &table, &["--jobs", "1"])
+        .spawn()
+        .unwrap();
     wait_for(&mut first, || table.exists());
     let second = sweep_command(dir.path(), &table, &[]).output().unwrap();
     let stderr = String::from_utf8_lossy(&second.stderr);
     assert_eq!(second.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("another sweep is writing this table"), "{stderr}");
+    assert!(
+        stderr.contains("another sweep is writing this table"),
+        "{stderr}"
+    );
     let first = first.wait_with_output().unwrap();
-    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
     assert_eq!(rows(&table).len(), 9);
 }
 
@@ -369,7 +419,10 @@ fn a_sweep_whose_stop_is_not_a_whole_number_of_steps_is_refused_before_any_run()
     let o = sweep_command(dir.path(), &table, &[]).output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("is not a whole number of communication steps"), "{stderr}");
+    assert!(
+        stderr.contains("is not a whole number of communication steps"),
+        "{stderr}"
+    );
     assert!(!table.exists());
 }
 
@@ -393,5 +446,8 @@ fn a_huge_design_is_counted_at_once() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "10000000000000000");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        "10000000000000000"
+    );
 }

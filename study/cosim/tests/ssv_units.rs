@@ -64,9 +64,15 @@ fn mm() -> Unit {
 #[test]
 fn a_value_in_a_defined_unit_is_converted_to_the_variables_unit() {
     let dir = tempfile::tempdir().unwrap();
-    assert_eq!(wall_x(&set(dir.path(), 500.0, Some("mm"), vec![mm()])).unwrap(), 0.5);
+    assert_eq!(
+        wall_x(&set(dir.path(), 500.0, Some("mm"), vec![mm()])).unwrap(),
+        0.5
+    );
     // The variable's own unit, or none: the value as it is.
-    assert_eq!(wall_x(&set(dir.path(), 0.5, Some("m"), vec![])).unwrap(), 0.5);
+    assert_eq!(
+        wall_x(&set(dir.path(), 0.5, Some("m"), vec![])).unwrap(),
+        0.5
+    );
     assert_eq!(wall_x(&set(dir.path(), 0.5, None, vec![])).unwrap(), 0.5);
 }
 
@@ -74,7 +80,10 @@ fn a_value_in_a_defined_unit_is_converted_to_the_variables_unit() {
 fn a_display_unit_of_the_variables_unit_is_converted_without_a_definition() {
     let dir = tempfile::tempdir().unwrap();
     // The environment FMU declares mm as a display unit of m (factor 1000).
-    assert_eq!(wall_x(&set(dir.path(), 500.0, Some("mm"), vec![])).unwrap(), 0.5);
+    assert_eq!(
+        wall_x(&set(dir.path(), 500.0, Some("mm"), vec![])).unwrap(),
+        0.5
+    );
 }
 
 #[test]

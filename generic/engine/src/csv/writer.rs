@@ -94,7 +94,11 @@ mod tests {
         for (j, v) in values.iter().enumerate() {
             assert_eq!(table.columns[j][1].to_bits(), v.to_bits());
         }
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary file left"
+        );
     }
 
     #[test]

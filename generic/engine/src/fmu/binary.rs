@@ -125,9 +125,14 @@ pub fn check_library(path: &Path) -> Result<(), String> {
     let cache = ReadCache::new(file);
     let object = object::File::parse(&cache).map_err(|e| {
         // An object file's magic number whose headers cannot be read: one cut short.
-        let object_magic = [&b"\x7fELF"[..], b"MZ", &[0xcf, 0xfa, 0xed, 0xfe], &[0xce, 0xfa, 0xed, 0xfe]]
-            .iter()
-            .any(|m| magic.starts_with(m));
+        let object_magic = [
+            &b"\x7fELF"[..],
+            b"MZ",
+            &[0xcf, 0xfa, 0xed, 0xfe],
+            &[0xce, 0xfa, 0xed, 0xfe],
+        ]
+        .iter()
+        .any(|m| magic.starts_with(m));
         if object_magic {
             format!("it is cut or corrupt: {e} (the file has {size} bytes)")
         } else {

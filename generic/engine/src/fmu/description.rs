@@ -20,8 +20,8 @@ pub fn read(path: &Path) -> Result<ModelDescription, String> {
             "modelDescription.xml has {bytes} bytes, more than the {MAX_MODEL_DESCRIPTION_BYTES} the master reads"
         ));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("invalid modelDescription.xml: {e}"))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("invalid modelDescription.xml: {e}"))?;
     xml_bounds::check(&text, &xml_bounds::UNTRUSTED)
         .map_err(|e| format!("modelDescription.xml refused unparsed: {e}"))?;
     // Within the bounds: fmi-rs's own parse (DTD allowed there, but there is none now).

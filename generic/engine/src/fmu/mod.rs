@@ -11,10 +11,10 @@ use crate::MasterError;
 use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::{fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2};
-use fmi_rs::sim::SimulationError;
 use fmi_rs::model_description::fmi2::{
     Causality, ModelDescription, ScalarVariable, Variability, VariableType,
 };
+use fmi_rs::sim::SimulationError;
 use fmu_archive::{Archive, Limits};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};

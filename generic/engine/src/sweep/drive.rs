@@ -61,12 +61,18 @@ pub fn run_sweep(
     catalogue: &dyn Catalogue,
     options: &SweepOptions,
 ) -> Result<SweepSummary, MasterError> {
-    run_sweep_until(sweep, catalogue, options, &Isolation::Threads, &Interrupt::new())
+    run_sweep_until(
+        sweep,
+        catalogue,
+        options,
+        &Isolation::Threads,
+        &Interrupt::new(),
+    )
 }
 
 /// One job's way of making a run: its fields, or None when abandoned.
 enum Job<'a> {
-    Thread(Worker),
+    Thread(Box<Worker>),
     Process(WorkerProcess<'a>),
 }
 
@@ -137,10 +143,8 @@ pub fn run_sweep_until(
                     // FMU instances stay on the thread that made them: each job loads its
                     // own system once and takes runs from the shared counter.
                     let mut job = match isolation {
-                        Isolation::Threads => Job::Thread(Worker::default()),
-                        Isolation::Processes(program) => {
-                            Job::Process(WorkerProcess::new(program))
-                        }
+                        Isolation::Threads => Job::Thread(Box::default()),
+                        Isolation::Processes(program) => Job::Process(WorkerProcess::new(program)),
                     };
                     loop {
                         if interrupt.signal().is_some() {
@@ -153,8 +157,7 @@ pub fn run_sweep_until(
                         if table.lock().expect("no panic holds it").has(index) {
                             continue;
                         }
-                        let Some(fields) = job.fields(sweep, &r, &design, index, interrupt)?
-                        else {
+                        let Some(fields) = job.fields(sweep, &r, &design, index, interrupt)? else {
                             return Ok(());
                         };
                         {

@@ -18,13 +18,13 @@ pub mod values;
 mod write;
 
 pub use catalogue::{Catalogue, NamedSystem, NoCatalogue};
+pub use drive::{Isolation, SweepOptions, SweepSummary, run_sweep, run_sweep_until};
 pub use metric::{After, Metric, Statistic};
 pub use model::{
     Base, DesignKind, Factor, Level, Levels, Map, MapKind, Repeats, Scale, Sweep, Target,
 };
-pub use drive::{Isolation, SweepOptions, SweepSummary, run_sweep, run_sweep_until};
 pub use process::WorkerProgram;
 pub use run::check_sweep;
-pub(crate) use {process::serve, run::prepare};
 pub use table::{Outcome, Row};
 pub use write::to_toml;
+pub(crate) use {process::serve, run::prepare};

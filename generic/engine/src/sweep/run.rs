@@ -258,4 +258,3 @@ pub(crate) fn prepare(
     let checked = check_loaded(sweep, &first)?;
     Ok((r, checked))
 }
-

@@ -133,7 +133,9 @@ impl TableFile {
     ) -> Result<TableFile, MasterError> {
         let at = |e: &dyn std::fmt::Display| MasterError(format!("{}: {e}", path.display()));
         if path == Path::new(crate::csv::STDOUT) {
-            return Err(at(&"a sweep's table must be a file (it is resumed and sorted in place)"));
+            return Err(at(
+                &"a sweep's table must be a file (it is resumed and sorted in place)",
+            ));
         }
         if let Some(parent) = path.parent()
             && !parent.as_os_str().is_empty()
@@ -150,8 +152,10 @@ impl TableFile {
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
-                return Err(at(&"another sweep is writing this table (it holds its lock): \
-                     wait for it to end, or give another --out"));
+                return Err(at(
+                    &"another sweep is writing this table (it holds its lock): \
+                     wait for it to end, or give another --out",
+                ));
             }
             Err(TryLockError::Error(e)) => return Err(at(&format!("cannot lock it: {e}"))),
         }
@@ -165,7 +169,7 @@ impl TableFile {
         let keep = text.rfind('\n').map_or(0, |i| i + 1);
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
-            .from_reader(text[..keep].as_bytes());
+            .from_reader(&text.as_bytes()[..keep]);
         if keep > 0 {
             let found: Vec<String> = reader
                 .headers()

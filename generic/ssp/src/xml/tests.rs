@@ -40,9 +40,15 @@ fn a_document_past_the_bound_is_refused_unparsed() {
 
 #[test]
 fn a_document_of_too_many_elements_is_refused_before_its_tree_is_built() {
-    let text = format!("<a>{}</a>", "<b/>".repeat(xml_bounds::UNTRUSTED.elements as usize));
+    let text = format!(
+        "<a>{}</a>",
+        "<b/>".repeat(xml_bounds::UNTRUSTED.elements as usize)
+    );
     let e = parse("many.ssd", &text).unwrap_err();
-    assert!(e.0.starts_with("many.ssd: line 1: more than 500000 elements"), "{e}");
+    assert!(
+        e.0.starts_with("many.ssd: line 1: more than 500000 elements"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -73,7 +73,10 @@ fn watched(system: &System, event: &Event) -> Result<(usize, u32), MasterError> 
 }
 
 /// Checks the options of a run under `control` that need no system.
-pub(crate) fn check_options(options: &RunOptions, control: &StepControl) -> Result<(), MasterError> {
+pub(crate) fn check_options(
+    options: &RunOptions,
+    control: &StepControl,
+) -> Result<(), MasterError> {
     let (start, stop) = (options.start_time, options.stop_time);
     positive("--step-control tolerance", control.tolerance)?;
     positive("minimum step", control.min_step)?;

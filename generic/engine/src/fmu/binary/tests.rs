@@ -40,7 +40,12 @@ fn a_binary_linked_outside_the_fmu_is_refused() {
     let outside = tempfile::tempdir().unwrap();
     let target = outside.path().join("evil.so");
     std::fs::write(&target, b"not loaded").unwrap();
-    let dir = root.path().join(relative_path("m")).parent().unwrap().to_owned();
+    let dir = root
+        .path()
+        .join(relative_path("m"))
+        .parent()
+        .unwrap()
+        .to_owned();
     std::fs::create_dir_all(&dir).unwrap();
     std::os::unix::fs::symlink(&target, root.path().join(relative_path("m"))).unwrap();
     let e = locate(root.path(), "m").unwrap_err();
@@ -49,8 +54,11 @@ fn a_binary_linked_outside_the_fmu_is_refused() {
     std::fs::remove_file(root.path().join(relative_path("m"))).unwrap();
     std::fs::remove_dir(&dir).unwrap();
     std::os::unix::fs::symlink(outside.path(), &dir).unwrap();
-    std::fs::rename(&target, dir.join(format!("m{}", fmi_rs::SHARED_LIBRARY_EXTENSION)))
-        .unwrap();
+    std::fs::rename(
+        &target,
+        dir.join(format!("m{}", fmi_rs::SHARED_LIBRARY_EXTENSION)),
+    )
+    .unwrap();
     let e = locate(root.path(), "m").unwrap_err();
     assert!(e.contains("outside the extracted FMU"), "{e}");
 }
@@ -58,10 +66,14 @@ fn a_binary_linked_outside_the_fmu_is_refused() {
 /// A shared library of this machine to cut and mangle.
 #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
 fn a_real_library() -> Vec<u8> {
-    ["/lib/x86_64-linux-gnu/libc.so.6", "/usr/lib/x86_64-linux-gnu/libc.so.6", "/lib64/libc.so.6"]
-        .iter()
-        .find_map(|p| std::fs::read(p).ok())
-        .expect("the C library of this machine")
+    [
+        "/lib/x86_64-linux-gnu/libc.so.6",
+        "/usr/lib/x86_64-linux-gnu/libc.so.6",
+        "/lib64/libc.so.6",
+    ]
+    .iter()
+    .find_map(|p| std::fs::read(p).ok())
+    .expect("the C library of this machine")
 }
 
 #[cfg(all(target_os = "linux", target_arch = "x86_64"))]

@@ -107,8 +107,14 @@ fn a_huge_grid_is_counted_without_listing_it_and_its_last_run_computed() {
 
 #[test]
 fn designs_that_cannot_be_counted_or_held_are_refused() {
-    let factor = |n: usize| format!("[[factor]]\nname = \"a.p{n}\"\nrange = [0, 1]\ncount = 4294967296\n");
-    let s = sweep(&format!("scenario = \"x\"\n{}{}{}", factor(1), factor(2), factor(3)));
+    let factor =
+        |n: usize| format!("[[factor]]\nname = \"a.p{n}\"\nrange = [0, 1]\ncount = 4294967296\n");
+    let s = sweep(&format!(
+        "scenario = \"x\"\n{}{}{}",
+        factor(1),
+        factor(2),
+        factor(3)
+    ));
     let e = Design::new(&s).err().unwrap();
     assert!(e.contains("cannot be counted"), "{e}");
     let s = sweep(

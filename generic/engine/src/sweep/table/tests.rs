@@ -49,13 +49,27 @@ fn rows_cut_emptied_or_unparsable_are_run_again_and_the_cut_line_dropped() {
     // The cut last line is gone, so the next row starts on a line of its own.
     assert!(std::fs::read_to_string(&path).unwrap().ends_with('\n'));
     let mut table = table;
-    table.push_fields(1, row(&s, &design, 1).split(',').map(String::from).collect()).unwrap();
-    table.push_fields(2, row(&s, &design, 2).split(',').map(String::from).collect()).unwrap();
+    table
+        .push_fields(
+            1,
+            row(&s, &design, 1).split(',').map(String::from).collect(),
+        )
+        .unwrap();
+    table
+        .push_fields(
+            2,
+            row(&s, &design, 2).split(',').map(String::from).collect(),
+        )
+        .unwrap();
     assert_eq!(table.finish().unwrap(), 3);
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(text.lines().count(), 4, "{text}");
     assert!(!text.contains("complet,") || text.matches("completed").count() == 3);
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "nothing left beside it");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "nothing left beside it"
+    );
 }
 
 #[test]
@@ -75,6 +89,8 @@ fn a_table_another_sweep_holds_is_refused() {
 fn standard_output_is_no_table() {
     let s = sweep();
     let design = Design::new(&s).unwrap();
-    let e = TableFile::open(Path::new("-"), &s, &design, false).err().unwrap();
+    let e = TableFile::open(Path::new("-"), &s, &design, false)
+        .err()
+        .unwrap();
     assert!(e.0.contains("must be a file"), "{e}");
 }
