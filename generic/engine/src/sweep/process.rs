@@ -222,3 +222,6 @@ pub(crate) fn serve(sweep: &Sweep, r: &Resolved, interrupt: &Interrupt) -> Resul
     }
     Ok(())
 }
+
+#[cfg(all(test, unix))]
+mod tests;
