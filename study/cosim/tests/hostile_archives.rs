@@ -310,9 +310,18 @@ fn a_cut_or_foreign_binary_is_refused_by_name_without_a_signal() {
             "{what}: {e}"
         );
     }
+    // Other tests of this process extract FMUs at the same time: a folder left by this
+    // one is a new one holding one of its refused binaries.
+    let left: Vec<PathBuf> = extraction_folders()
+        .into_iter()
+        .filter(|f| !before.contains(f))
+        .filter(|f| {
+            fs::read(f.join(&entry)).is_ok_and(|b| cases.iter().any(|(_, bytes, _)| b == *bytes))
+        })
+        .collect();
     assert_eq!(
-        extraction_folders(),
-        before,
+        left,
+        Vec::<PathBuf>::new(),
         "a refused FMU left its extracted files"
     );
 }

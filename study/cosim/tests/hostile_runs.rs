@@ -235,8 +235,8 @@ fn a_write_error_names_the_file_and_leaves_nothing_half_written() {
     let o = Command::new("sh")
         .arg("-c")
         .arg(
-            "trap '' XFSZ; ulimit -f 200; exec \"$0\" run \"$1\" --parameter-set fixed-rigid \
-             --stop 2 --quiet --output \"$2\"",
+            "trap '' XFSZ; ulimit -f 4096; exec \"$0\" run \"$1\" --parameter-set fixed-rigid \
+             --stop 100 --quiet --output \"$2\"",
         )
         .arg(env!("CARGO_BIN_EXE_cosim"))
         .arg(ssp())
@@ -336,12 +336,16 @@ fn sweep_command(dir: &Path, out: &Path, extra: &[&str]) -> Command {
         .arg(out)
         .arg("--fmu-dir")
         .arg(fmu_dir())
-        .args(["--jobs", "2", "--quiet"])
+        .arg("--quiet")
         .args(extra)
         .env("TMPDIR", dir.join("tmp"))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
+    // Two jobs unless the caller says (clap refuses the option twice).
+    if !extra.contains(&"--jobs") {
+        c.args(["--jobs", "2"]);
+    }
     c
 }
 

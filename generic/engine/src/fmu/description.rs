@@ -34,5 +34,11 @@ pub fn read(path: &Path) -> Result<ModelDescription, String> {
         }
         Err(e) => return Err(format!("invalid modelDescription.xml: {e}")),
     }
+    // fmi-rs 0.3.4 looks for the unit definitions under `UnitDefintions` (sic) and so
+    // never finds FMI 2.0's `UnitDefinitions`; renamed for its parser, the units a
+    // parameter set's values are converted to are there.
+    let text = text
+        .replace("<UnitDefinitions", "<UnitDefintions")
+        .replace("</UnitDefinitions", "</UnitDefintions");
     ModelDescription::from_string(&text).map_err(|e| format!("invalid modelDescription.xml: {e}"))
 }

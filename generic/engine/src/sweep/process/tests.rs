@@ -27,7 +27,10 @@ fn a_worker_that_dies_of_a_signal_costs_its_run_and_a_new_one_takes_the_next() {
     assert!(Path::new(folder).is_dir());
     let e = worker.ask(1).unwrap_err();
     assert!(e.contains("died of SIGSEGV"), "{e}");
-    assert!(!Path::new(folder).exists(), "the dead worker's folder is left");
+    assert!(
+        !Path::new(folder).exists(),
+        "the dead worker's folder is left"
+    );
     let next = worker.ask(2).unwrap();
     assert!(next.starts_with("2,") && !next.ends_with(folder), "{next}");
 }
