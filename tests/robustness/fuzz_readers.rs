@@ -91,7 +91,12 @@ fn mutated_model_descriptions_are_answered_and_bounded() {
                 let s = mutated(&text, &edits, cut);
                 if let Ok(counts) = xml_bounds::check(&s, &xml_bounds::UNTRUSTED) {
                     prop_assert!(counts.elements <= xml_bounds::UNTRUSTED.elements);
-                    prop_assert!(!s.contains("<!DOCTYPE"));
+                    // No DTD a parser would see: a `<!DOCTYPE` the bounds pass is inside a
+                    // comment or a malformed tag, never a declaration.
+                    prop_assert!(!matches!(
+                        roxmltree::Document::parse(&s),
+                        Err(roxmltree::Error::DtdDetected)
+                    ));
                     // Within the bounds, fmi-rs's parser answers (it allows DTDs; there
                     // is none left).
                     let _ = fmi_rs::model_description::fmi2::ModelDescription::from_string(&s);

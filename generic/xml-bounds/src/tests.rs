@@ -88,3 +88,15 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn a_dtd_in_content_or_after_the_root_is_refused() {
+    let dtd = "<!DOCTYPE a [<!ENTITY e \"xxxxxxxx\">]>";
+    for doc in [
+        format!("<a>{dtd}</a>"),
+        format!("<a><b/>{dtd}<c/></a>"),
+        format!("<a/>{dtd}"),
+    ] {
+        assert!(check(&doc, &UNTRUSTED).is_err(), "{doc}");
+    }
+}
