@@ -108,7 +108,7 @@ pub(crate) fn bounded(what: &str, h: f64, start: f64, stop: f64) -> Result<(), M
     let n = (stop - start) / h;
     if n > MAX_STEPS {
         return Err(MasterError(format!(
-            "{n:.3e} {what} of {h} s from t = {start} to {stop}: more than the {MAX_STEPS:e} a \
+            "{n:.3e} {what} of {h:e} s from t = {start} to {stop}: more than the {MAX_STEPS:e} a \
              run may take (refused before the FMUs start; give a larger step or an earlier stop)"
         )));
     }
