@@ -448,7 +448,7 @@ fn malformed_ssps_are_refused_naming_the_element_and_its_line() {
         &options,
     );
     assert!(
-        e.contains("SystemStructure.ssd: not well-formed XML"),
+        e.contains("SystemStructure.ssd: line 1: not well-formed XML"),
         "{e}"
     );
     let not_zip = dir.path().join("not-a-zip.ssp");
