@@ -22,6 +22,7 @@ pub use stepping::Termination;
 use crate::MasterError;
 use crate::call::check;
 use crate::fmu::{Fmu, Loading};
+use crate::interrupt::Interrupt;
 use crate::loops::Loops;
 use plan::Plan;
 use recorded::Recorder;
@@ -35,6 +36,8 @@ pub struct System {
     tolerance: Option<f64>,
     /// What the user should know of how the system was loaded (a loop solved).
     warnings: Vec<String>,
+    /// Looked at after every step: a run stops at the end of the step it is in.
+    interrupt: Interrupt,
 }
 
 impl System {
@@ -90,7 +93,25 @@ impl System {
             recorder,
             tolerance: None,
             warnings,
+            interrupt: Interrupt::new(),
         })
+    }
+
+    /// Lets `interrupt` stop this system's runs at the end of a step.
+    pub fn set_interrupt(&mut self, interrupt: Interrupt) {
+        self.interrupt = interrupt;
+    }
+
+    /// Refuses to go on once a stop was asked for, saying where the run stopped.
+    #[inline(always)]
+    pub(crate) fn check_interrupt(&self, time: f64) -> Result<(), MasterError> {
+        match self.interrupt.signal() {
+            None => Ok(()),
+            Some(_) => Err(MasterError(format!(
+                "interrupted by {} at t = {time} s: the run stopped at the end of its step there",
+                self.interrupt.requested().unwrap_or_default()
+            ))),
+        }
     }
 
     /// Chooses which variables a run records.
