@@ -275,7 +275,7 @@ def test_without_an_interpreter_the_error_says_what_to_install(foreign, tmp_path
     assert re.search(r"leaves `_?Py[A-Z_]\w*` undefined", out.stderr), out.stderr
 
 
-def test_a_binary_the_loader_refuses_is_reported_with_the_loaders_reason(foreign, tmp_path):
+def test_a_binary_that_is_no_library_is_refused_before_the_loader_naming_its_path(foreign, tmp_path):
     broken = tmp_path / "ramp.fmu"
     with zipfile.ZipFile(foreign / "ramp.fmu") as src, zipfile.ZipFile(broken, "w") as dst:
         for item in src.infolist():
@@ -285,9 +285,11 @@ def test_a_binary_the_loader_refuses_is_reported_with_the_loaders_reason(foreign
             dst.writestr(item, data)
     out = cosim("run", broken, "--output", tmp_path / "r.csv")
     assert out.returncode == 2, out.stderr
-    assert "ramp.so" in out.stderr, out.stderr
-    # glibc's own words for a file that is no ELF library.
-    assert "invalid ELF header" in out.stderr or "file too short" in out.stderr, out.stderr
+    # The one form of every load failure; the check refuses it before dlopen (the
+    # loader's own text, for a library that passes the check, is in hostile_archives.rs).
+    assert "cannot load binaries/linux64/ramp.so: it is not a shared library" in out.stderr, \
+        out.stderr
+    assert not (tmp_path / "r.csv").exists()
 
 
 def edited_fmu(src, dst, edit):

@@ -8,6 +8,7 @@ use cosim_engine::MasterError;
 use cosim_engine::algorithm::step_control::StepControl;
 use cosim_engine::check::{Tolerance, compare};
 use cosim_engine::fmu::Loading;
+use cosim_engine::interrupt::Interrupt;
 use cosim_engine::loops::Loops;
 use cosim_engine::system::{Assignment, Recording};
 use std::path::PathBuf;
@@ -45,6 +46,9 @@ pub struct Options {
     pub loops: Loops,
     /// `run --log`, `--python`: how the FMUs are loaded.
     pub loading: Loading,
+    /// Set by SIGINT or SIGTERM for the commands that stop cleanly on them (`run`,
+    /// `sweep`): the run stops at the end of its step.
+    pub interrupt: Interrupt,
 }
 
 impl Options {
@@ -59,7 +63,8 @@ impl Options {
             recording: Recording::Outputs,
             fmu_dir: root.join("dist"),
             fmu_dir_given: false,
-            results: root.join("results"),
+            // Under the current folder, as the help says, wherever the build tree is.
+            results: PathBuf::from("results"),
             step: None,
             stop: None,
             output_interval: None,
@@ -74,7 +79,21 @@ impl Options {
             step_control: None,
             loops: Loops::default(),
             loading: Loading::default(),
+            interrupt: Interrupt::new(),
         }
+    }
+}
+
+/// A command's failure once `interrupt` was set: the message, and an exit status that
+/// names the signal (128 + its number) by a normal exit, so that everything the command
+/// held (FMUs, extracted files) was freed and removed on the way out.
+fn interrupted(interrupt: &Interrupt, e: MasterError) -> Result<ExitCode, MasterError> {
+    match interrupt.exit_status() {
+        Some(status) => {
+            eprintln!("cosim: {e}");
+            Ok(ExitCode::from(status))
+        }
+        None => Err(e),
     }
 }
 
@@ -160,8 +179,13 @@ pub fn run(o: &Options) -> Result<ExitCode, MasterError> {
             .clone()
             .unwrap_or_else(|| o.results.join(format!("{label}.csv"))),
         progress: (!o.quiet).then_some(label),
+        interrupt: o.interrupt.clone(),
     };
-    let (summary, start, _) = command::run(&request, &mut |w| eprintln!("cosim: warning: {w}"))?;
+    let (summary, start, _) =
+        match command::run(&request, &mut |w| eprintln!("cosim: warning: {w}")) {
+            Ok(done) => done,
+            Err(e) => return interrupted(&o.interrupt, e),
+        };
     eprintln!("{}", command::summary(&request, &summary, start));
     Ok(ExitCode::SUCCESS)
 }
@@ -536,9 +560,10 @@ pub fn sweep(
     runs: Option<std::ops::Range<usize>>,
     count: bool,
     restart: bool,
+    in_process: bool,
 ) -> Result<ExitCode, MasterError> {
     use cosim_engine::command;
-    use cosim_engine::sweep::SweepOptions;
+    use cosim_engine::sweep::{Isolation, SweepOptions, WorkerProgram};
     let names = catalogue(o);
     if count {
         println!("{}", command::count_runs(file, &names)?);
@@ -551,7 +576,24 @@ pub fn sweep(
         .out
         .clone()
         .unwrap_or_else(|| o.results.join(format!("{stem}.csv")));
-    let line = command::sweep(
+    // Each job's runs in a worker process of this program (`cosim sweep-worker`), on the
+    // FMUs this process resolved, so that an FMU binary that kills its process costs one
+    // row; --in-process keeps them in threads.
+    let isolation = if in_process {
+        Isolation::Threads
+    } else {
+        Isolation::Processes(WorkerProgram {
+            program: std::env::current_exe()
+                .map_err(|e| MasterError(format!("cannot find the cosim program: {e}")))?,
+            args: vec![
+                "sweep-worker".into(),
+                std::path::absolute(file)?.into(),
+                "--fmu-dir".into(),
+                std::path::absolute(&o.fmu_dir)?.into(),
+            ],
+        })
+    };
+    let line = match command::sweep(
         file,
         &names,
         &SweepOptions {
@@ -561,9 +603,26 @@ pub fn sweep(
             restart,
             quiet: o.quiet,
         },
-    )?;
+        &isolation,
+        &o.interrupt,
+    ) {
+        Ok(line) => line,
+        Err(e) => return interrupted(&o.interrupt, e),
+    };
     eprintln!("{line}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// `sweep-worker`: a worker process of `sweep` (its runs from standard input, their rows
+/// to standard output).
+pub fn sweep_worker(o: &Options, file: &std::path::Path) -> Result<ExitCode, MasterError> {
+    match cosim_engine::command::sweep_worker(file, &catalogue(o), &o.interrupt) {
+        Ok(()) => Ok(o
+            .interrupt
+            .exit_status()
+            .map_or(ExitCode::SUCCESS, ExitCode::from)),
+        Err(e) => interrupted(&o.interrupt, e),
+    }
 }
 
 /// `robustness`: the robustness study into `out` (its tables, figures and report.md), or

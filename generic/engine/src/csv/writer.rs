@@ -1,7 +1,7 @@
 //! Writing result files.
 
-use std::fs::File;
-use std::io::{self, BufWriter};
+use super::staged::Staged;
+use crate::MasterError;
 use std::path::Path;
 
 /// How a numeric column is written.
@@ -13,12 +13,14 @@ pub enum Format {
     Integer,
 }
 
-/// Writes rows as they come; flushed on drop so a failed run keeps what it had. Reals
-/// are in their shortest form that reads back bit-identical, Integers as integers, and
-/// the String columns after the numbers, quoted as CSV quotes (RFC 4180: a field with a
+/// Writes rows as they come, to a temporary file beside the target (or to standard
+/// output for `-`), renamed onto it by [`CsvWriter::finish`]: a run that is dropped
+/// unfinished leaves nothing, two runs on one target leave one of them whole. Reals are
+/// in their shortest form that reads back bit-identical, Integers as integers, and the
+/// String columns after the numbers, quoted as CSV quotes (RFC 4180: a field with a
 /// comma, a quote or a line break in double quotes, its quotes doubled).
 pub struct CsvWriter {
-    out: csv::Writer<BufWriter<File>>,
+    out: csv::Writer<Staged>,
     number: ryu::Buffer,
     integer: itoa::Buffer,
     formats: Vec<Format>,
@@ -27,7 +29,7 @@ pub struct CsvWriter {
 
 impl CsvWriter {
     /// A file of Real columns named `headers`.
-    pub fn create(path: &Path, headers: &[String]) -> io::Result<CsvWriter> {
+    pub fn create(path: &Path, headers: &[String]) -> Result<CsvWriter, MasterError> {
         CsvWriter::typed(path, headers, &vec![Format::Real; headers.len()], &[])
     }
 
@@ -38,20 +40,19 @@ impl CsvWriter {
         headers: &[String],
         formats: &[Format],
         strings: &[String],
-    ) -> io::Result<CsvWriter> {
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)?;
-        }
-        let file = BufWriter::new(File::create(path)?);
+    ) -> Result<CsvWriter, MasterError> {
+        let staged = Staged::create(path)?;
         let mut out = csv::WriterBuilder::new()
             .quote_style(csv::QuoteStyle::Never)
-            .from_writer(file);
+            .buffer_capacity(1 << 16)
+            .from_writer(staged);
         // The header as the FMI cross-check has it: every name double-quoted.
         let quoted: Vec<String> = std::iter::once("time")
             .chain(headers.iter().chain(strings).map(String::as_str))
             .map(|h| format!("\"{}\"", h.replace('"', "\"\"")))
             .collect();
-        out.write_record(&quoted).map_err(io::Error::other)?;
+        out.write_record(&quoted)
+            .map_err(|e| out.get_ref().error(e))?;
         Ok(CsvWriter {
             out,
             number: ryu::Buffer::new(),
@@ -62,7 +63,7 @@ impl CsvWriter {
     }
 
     /// A row of numbers (no String columns).
-    pub fn row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+    pub fn row(&mut self, time: f64, values: &[f64]) -> Result<(), MasterError> {
         self.row_with_strings(time, values, &[])
     }
 
@@ -72,7 +73,7 @@ impl CsvWriter {
         time: f64,
         values: &[f64],
         strings: &[String],
-    ) -> io::Result<()> {
+    ) -> Result<(), MasterError> {
         let CsvWriter {
             out,
             number,
@@ -80,25 +81,40 @@ impl CsvWriter {
             formats,
             quoted,
         } = self;
-        out.write_field(number.format(time))
-            .map_err(io::Error::other)?;
+        if let Err(e) = out.write_field(number.format(time)) {
+            return Err(out.get_ref().error(e));
+        }
         for (i, &v) in values.iter().enumerate() {
             let field = match formats.get(i) {
                 // A value read from an fmi2Integer or an fmi2Boolean is a whole number.
                 Some(Format::Integer) => integer.format(v as i64),
                 _ => number.format(v),
             };
-            out.write_field(field).map_err(io::Error::other)?;
+            if let Err(e) = out.write_field(field) {
+                return Err(out.get_ref().error(e));
+            }
         }
         for text in strings {
-            out.write_field(csv_field(text, quoted))
-                .map_err(io::Error::other)?;
+            if let Err(e) = out.write_field(csv_field(text, quoted)) {
+                return Err(out.get_ref().error(e));
+            }
         }
-        out.write_record(None::<&[u8]>).map_err(io::Error::other)
+        out.write_record(None::<&[u8]>)
+            .map_err(|e| out.get_ref().error(e))
     }
 
-    pub fn flush(&mut self) -> io::Result<()> {
-        self.out.flush()
+    /// The target as messages name it.
+    pub fn shown(&self) -> &str {
+        self.out.get_ref().shown()
+    }
+
+    /// Flushes every row and puts the file in place.
+    pub fn finish(self) -> Result<(), MasterError> {
+        let staged = self.out.into_inner().map_err(|e| {
+            let error = e.error().to_string();
+            e.into_inner().get_ref().error(error)
+        })?;
+        staged.commit()
     }
 }
 
@@ -124,22 +140,21 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.csv");
         let values = [0.1 + 0.2, -1.5e-12, 1e300, 0.0, 12345678.9];
-        {
-            let mut w = CsvWriter::create(
-                &path,
-                &[
-                    "robot.tip.x".into(),
-                    "a\"b".into(),
-                    "c".into(),
-                    "d".into(),
-                    "e".into(),
-                ],
-            )
-            .unwrap();
-            w.row(0.0, &values).unwrap();
-            w.row(1e-5, &values).unwrap();
-            w.flush().unwrap();
-        }
+        let mut w = CsvWriter::create(
+            &path,
+            &[
+                "robot.tip.x".into(),
+                "a\"b".into(),
+                "c".into(),
+                "d".into(),
+                "e".into(),
+            ],
+        )
+        .unwrap();
+        w.row(0.0, &values).unwrap();
+        w.row(1e-5, &values).unwrap();
+        assert!(!path.exists(), "the target appears only when finished");
+        w.finish().unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(
             text.starts_with("\"time\",\"robot.tip.x\",\"a\"\"b\",\"c\""),
@@ -150,6 +165,40 @@ mod tests {
         for (j, v) in values.iter().enumerate() {
             assert_eq!(table.columns[j][1].to_bits(), v.to_bits());
         }
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary file left"
+        );
+    }
+
+    #[test]
+    fn an_unfinished_file_leaves_the_target_as_it_was_and_nothing_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        std::fs::write(&path, "before").unwrap();
+        let mut w = CsvWriter::create(&path, &["x".into()]).unwrap();
+        w.row(0.0, &[1.0]).unwrap();
+        drop(w);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "before");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn two_writers_of_one_target_leave_one_of_them_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        let mut a = CsvWriter::create(&path, &["x".into()]).unwrap();
+        let mut b = CsvWriter::create(&path, &["x".into()]).unwrap();
+        for k in 0..10_000 {
+            a.row(k as f64, &[1.0]).unwrap();
+            b.row(k as f64, &[2.0]).unwrap();
+        }
+        a.finish().unwrap();
+        b.finish().unwrap();
+        let table = read(&path).unwrap();
+        assert_eq!(table.time.len(), 10_000);
+        assert!(table.columns[0].iter().all(|&x| x == 2.0));
     }
 
     #[test]
@@ -170,7 +219,7 @@ mod tests {
                 &["plain".into(), "a, \"b\"\nc".into()],
             )
             .unwrap();
-            w.flush().unwrap();
+            w.finish().unwrap();
         }
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(

@@ -7,10 +7,12 @@ use crate::fmu::Kind;
 use crate::system::Columns;
 use std::path::{Path, PathBuf};
 
-/// Writes every row to `path` (its header once the run starts); a failed run keeps the
-/// rows written before the failure, and its message says where they are. Each value is
-/// written in its own type (Integers, Booleans and Enumerations as integers, Strings
-/// after the numbers, quoted as CSV quotes), unless made with [`CsvFile::all_reals`].
+/// Writes every row for `path` (its header once the run starts) to a temporary file
+/// beside it, renamed onto `path` when the run ends: completed, stopped, failed or
+/// interrupted, the file holds whole rows of one run; a failed run's message says where
+/// the rows before the failure are. Each value is written in its own type (Integers,
+/// Booleans and Enumerations as integers, Strings after the numbers, quoted as CSV
+/// quotes), unless made with [`CsvFile::all_reals`].
 pub struct CsvFile {
     path: PathBuf,
     writer: Option<CsvWriter>,
@@ -44,10 +46,6 @@ impl CsvFile {
             ..CsvFile::new(path)
         }
     }
-
-    fn at_fault(&self, e: std::io::Error) -> MasterError {
-        MasterError(format!("{}: {e}", self.path.display()))
-    }
 }
 
 impl Observer for CsvFile {
@@ -70,9 +68,12 @@ impl Observer for CsvFile {
             .collect();
         let strings: &[String] = if self.reals { &[] } else { &columns.strings };
         self.texts = vec![String::new(); strings.len()];
-        let writer = CsvWriter::typed(&self.path, &self.headers, &formats, strings)
-            .map_err(|e| self.at_fault(e))?;
-        self.writer = Some(writer);
+        self.writer = Some(CsvWriter::typed(
+            &self.path,
+            &self.headers,
+            &formats,
+            strings,
+        )?);
         Ok(())
     }
 
@@ -87,8 +88,7 @@ impl Observer for CsvFile {
 
     fn observe(&mut self, time: f64, row: &[f64]) -> Result<Flow, MasterError> {
         if let Some(w) = self.writer.as_mut() {
-            let written = w.row_with_strings(time, row, &self.texts);
-            written.map_err(|e| self.at_fault(e))?;
+            w.row_with_strings(time, row, &self.texts)?;
             self.rows += 1;
         }
         Ok(Flow::Continue)
@@ -96,7 +96,7 @@ impl Observer for CsvFile {
 
     fn finish(&mut self) -> Result<(), MasterError> {
         match self.writer.take() {
-            Some(mut w) => w.flush().map_err(|e| self.at_fault(e)),
+            Some(w) => w.finish(),
             None => Ok(()),
         }
     }
@@ -105,7 +105,11 @@ impl Observer for CsvFile {
         Some(format!(
             "(the {} rows computed before the failure are in {})",
             self.rows,
-            self.path.display()
+            if self.path == Path::new(crate::csv::STDOUT) {
+                "standard output".to_owned()
+            } else {
+                self.path.display().to_string()
+            }
         ))
     }
 }

@@ -39,6 +39,7 @@ impl Coupled for Controlled<'_, '_, '_> {
     }
 
     fn step(&mut self, t: f64, h: f64) -> Result<Stepped, MasterError> {
+        self.system.check_interrupt(t)?;
         // The FMUs stepped before one that did not finish count too.
         self.do_steps += self.system.fmus.len() as u64;
         Ok(match self.system.step(t, h, true)? {
