@@ -8,7 +8,7 @@ MASTER is one of
   fmpy-settled   the same with its start-up settled (examples/fmpy_ssp_settled.py)
   libcosim       libcosim's fixed-step master (examples/libcosim_ssp.py), one read per 1 ms
   ecco           libcosim's ECCO algorithm (adaptive steps from the energy residual of power
-                 bonds; Sadjina and Pedersen 2020), the signals of MODEL.md section 6
+                 bonds; Sadjina and Pedersen 2020), the signals of docs/model.md §6
                  connected and the interface models not (every input held over a step):
                  STEP is then its tolerance (absolute and relative), its steps run from
                  1e-8 s to 1e-3 s, and the power bonds are the wall's (tip.vx with

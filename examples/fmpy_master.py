@@ -1,11 +1,11 @@
 """A hand-written co-simulation master for the three FMUs with FMPy's FMU2Slave.
 
-Couples robot, environment and controller the way MODEL.md §6 says: at each
+Couples robot, environment and controller the way docs/model.md §6 says: at each
 communication point the robot's state outputs go to the environment and the
 controller, the environment's force goes back to the robot, the robot's sensor
 reading goes to the controller, and the controller's torques go to the robot; then
 every FMU steps. This is the loop many users write themselves. With the signals, it
-connects the interface models of MODEL.md §11 (the environment's normal law and the
+connects the interface models of docs/model.md §11 (the environment's normal law and the
 controller's torque model, to the robot inputs of the same names), which let the robot
 integrate the contact and the force loop inside its step: that is what makes a step of
 1 ms as accurate as the converged answer. `--held-inputs` leaves them out (every input
@@ -24,7 +24,7 @@ import shutil
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-# MODEL.md §6, in settling order: (from, output, to, input).
+# docs/model.md §6, in settling order: (from, output, to, input).
 ROUNDS = [
     [("robot", "tip.x", "environment", "tip.x"), ("robot", "tip.y", "environment", "tip.y"),
      ("robot", "tip.vx", "environment", "tip.vx"), ("robot", "tip.vy", "environment", "tip.vy"),
@@ -35,7 +35,7 @@ ROUNDS = [
     [("controller", "tau1", "robot", "tau1"), ("controller", "tau2", "robot", "tau2")],
 ]
 
-# MODEL.md §11: the models, each to the robot input of the same name; the law settles
+# docs/model.md §11: the models, each to the robot input of the same name; the law settles
 # with the wall force (round 2), the torque model with the torques (round 4).
 LAW = ["law.valid", "law.x", "law.c0", "law.k", "law.d", "law.offset", "law.offsetRate",
        "law.offsetGated", "law.mu", "law.vEps"]
@@ -169,7 +169,7 @@ def main():
     p.add_argument("--stop", type=float, default=0.5)
     p.add_argument("--step", type=float, default=1e-3)
     p.add_argument("--held-inputs", action="store_true",
-                   help="leave the interface models of MODEL.md §11 unconnected")
+                   help="leave the interface models of docs/model.md §11 unconnected")
     p.add_argument("--out", default="fmpy_master.csv")
     a = p.parse_args()
     headers, rows = simulate(a.fmu_dir, a.scenario, a.stop, a.step,

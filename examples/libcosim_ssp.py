@@ -6,7 +6,7 @@ library (Python package libcosimpy), with one of the paper's scenarios.
                                     [--out run.csv]
 
 libcosim loads the .ssp archive itself (the three FMUs and the connections of the SSD:
-the signals and the interface models of MODEL.md section 11, which let the robot
+the signals and the interface models of docs/model.md §11, which let the robot
 integrate the contact and the force loop inside its step, so that a step of 1 ms gives
 the converged answer).
 Two things it does differently from `cosim`, which a user of it should know:
@@ -20,7 +20,7 @@ Two things it does differently from `cosim`, which a user of it should know:
 - Its fixed-step algorithm steps every FMU, then copies every output to the connected
   inputs (a Jacobi scheme): each connection, direct feedthrough included (force <- tip,
   sensor <- force, torque <- sensor), adds one step of delay, where `cosim` settles them
-  at the communication point (MODEL.md section 6).
+  at the communication point (docs/model.md §6).
 
 The CSV has a row every output interval from the first one on (libcosim initializes the
 FMUs in its first step, so there is no row at the start time), with the columns of

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{374a27f9-ba19-1f8f-eda3-e0f4393b8bb7}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Hybrid force/position controller" guid="{27cec94e-4dd2-eac9-9e37-1ca64f0297e6}" description="Feedback-linearized hybrid control of a 2-link arm against a wall: double-S position tracking along the wall, force regulation along its normal, damped least squares near singularities." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -139,7 +139,7 @@
     <ScalarVariable name="taskForce.fy" valueReference="22" description="Task-space force J^-T tau, y (the paper's tangential 'force')" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="tau1.c0" valueReference="23" description="Torque model (MODEL.md 11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau1.c0" valueReference="23" description="Torque model (docs/model.md §11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="dtau1.dq1" valueReference="24" description="Torque model: d tau1 / d q1 (0 where tau1 is clipped)" causality="output" variability="continuous" initial="calculated">

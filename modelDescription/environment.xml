@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Contact environment" guid="{1d81daeb-e55c-9288-da41-4763b4d5a36a}" description="A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Contact environment" guid="{373b0bea-8d43-522d-4be2-9e1fd8987680}" description="A wall at x = wall.x pushing back on a tool tip that penetrates it (elastic, Kelvin-Voigt or Hunt-Crossley), with an optional sinusoidal normal disturbance and tangential friction." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="environment" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -69,7 +69,7 @@
     <ScalarVariable name="power" valueReference="8" description="Power F . v delivered by the environment to the tool" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <ScalarVariable name="law.x" valueReference="9" description="Interface model (MODEL.md 11.1): the surface x_s; delta = tip.x - law.x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="law.x" valueReference="9" description="Interface model (docs/model.md §11.1): the surface x_s; delta = tip.x - law.x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="law.c0" valueReference="10" description="Interface model: Fn = max(0, c0 + k delta + d delta_dot) while delta &gt; 0 (0 for the linear walls; Hunt-Crossley's tangent or chord)" causality="output" variability="continuous" initial="calculated">

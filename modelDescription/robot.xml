@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{dc83859a-a88a-a240-a7e6-08f61a1069e5}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Two-link robot arm with passive compliant tool" guid="{b0b45cac-6690-0530-4793-10c575d6feba}" description="A 2-DOF planar arm in a vertical plane carrying a tool that is rigid, spring-mounted or spring-damper-mounted along the wall normal; outputs joint states, tip motion and the measured interaction force." author="robot-contact co-simulation project" version="0.1.0" license="MIT" generationTool="fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="robot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -85,7 +85,7 @@
     <ScalarVariable name="disturbance.tau2" valueReference="5" description="Joint disturbance torque tau_d of joint 2" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="law.x" valueReference="6" description="Normal-law model (MODEL.md 11.1, from environment.law.x): the surface x_s" causality="input" variability="continuous">
+    <ScalarVariable name="law.x" valueReference="6" description="Normal-law model (docs/model.md §11.1, from environment.law.x): the surface x_s" causality="input" variability="continuous">
       <Real unit="m" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="law.c0" valueReference="7" description="Normal-law model: Fn = max(0, c0 + k delta + d delta_dot) while delta = tip.x - law.x &gt; 0" causality="input" variability="continuous">
@@ -109,7 +109,7 @@
     <ScalarVariable name="law.vEps" valueReference="13" description="Normal-law model: velocity scale of the friction tanh (&gt; 0)" causality="input" variability="continuous">
       <Real unit="m/s" min="0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="tau1.c0" valueReference="14" description="Torque model (MODEL.md 11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time" causality="input" variability="continuous">
+    <ScalarVariable name="tau1.c0" valueReference="14" description="Torque model (docs/model.md §11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="dtau1.dq1" valueReference="15" description="Torque model: d tau1 / d q1" causality="input" variability="continuous">

@@ -1,4 +1,4 @@
-//! The environment FMU alone (MODEL.md §3): a table of tip states moving into the wall
+//! The environment FMU alone (docs/model.md §3): a table of tip states moving into the wall
 //! and out, and at every sample the outputs the §3 formulas give, computed here from the
 //! formulas (not from the physics crate), for each wall model, with the disturbance and
 //! its gating, and with friction.
@@ -6,7 +6,7 @@
 use fmu_tests::{Fmu, Instance, assert_refused, fmi2Status};
 use std::f64::consts::PI;
 
-/// The environment's parameters (MODEL.md §3 and §10), defaults as §3 gives them.
+/// The environment's parameters (docs/model.md §3 and §10), defaults as §3 gives them.
 #[derive(Clone, Copy, Debug)]
 struct Params {
     model: i32,
@@ -60,7 +60,7 @@ struct Outputs {
     power: f64,
 }
 
-/// MODEL.md §3, term by term.
+/// docs/model.md §3, term by term.
 fn expected(p: &Params, t: f64, tip: Tip) -> Outputs {
     // δ = x − wall.x, δ̇ = vx.
     let delta = tip.x - p.wall_x;
@@ -217,7 +217,7 @@ fn check_table(fmu: &Fmu, case: &str, p: &Params, start: f64, h: f64) -> usize {
             && got.in_contact == want.in_contact;
         assert!(
             ok,
-            "{case}: sample {k} at t = {t}, tip {tip:?}:\n  FMU      {got:?}\n  MODEL §3 {want:?}"
+            "{case}: sample {k} at t = {t}, tip {tip:?}:\n  FMU      {got:?}\n  docs/model.md §3 {want:?}"
         );
         in_contact += usize::from(want.in_contact);
         assert_eq!(inst.doStep(t, h, 1), fmi2Status::Ok);

@@ -744,7 +744,7 @@ fn bad_communication_points_and_step_sizes() {
 }
 
 /// A Real input with a declared range (the wall law's stiffness, damping and friction
-/// coefficients, MODEL.md §11.1) refuses a value outside it when it is set, naming the
+/// coefficients, docs/model.md §11.1) refuses a value outside it when it is set, naming the
 /// input, the value and the bound, and keeps the instance as it was.
 #[test]
 fn inputs_outside_their_declared_range_are_refused_when_set() {

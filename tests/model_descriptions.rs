@@ -234,7 +234,7 @@ fn feeders(fmus: &[Fmu], node: &(String, String), initialization: bool) -> Vec<(
 #[test]
 fn the_connected_system_has_no_algebraic_loop_at_initialization_or_in_a_step() {
     // Read as a tool reads the packaged FMUs: a path of direct dependencies from an input
-    // back to itself, through the connections of MODEL.md §6 and §11, is a loop.
+    // back to itself, through the connections of docs/model.md §6 and §11, is a loop.
     let fmus = Fmu::all();
     for initialization in [true, false] {
         let mut nodes: Vec<(String, String)> = contact_system::connections()

@@ -1,4 +1,4 @@
-//! MODEL.md §2–§4 parameter checks at fmi2ExitInitializationMode and input checks at
+//! docs/model.md §2–§4 parameter checks at fmi2ExitInitializationMode and input checks at
 //! fmi2DoStep of the robot and controller FMUs: status, and a message naming the
 //! parameter (or input), its value and the rule.
 

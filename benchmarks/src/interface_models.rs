@@ -1,4 +1,4 @@
-//! The `interface-models` section: what the interface models of MODEL.md §11 buy on
+//! The `interface-models` section: what the interface models of docs/model.md §11 buy on
 //! fixed-spring-damper, in one run: steps, wall time and the measured force's largest
 //! difference from the converged answer (`cosim::reference`, the loop as one ODE with
 //! every contact event located) and the error of its standard deviation, for every input
@@ -21,7 +21,7 @@ use std::process::Command;
 
 const S: &str = "interface-models";
 const SCENARIO: &str = "fixed-spring-damper";
-/// The statistics' grid (MODEL.md §8).
+/// The statistics' grid (docs/model.md §8).
 const INTERVAL: f64 = 1e-3;
 
 /// A run's measured force on the 1 ms grid, keyed by the sample index t / 1 ms.
@@ -68,7 +68,7 @@ impl Force {
     }
 }
 
-/// Sample standard deviation (n − 1), as MODEL.md §8.
+/// Sample standard deviation (n − 1), as docs/model.md §8.
 fn std(x: &[f64]) -> f64 {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n;
@@ -205,7 +205,7 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             .ok_or_else(|| format!("the reference has no {name}"))
     };
     let fx = column("robot.sensor.fx")?;
-    // MODEL.md §8's knife edge: a sample within 10 µs after a contact onset or lift-off,
+    // docs/model.md §8's knife edge: a sample within 10 µs after a contact onset or lift-off,
     // which is in contact or not depending on the event instant to the microsecond.
     let (onsets, last_onset) = (
         column("robot.event.onsets")?,
@@ -336,7 +336,7 @@ pub fn section(cfg: &Config, rows: &mut Vec<Row>) -> Res<()> {
             one(off_edge),
             None,
             format!(
-                "leaving out the {} samples taken within 10 µs after an onset or lift-off of the reference (MODEL.md §8)",
+                "leaving out the {} samples taken within 10 µs after an onset or lift-off of the reference (docs/model.md §8)",
                 edge.iter().filter(|&&e| e).count()
             ),
         ));

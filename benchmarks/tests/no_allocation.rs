@@ -574,7 +574,7 @@ fn controller_steady_state_step_allocates_nothing() {
 }
 
 /// The three FMUs coupled as the master couples them (contact_system::connections(), the interface
-/// models of MODEL.md §11 included, settled in §6's order: robot tip -> environment ->
+/// models of docs/model.md §11 included, settled in §6's order: robot tip -> environment ->
 /// robot contact force and law -> robot sensor and joints -> controller -> robot torques
 /// and torque model), every output read, then fmi2DoStep on each: the robot's
 /// error-controlled steps with located contact events.

@@ -1,6 +1,6 @@
 """Another master's run against the converged answer (test_ssp.py, test_libcosim.py).
 
-The rule is MODEL.md section 8's, and it is written once, in Rust: this module writes the
+The rule is docs/model.md §8's, and it is written once, in Rust: this module writes the
 run as a master's CSV (`time`, then `<component>.<variable>` columns) on the 1 ms grid
 and asks `cosim converged --scenario NAME --result FILE.csv`, which runs the scenario's
 reference (the loop as one ODE, every contact event located) and judges every statistic

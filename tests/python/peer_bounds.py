@@ -3,7 +3,7 @@
 
 Both of those masters step every FMU and then copy every output to the connected inputs
 (a Jacobi scheme), so each connection, direct feedthrough included, lags one step behind
-`cosim`, which settles them at the communication point (MODEL.md section 6). The runs
+`cosim`, which settles them at the communication point (docs/model.md §6). The runs
 differ most in the first 50 ms, where the torque command rises fastest, and at the
 impact, where the tip bounces off the wall for a few milliseconds and the lags change
 the phase of those bounces. Outside the impact window every signal must stay within

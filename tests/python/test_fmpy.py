@@ -3,7 +3,7 @@
 - ``fmpy.validation.validate_fmu`` finds no problem in any FMU of dist/;
 - each FMU simulates with its defaults;
 - the environment FMU alone, driven by an input table of a tip moving into the wall and
-  out, gives at every sample the outputs of MODEL.md section 3 (computed here from the
+  out, gives at every sample the outputs of docs/model.md §3 (computed here from the
   formulas), for each wall model, with the disturbance and friction;
 - a bad parameter makes the simulation fail with a message naming it.
 
@@ -85,7 +85,7 @@ def collector(messages):
     return logger
 
 
-# MODEL.md section 3 defaults.
+# docs/model.md §3 defaults.
 DEFAULTS = {
     "wall.model": 2,
     "wall.x": 0.5,
@@ -105,7 +105,7 @@ DEFAULTS = {
 
 
 def expected(p, t, x, y, vx, vy):
-    """MODEL.md section 3, term by term."""
+    """docs/model.md §3, term by term."""
     delta = x - p["wall.x"]
     rate = vx
     in_contact = delta > 0
@@ -219,7 +219,7 @@ def test_environment_follows_model_section_3(case):
                 assert bool(got) == value, f"{case}: {name} at sample {k}"
             else:
                 assert close(float(got), value), (
-                    f"{case}: {name} at sample {k} (t = {t}): FMU {got}, MODEL.md {value}"
+                    f"{case}: {name} at sample {k} (t = {t}): FMU {got}, docs/model.md {value}"
                 )
         contact += bool(want["inContact"])
     assert contact > 50, f"{case}: the table goes into the wall"

@@ -1,10 +1,10 @@
 """FMPy as a hand-written master: examples/fmpy_master.py against the project's master.
 
-The example couples the three FMUs with FMPy's ``FMU2Slave`` in the order of MODEL.md
+The example couples the three FMUs with FMPy's ``FMU2Slave`` in the order of docs/model.md
 section 6 (robot outputs -> environment -> robot sensor -> controller -> robot inputs, then
 every FMU steps). ``cosim run`` settles the same signals in the order the FMUs'
 ModelStructure dependencies imply, which is the same order. Both connect the interface
-models of MODEL.md section 11 and run fixed-spring-damper at a communication step of
+models of docs/model.md §11 and run fixed-spring-damper at a communication step of
 1e-3 s, recording every output every millisecond: for 0.5 s (the approach along the
 double-S profile, in free space), and for 2 s (the whole run: the tip reaches the wall at
 1.352 s, so the contact force, the sensor and the force law are compared too). A third

@@ -6,7 +6,7 @@ FMUs and packs the SSP into one container FMU, which FMPy then runs.
   start values against `initial`, ...), written independently of FMPy's `validate_fmu`.
 - `fmucontainer -container robot-contact.ssp:1e-5`: a co-simulation FMU whose own C
   runtime loads the three FMUs and steps them at 1e-5 s, with the SSD's connections
-  inside (the signals and the interface models of MODEL.md section 11) and their
+  inside (the signals and the interface models of docs/model.md §11) and their
   sources exposed as its variables: the way a tool that imports one
   FMU at a time (Simulink's FMU Import block, say) can load the whole system (not tried
   in such a tool here: none is on this machine).

@@ -20,7 +20,7 @@ wall force, still reads 0 N at 1.352 s in libcosim):
   the column's range over the run (measured: 2.5e-3, robot.passive.sd at 1 ms), and
   within 1e-3 of it after the first 50 ms (measured: 1.2e-4, robot.energy.kinetic);
 - inside it, the robot locates the first contact onset at the same instant in both, to
-  within the 10 us MODEL.md section 8 allows between two masters.
+  within the 10 us docs/model.md §8 allows between two masters.
 """
 
 import csv
@@ -109,7 +109,7 @@ def test_libcosim_agrees_with_cosim_outside_the_impact(runs):
 
 def test_both_runs_locate_the_same_first_onset(runs):
     """The robot locates the onset inside its steps in both masters: the instants agree
-    within the 10 us MODEL.md section 8 asks of two masters (measured: a few ns)."""
+    within the 10 us docs/model.md §8 asks of two masters (measured: a few ns)."""
     _, (lib_headers, lib_rows), (cosim_headers, cosim_rows) = runs
     ours = column(cosim_headers, cosim_rows, "robot.event.firstOnset")[-1]
     lib = column(lib_headers, lib_rows, "robot.event.firstOnset")[-1]
@@ -122,7 +122,7 @@ def test_both_runs_locate_the_same_first_onset(runs):
 def test_libcosim_at_1_ms_gets_the_converged_answer(scenario, tmp_path):
     """libcosim's fixed-step master at the SSD's default step of 1e-3 s, the interface
     models connected by the SSP: every statistic of Tables V-VIII agrees with the
-    reference by MODEL.md section 8's rule, but those a Jacobi master records one step
+    reference by docs/model.md §8's rule, but those a Jacobi master records one step
     late or moves at the impact (converged.JACOBI_DIFFERENCES, measured: 7 / 13 / 6 of
     72; every one of them the task-space force, from the controller's outputs, or an
     extreme of the impact)."""

@@ -19,7 +19,7 @@ What `fmpy.ssp.simulation.simulate_ssp` (FMPy 0.3.32) does, and how this test co
   (robot, environment, controller, in SSD order), reads its outputs, and only then copies
   outputs to inputs along the connections. That is a Jacobi scheme with a one-step delay
   on every connection, direct feedthrough included (force <- tip, sensor <- force,
-  torque <- sensor); MODEL.md section 6 settles those within the communication point
+  torque <- sensor); docs/model.md §6 settles those within the communication point
   instead. During the first step every input is 0.0 (the controller sees q = 0, the
   environment a tip at the origin).
 - The row stamped `time` holds the outputs after the step from `time` to `time + h`.
@@ -27,7 +27,7 @@ What `fmpy.ssp.simulation.simulate_ssp` (FMPy 0.3.32) does, and how this test co
   which is the statistics' grid.
 - Parameter connectors are result columns too, but FMPy never reads them: they stay 0.0.
 
-The runs at 1e-3 s are judged against the converged answer by MODEL.md section 8's rule
+The runs at 1e-3 s are judged against the converged answer by docs/model.md §8's rule
 (converged.py, `cosim converged`), the interface models connected by the SSP.
 """
 
@@ -108,7 +108,7 @@ def test_fmpy_reads_the_system(ssp):
     for name, component in components.items():
         assert component.source == f"resources/{name}.fmu"
         assert component.type == "application/x-fmu-sharedlibrary"
-    # MODEL.md section 6: 14 signals and 27 interface-model connections (section 11).
+    # docs/model.md §6: 14 signals and 27 interface-model connections (section 11).
     assert len(ssd.system.connections) == 41
     parameter_set = bound_parameter_set(ssd)
     values = {p.name: p.value for p in parameter_set.parameters}

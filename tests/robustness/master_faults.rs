@@ -6,7 +6,7 @@
 //!
 //! The failures mid-run come from the test-only fault FMU (tests/fault-fmu), built and
 //! packaged by the test, in the environment's place: it has the environment's interface
-//! of MODEL.md §6 (not the normal-law model of §11), so the system runs with held inputs.
+//! of docs/model.md §6 (not the normal-law model of §11), so the system runs with held inputs.
 
 use cosim_engine::algorithm::RunOptions;
 use cosim_engine::algorithm::step_control::StepControl;

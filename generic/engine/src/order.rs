@@ -1,5 +1,5 @@
 //! The order in which a master settles the signals at a communication point, derived from
-//! the FMUs' `ModelStructure` dependencies (MODEL.md §6), and algebraic-loop detection.
+//! the FMUs' `ModelStructure` dependencies (docs/model.md §6), and algebraic-loop detection.
 
 use crate::MasterError;
 
@@ -211,7 +211,7 @@ mod tests {
             .collect()
     }
 
-    /// The dependencies of MODEL.md §6.
+    /// The dependencies of docs/model.md §6.
     fn paper_depends(component: usize, output: &str) -> Vec<String> {
         let v = |list: &[&str]| list.iter().map(|s| s.to_string()).collect();
         match (component, output) {
@@ -277,7 +277,7 @@ mod tests {
         assert!(!err.contains("tip.x"), "only the loop is named: {err}");
     }
 
-    /// The wrist sensor of MODEL.md §2.3 if it saw the acceleration: sensor.fx depends on
+    /// The wrist sensor of docs/model.md §2.3 if it saw the acceleration: sensor.fx depends on
     /// tau1, closing sensor -> controller -> torque -> robot.
     fn looped_depends(component: usize, output: &str) -> Vec<String> {
         if component == 0 && output == "sensor.fx" {

@@ -1,4 +1,4 @@
-//! The controller FMU (MODEL.md §4–5): feedback-linearized hybrid control, position along
+//! The controller FMU (docs/model.md §4–5): feedback-linearized hybrid control, position along
 //! the wall (a double-S reference) and force along its normal.
 #![forbid(unsafe_code)]
 
@@ -66,7 +66,7 @@ fmi_export::declare_variables! {
         TASK_FORCE_FY = Variable::real("taskForce.fy", Output, Continuous, 0.0).unit("N")
             .describe("Task-space force J^-T tau, y (the paper's tangential 'force')").depends_on(ALL_INPUTS),
         TAU1_C0 = Variable::real(torque_model::ROWS[0][0], Output, Continuous, 0.0).unit("N.m")
-            .describe("Torque model (MODEL.md 11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped")
+            .describe("Torque model (docs/model.md §11.2): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t, y = (q1, q2, qd1, qd2, fx, fy), absolute time t; the limit where tau1 is clipped")
             .depends_on(ALL_INPUTS).on_demand(),
         DTAU1_DQ1 = Variable::real(torque_model::ROWS[0][1], Output, Continuous, 0.0).unit("N.m/rad")
             .describe("Torque model: d tau1 / d q1 (0 where tau1 is clipped)").depends_on(ALL_INPUTS).on_demand(),
@@ -170,10 +170,10 @@ fmi_export::declare_variables! {
     }
 }
 
-/// The torque model the controller publishes (MODEL.md §11.2).
+/// The torque model the controller publishes (docs/model.md §11.2).
 const TORQUE_MODEL: torque_model::Variables = fmu_interface::torque_model_variables!();
 
-/// The controller's model of the arm (MODEL.md §10, the `model.` parameters).
+/// The controller's model of the arm (docs/model.md §10, the `model.` parameters).
 const ARM: arm::Variables = arm::Variables {
     l1: MODEL_L1,
     l2: MODEL_L2,
@@ -326,7 +326,7 @@ impl Model for Controller {
         v[SINGULAR] = out.singular;
     }
 
-    /// The torque model (MODEL.md §11.2), in dual numbers: nine times the cost of the law
+    /// The torque model (docs/model.md §11.2), in dual numbers: nine times the cost of the law
     /// itself, so it is computed only for the masters that read it.
     fn update_on_demand_outputs(&mut self, v: &mut Values, time: f64) {
         let (_, model) = self.params.torque_model(&self.point(v, time));

@@ -1,4 +1,4 @@
-//! The environment FMU (MODEL.md §3): the contact force of a wall on the tool tip.
+//! The environment FMU (docs/model.md §3): the contact force of a wall on the tool tip.
 #![forbid(unsafe_code)]
 
 use contact_physics::environment::{Disturbance, DisturbanceGating, EnvironmentParams, WallModel};
@@ -34,7 +34,7 @@ fmi_export::declare_variables! {
             .describe("Power F . v delivered by the environment to the tool")
             .depends_on(&["tip.x", "tip.vx", "tip.vy"]),
         LAW_X = Variable::real(normal_law::X, Output, Continuous, 0.0).unit("m")
-            .describe("Interface model (MODEL.md 11.1): the surface x_s; delta = tip.x - law.x")
+            .describe("Interface model (docs/model.md §11.1): the surface x_s; delta = tip.x - law.x")
             .depends_on_nothing(),
         LAW_C0 = Variable::real(normal_law::C0, Output, Continuous, 0.0).unit("N")
             .describe("Interface model: Fn = max(0, c0 + k delta + d delta_dot) while delta > 0 (0 for the linear walls; Hunt-Crossley's tangent or chord)")
@@ -104,7 +104,7 @@ fmi_export::declare_variables! {
     }
 }
 
-/// The normal law the environment publishes (MODEL.md §11.1).
+/// The normal law the environment publishes (docs/model.md §11.1).
 const LAW: normal_law::Variables = fmu_interface::normal_law_variables!();
 
 /// The environment model: its parameters, checked once (by the layer, against the

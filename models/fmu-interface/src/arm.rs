@@ -1,4 +1,4 @@
-//! The arm's nine parameters (MODEL.md §10), which the robot declares for its plant (`L1`,
+//! The arm's nine parameters (docs/model.md §10), which the robot declares for its plant (`L1`,
 //! ...) and the controller for its model of the plant (`model.L1`, ...): one reader of them.
 
 use contact_physics::arm::ArmParams;

@@ -1,6 +1,6 @@
 //! What the robot-contact FMUs share, written once for the three of them and the study:
 //!
-//! - [`normal_law`] and [`torque_model`]: the interface models of MODEL.md §11, each the
+//! - [`normal_law`] and [`torque_model`]: the interface models of docs/model.md §11, each the
 //!   names of its ports (outputs of the FMU that publishes it, inputs of the robot under the
 //!   same name, connected by the study) and its reader and writer over an FMU's values;
 //! - [`arm`]: the one reader of the arm's nine parameters, which the robot declares for its

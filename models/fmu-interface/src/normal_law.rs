@@ -1,4 +1,4 @@
-//! The environment's normal law as an interface model (MODEL.md §11.1): the ports the
+//! The environment's normal law as an interface model (docs/model.md §11.1): the ports the
 //! environment publishes and the robot reads, and the law's reader and writer.
 
 use contact_physics::contact::{Friction, NormalLaw};

@@ -1,4 +1,4 @@
-//! The controller's torque model as an interface model (MODEL.md §11.2): the ports the
+//! The controller's torque model as an interface model (docs/model.md §11.2): the ports the
 //! controller publishes and the robot reads, and the model's reader and writer.
 
 use contact_physics::torque_model::TorqueModel;

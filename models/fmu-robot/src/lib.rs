@@ -1,4 +1,4 @@
-//! The robot plant FMU (MODEL.md §2): a 2-link planar arm carrying a tool with an optional
+//! The robot plant FMU (docs/model.md §2): a 2-link planar arm carrying a tool with an optional
 //! passive prismatic degree of freedom, integrated with RK4 substeps inside each
 //! communication step.
 #![forbid(unsafe_code)]
@@ -55,7 +55,7 @@ fmi_export::declare_variables! {
         DIST_TAU2 = Variable::real("disturbance.tau2", Input, Continuous, 0.0).unit("N.m")
             .describe("Joint disturbance torque tau_d of joint 2"),
         LAW_X = Variable::real(normal_law::X, Input, Continuous, 0.5).unit("m")
-            .describe("Normal-law model (MODEL.md 11.1, from environment.law.x): the surface x_s"),
+            .describe("Normal-law model (docs/model.md §11.1, from environment.law.x): the surface x_s"),
         LAW_C0 = Variable::real(normal_law::C0, Input, Continuous, 0.0).unit("N")
             .describe("Normal-law model: Fn = max(0, c0 + k delta + d delta_dot) while delta = tip.x - law.x > 0"),
         LAW_K = Variable::real(normal_law::K, Input, Continuous, 0.0).unit("N/m").min(0.0)
@@ -71,7 +71,7 @@ fmi_export::declare_variables! {
         LAW_V_EPS = Variable::real(normal_law::V_EPS, Input, Continuous, 1e-3).unit("m/s").min(0.0)
             .describe("Normal-law model: velocity scale of the friction tanh (> 0)"),
         TAU1_C0 = Variable::real(torque_model::ROWS[0][0], Input, Continuous, 0.0).unit("N.m")
-            .describe("Torque model (MODEL.md 11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time"),
+            .describe("Torque model (docs/model.md §11.2, from the controller): tau1 = c0 + sum_j dtau1/dy_j y_j + dtau1/dt t at this FMU's own q, qd, sensor force and time"),
         DTAU1_DQ1 = Variable::real(torque_model::ROWS[0][1], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q1"),
         DTAU1_DQ2 = Variable::real(torque_model::ROWS[0][2], Input, Continuous, 0.0).unit("N.m/rad").describe("Torque model: d tau1 / d q2"),
         DTAU1_DQD1 = Variable::real(torque_model::ROWS[0][3], Input, Continuous, 0.0).unit("N.m.s/rad").describe("Torque model: d tau1 / d qd1"),
@@ -298,7 +298,7 @@ impl Robot {
         self.sensor.is_some()
     }
 
-    /// The initial state the parameters give (MODEL.md §2.4).
+    /// The initial state the parameters give (docs/model.md §2.4).
     pub fn initial_state(v: &Values) -> PlantState {
         PlantState {
             q: Vector2::new(v[INIT_Q1], v[INIT_Q2]),
@@ -340,11 +340,11 @@ fn inputs_of(v: &Values) -> PlantInputs {
     }
 }
 
-/// The interface models the robot reads (MODEL.md §11).
+/// The interface models the robot reads (docs/model.md §11).
 const LAW: normal_law::Variables = fmu_interface::normal_law_variables!();
 const TORQUE_MODEL: torque_model::Variables = fmu_interface::torque_model_variables!();
 
-/// The arm's parameters (MODEL.md §10).
+/// The arm's parameters (docs/model.md §10).
 const ARM: arm::Variables = arm::Variables {
     l1: L1,
     l2: L2,
@@ -748,7 +748,7 @@ impl Robot {
         Ok(())
     }
 
-    /// A step with inputs that are not held: the interface models of MODEL.md §11.3 or
+    /// A step with inputs that are not held: the interface models of docs/model.md §11.3 or
     /// inputs extrapolated with their derivatives, under error control, every contact
     /// onset and lift-off located. The new state is written only once it is complete.
     fn driven_step(

@@ -1,7 +1,7 @@
 //! Runs a fixed-environment scenario monolithically and prints a few statistics
 //! (`cargo run --release -p contact-physics --example closed_loop -- KIND STEP STOP [METHOD]`,
 //! METHOD one of `held` (the default: sample and hold, as a master without the interface
-//! models), `models` (the interface models of MODEL.md §11,
+//! models), `models` (the interface models of docs/model.md §11,
 //! as the FMUs with them connected), `located` (one ODE with the contact located, error
 //! tolerance 1e-12)).
 use contact_physics::controller::ControllerParams;

@@ -1,8 +1,8 @@
-//! Two-link planar arm: kinematics and rigid-body dynamics of MODEL.md §2.1.
+//! Two-link planar arm: kinematics and rigid-body dynamics of docs/model.md §2.1.
 //!
 //! The same [`ArmParams`] serves the plant (the "true" arm) and the controller (its
 //! model of the arm), so that model mismatch is a matter of passing different numbers.
-//! Gravity acts along −y and the base sits at the origin (MODEL.md §1).
+//! Gravity acts along −y and the base sits at the origin (docs/model.md §1).
 
 use std::fmt;
 
@@ -11,7 +11,7 @@ use nalgebra::{Matrix2, Vector2};
 use crate::math;
 use crate::scalar::Scalar;
 
-/// A physical parameter outside its admissible range, named as in MODEL.md §10 so the
+/// A physical parameter outside its admissible range, named as in docs/model.md §10 so the
 /// FMU can hand the message to the user verbatim.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
@@ -47,7 +47,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// Clips each joint torque to `[-limit, limit]` where its limit is > 0; a limit of 0
-/// means the actuator is unlimited (MODEL.md §2.1). A clipped torque is the constant
+/// means the actuator is unlimited (docs/model.md §2.1). A clipped torque is the constant
 /// limit, so its derivatives are zero.
 pub fn clip_torque<T: Scalar>(tau: Vector2<T>, limits: Vector2<f64>) -> Vector2<T> {
     let clip = |t: T, l: f64| {
@@ -172,7 +172,7 @@ pub struct ArmDynamics<T: Scalar = f64> {
     pub gravity: Vector2<T>,
 }
 
-/// Geometry and mass properties of the two links (MODEL.md §2.1 names in the docs).
+/// Geometry and mass properties of the two links (docs/model.md §2.1 names in the docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmParams {
     /// Length of link 1, `L1` (m).
@@ -196,7 +196,7 @@ pub struct ArmParams {
 }
 
 impl Default for ArmParams {
-    /// The paper's Table I arm, modelled as uniform slender rods (MODEL.md §9 item 2).
+    /// The paper's Table I arm, modelled as uniform slender rods (docs/model.md §9 item 2).
     fn default() -> Self {
         Self::uniform_rods(0.4, 0.3, 1.0, 0.5, 9.81)
     }
@@ -220,7 +220,7 @@ impl ArmParams {
     }
 
     /// Checks the rules that tie one parameter to another, naming the parameter
-    /// `prefix` + its MODEL.md §10 name (`lc2`, `I1`, ...), so the plant passes "" and the
+    /// `prefix` + its docs/model.md §10 name (`lc2`, `I1`, ...), so the plant passes "" and the
     /// controller passes "model.". The bounds of each parameter alone (L1 > 0, I1 >= 0,
     /// g finite, ...) are the FMU declaration's, which the export layer enforces before
     /// these run: they are not repeated here.
@@ -321,7 +321,7 @@ impl ArmParams {
 
     // The terms below are generic over the number type (see `Scalar`). Each product of a
     // parameter and a state-dependent value is written value × parameter, with the
-    // parameters' own products grouped as in the f64 formulas of MODEL.md §2.1, so an f64
+    // parameters' own products grouped as in the f64 formulas of docs/model.md §2.1, so an f64
     // evaluation rounds exactly as the formulas read.
 
     fn wrist_at<T: Scalar>(&self, t: &JointTrig<T>) -> Vector2<T> {

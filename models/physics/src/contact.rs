@@ -1,6 +1,6 @@
-//! The contact force on the tool from a normal law (MODEL.md §3), in the two forms the
+//! The contact force on the tool from a normal law (docs/model.md §3), in the two forms the
 //! system uses: the environment's own law, and the affine local model of it that the
-//! environment publishes for the robot to evaluate inside its substeps (MODEL.md §11.1,
+//! environment publishes for the robot to evaluate inside its substeps (docs/model.md §11.1,
 //! [`NormalLaw`]).
 //!
 //! Both go through [`ContactMode`]: which branch of the law acts (free space, the wall
@@ -56,7 +56,7 @@ impl Guards {
 }
 
 /// Tangential Coulomb friction Ft = −μ (Fn + d)⁺ tanh(vy / v_eps), acting only on the
-/// surface (MODEL.md §3).
+/// surface (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Friction {
     /// μ (`friction.mu`, `law.mu`).
@@ -121,7 +121,7 @@ pub fn contact_output(
     }
 }
 
-/// The affine local model of the normal law that the environment publishes (MODEL.md
+/// The affine local model of the normal law that the environment publishes (docs/model.md
 /// §11.1, the `law.*` signals): while δ = tip.x − x_s > 0, Fn ≈ max(0, c0 + k δ + d δ̇),
 /// plus the disturbance offset + offsetRate · t (absolute time), and the friction law.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! Hybrid position/force controller with feedback linearization (MODEL.md §4).
+//! Hybrid position/force controller with feedback linearization (docs/model.md §4).
 //!
 //! The controller owns a model of the arm (its own [`ArmParams`] plus a tool mass lumped
 //! at the wrist) so that model mismatch against the plant can be studied. It never sees
@@ -46,7 +46,7 @@ impl Gains {
     };
 
     /// The paper's published variable-environment gains, which never reach the wall in
-    /// 22.5 s (MODEL.md §9 item 7).
+    /// 22.5 s (docs/model.md §9 item 7).
     pub const PUBLISHED_VARIABLE: Gains = Gains {
         k_tp: 1e3,
         k_tv: 1e2,
@@ -61,7 +61,7 @@ impl Default for Gains {
     }
 }
 
-/// Parameters of the controller FMU that enter the control law (MODEL.md §4, §10).
+/// Parameters of the controller FMU that enter the control law (docs/model.md §4, §10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerParams {
     /// The controller's arm model (`model.L1`, ...).
@@ -174,7 +174,7 @@ pub fn jacobian_inverse<T: Scalar>(
 
 impl ControllerParams {
     /// Checks the rules that tie one parameter to another (those of the arm model) and
-    /// names the parameter by its MODEL.md §10 name. The bounds of each parameter alone
+    /// names the parameter by its docs/model.md §10 name. The bounds of each parameter alone
     /// (kEnv > 0, gains >= 0, finiteness, ...) are the FMU declaration's, which the export
     /// layer enforces before this runs: they are not repeated here.
     pub fn validate(&self) -> Result<(), ParamError> {

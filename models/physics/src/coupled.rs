@@ -1,4 +1,4 @@
-//! The plant over one communication step with inputs that are not held (MODEL.md §11.3):
+//! The plant over one communication step with inputs that are not held (docs/model.md §11.3):
 //! the contact force from the environment's published normal law and the torque from the
 //! controller's published torque model, both evaluated at every stage of every internal
 //! step at the plant's own state, or, where no model is given, an input extrapolated

@@ -1,5 +1,5 @@
 //! Dormand–Prince 5(4) with error control and dense output, for a right-hand side with
-//! modes (MODEL.md §11.3): the mode is held over each step, so every step integrates a
+//! modes (docs/model.md §11.3): the mode is held over each step, so every step integrates a
 //! smooth system, and where the mode at the end of a step differs from the one it was
 //! taken in, the first sign change of a guard function is located on the step's dense
 //! output and the integration restarts there in the new mode. Contact onsets and

@@ -1,4 +1,4 @@
-//! Seven-segment jerk-limited ("double S") position profile, MODEL §5.
+//! Seven-segment jerk-limited ("double S") position profile, docs/model.md §5.
 //!
 //! Follows Biagiotti & Melchiorri, *Trajectory Planning for Automatic Machines and
 //! Robots*, §3.4: an acceleration phase (jerk +j, 0, −j), a cruise at the reached
@@ -50,7 +50,7 @@ pub struct DoubleSLimits {
 }
 
 impl Default for DoubleSLimits {
-    /// MODEL §5 defaults, so a default controller plans the paper's profile.
+    /// docs/model.md §5 defaults, so a default controller plans the paper's profile.
     fn default() -> Self {
         Self {
             vmax: 0.04,
@@ -495,7 +495,7 @@ mod tests {
         );
     }
 
-    /// MODEL §5 reference values as printed (12 decimals): (t, y, ẏ, ÿ).
+    /// docs/model.md §5 reference values as printed (12 decimals): (t, y, ẏ, ÿ).
     const TABLE: [(f64, f64, f64, f64); 6] = [
         (1.0, 0.000833333333, 0.0025, 0.005),
         (4.0, 0.046666666667, 0.03, 0.01),

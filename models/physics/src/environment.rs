@@ -1,7 +1,7 @@
-//! The wall, its disturbance and its friction, MODEL §3: a pure function of time and
+//! The wall, its disturbance and its friction, docs/model.md §3: a pure function of time and
 //! tip state, so the environment FMU has no state of its own to integrate.
 //!
-//! Decisions where MODEL §3 leaves room:
+//! Decisions where docs/model.md §3 leaves room:
 //! - The clip at ≥ 0 applies to the wall's own force Fn only; the disturbance d is an
 //!   external push added after the clip (with A > B it can pull, as the user asked).
 //! - `normal` (the FMU's `force.normal`) is Fn + d whenever d applies, so with
@@ -63,7 +63,7 @@ pub struct Disturbance {
 }
 
 impl Default for Disturbance {
-    /// MODEL §3 values, switched off as in the fixed-environment runs.
+    /// docs/model.md §3 values, switched off as in the fixed-environment runs.
     fn default() -> Self {
         Self {
             enabled: false,
@@ -76,7 +76,7 @@ impl Default for Disturbance {
     }
 }
 
-/// Parameters of the environment FMU (MODEL §3, names in §10).
+/// Parameters of the environment FMU (docs/model.md §3, names in §10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnvironmentParams {
     /// `wall.model`.
@@ -100,7 +100,7 @@ pub struct EnvironmentParams {
 }
 
 impl Default for EnvironmentParams {
-    /// MODEL §3 defaults (the paper's Table III wall, no disturbance, no friction).
+    /// docs/model.md §3 defaults (the paper's Table III wall, no disturbance, no friction).
     fn default() -> Self {
         Self {
             model: WallModel::KelvinVoigt,
@@ -165,7 +165,7 @@ impl EnvironmentParams {
     }
 
     /// The force on the tool for a tip at `tip_position` moving at `tip_velocity`
-    /// (world frame, MODEL §1) at time `t`.
+    /// (world frame, docs/model.md §1) at time `t`.
     pub fn contact(
         &self,
         t: f64,
@@ -200,7 +200,7 @@ impl EnvironmentParams {
         )
     }
 
-    /// The affine local model of the law about the tip state at time `t` (MODEL.md
+    /// The affine local model of the law about the tip state at time `t` (docs/model.md
     /// §11.1), valid until the next communication point, `horizon` seconds ahead.
     ///
     /// Exact for the elastic and Kelvin–Voigt walls (c0 = 0, k = K, d = D) and for no

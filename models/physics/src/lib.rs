@@ -1,6 +1,6 @@
 //! Plain-Rust physics of the robot-contact co-simulation (no FFI).
 //!
-//! Each module is one part of `../shared/spec/MODEL.md`; the FMUs, the master and the
+//! Each module is one part of `docs/model.md`; the FMUs, the master and the
 //! benchmarks all call into this crate so the equations exist once.
 
 pub mod arm;

@@ -1,4 +1,4 @@
-//! Robot plant of MODEL.md §2.1–2.3: the arm, a tool with an optional passive
+//! Robot plant of docs/model.md §2.1–2.3: the arm, a tool with an optional passive
 //! prismatic degree of freedom along world x, joint friction, actuator limits and the
 //! force sensor, integrated with fixed-step RK4.
 //!
@@ -27,7 +27,7 @@ pub struct PlantObservation {
     pub potential_energy: f64,
 }
 
-/// Default initial joint angles (rad) of MODEL.md §2.4: the tip 0.1351 m from the wall.
+/// Default initial joint angles (rad) of docs/model.md §2.4: the tip 0.1351 m from the wall.
 pub const DEFAULT_INITIAL_Q: Vector2<f64> = Vector2::new(0.109190, 1.570883);
 
 fmi_values::choice_enum! {
@@ -52,7 +52,7 @@ impl ToolKind {
 }
 
 fmi_values::choice_enum! {
-    /// Where the force sensor sits (`sensor.location`, MODEL.md §2.3).
+    /// Where the force sensor sits (`sensor.location`, docs/model.md §2.3).
     #[derive(Default)]
     pub enum SensorLocation {
         /// At the tool tip: reads the contact force, f = −F.
@@ -105,7 +105,7 @@ impl FrictionParams {
     }
 }
 
-/// The tool and its passive element (MODEL.md §2.2).
+/// The tool and its passive element (docs/model.md §2.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToolParams {
     /// Attachment kind (`tool.kind`).
@@ -185,7 +185,7 @@ impl ToolParams {
     }
 }
 
-/// Everything the robot FMU's physics needs (MODEL.md §2 and §10 names in the docs).
+/// Everything the robot FMU's physics needs (docs/model.md §2 and §10 names in the docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantParams {
     /// The true arm (`L1`, `m1`, ...).
@@ -228,7 +228,7 @@ pub struct PlantState {
 }
 
 impl PlantState {
-    /// The arm at rest at `q` with the passive element relaxed, as MODEL.md §2.4 starts.
+    /// The arm at rest at `q` with the passive element relaxed, as docs/model.md §2.4 starts.
     pub fn at_rest(q: Vector2<f64>) -> Self {
         Self {
             q,
@@ -261,7 +261,7 @@ pub struct PlantInputs {
 
 impl PlantParams {
     /// Checks the rules that tie one parameter to another (the arm's, a compliant tool's
-    /// mass, the stroke) and names the parameter by its MODEL.md §10 name. The bounds of
+    /// mass, the stroke) and names the parameter by its docs/model.md §10 name. The bounds of
     /// each parameter alone (tool.k >= 0, friction.vEps > 0, finiteness, ...) are the FMU
     /// declaration's, which the export layer enforces before this runs: they are not
     /// repeated here.
@@ -322,7 +322,7 @@ impl PlantParams {
     }
 
     /// Joint accelerations q̈ and passive acceleration s̈ from the coupled equations of
-    /// MODEL.md §2.2 (s̈ = 0 for the rigid tool, whose mass rides at the wrist).
+    /// docs/model.md §2.2 (s̈ = 0 for the rigid tool, whose mass rides at the wrist).
     pub fn accelerations(&self, state: &PlantState, inputs: &PlantInputs) -> (Vector2<f64>, f64) {
         self.accelerations_at(&JointTrig::new(state.q), state, inputs)
     }

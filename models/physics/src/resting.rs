@@ -1,5 +1,5 @@
 //! Resting contact: the tip held on the surface where the free and the contact dynamics
-//! both press it there (MODEL.md §11.3, and a finding on §7).
+//! both press it there (docs/model.md §11.3, and a finding on §7).
 //!
 //! With the contact-gated disturbance of the variable scenarios (d ≈ 50 N > f_D = 10 N)
 //! the force loop pulls the tip back to the wall in free space (ẍ = +100 m/s² at rest)

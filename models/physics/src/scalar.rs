@@ -1,6 +1,6 @@
 //! The number type the arm model and the control law are evaluated in: `f64`, or a dual
 //! number that carries the derivatives of the result along with its value, so that the
-//! controller's torque sensitivities (MODEL.md §11.2) come from the same code as the
+//! controller's torque sensitivities (docs/model.md §11.2) come from the same code as the
 //! torque itself, exact to rounding (forward-mode automatic differentiation).
 
 use nalgebra::RealField;
@@ -42,7 +42,7 @@ impl Scalar for f64 {
     }
 }
 
-/// The seven variables a torque depends on (MODEL.md §11.2), as a dual number's
+/// The seven variables a torque depends on (docs/model.md §11.2), as a dual number's
 /// derivative directions: q1, q2, qd1, qd2, fx, fy and time.
 pub type Sensitivity = num_dual::DualSVec64<7>;
 

@@ -88,7 +88,7 @@ impl Monolithic {
         system
     }
 
-    /// The signals at the current state and time, settled in the order of MODEL.md §6.
+    /// The signals at the current state and time, settled in the order of docs/model.md §6.
     ///
     /// Resting on the wall (see [`crate::resting`]), the contact force, the measured
     /// force and the controller's outputs are the Filippov mix of the free and the
@@ -128,7 +128,7 @@ impl Monolithic {
     }
 
     /// One communication step of length `h` as the FMUs take it with the interface models
-    /// of MODEL.md §11 connected: at the communication point the environment's law and
+    /// of docs/model.md §11 connected: at the communication point the environment's law and
     /// the controller's torque model are taken about the settled signals, and the plant
     /// integrates with both inside its error-controlled steps. Returns the signals at the
     /// start of the step.
@@ -179,7 +179,7 @@ impl Monolithic {
         Ok(signals)
     }
 
-    /// Advances the loop by `h` as one ODE with the contact located (MODEL.md §8's
+    /// Advances the loop by `h` as one ODE with the contact located (docs/model.md §8's
     /// reference): the controller and the environment's own law are evaluated at every
     /// stage of error-controlled steps (`settings`), the contact mode held over each step
     /// and every onset, lift-off and clip located on the dense output.
@@ -332,7 +332,7 @@ impl ContactDynamics<LOOP_STATES> for Loop<'_> {
 
 impl SystemParams {
     /// Every signal of the loop at `time`, `state` and force-rate filter memory, settled in
-    /// the order of MODEL.md §6 (what the FMUs output at a communication point).
+    /// the order of docs/model.md §6 (what the FMUs output at a communication point).
     pub fn signals_at(&self, time: f64, state: &PlantState, filter_state: f64) -> Signals {
         evaluate(self, time, state, filter_state)
     }

@@ -1,4 +1,4 @@
-//! The controller's torque as an affine local model (MODEL.md §11.2): what the robot
+//! The controller's torque as an affine local model (docs/model.md §11.2): what the robot
 //! evaluates inside its substeps instead of holding the torque of the last communication
 //! point.
 //!

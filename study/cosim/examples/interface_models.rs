@@ -5,9 +5,9 @@
 //! cargo run --release -p cosim --example interface_models -- SCENARIO [H] [METHOD...]
 //! ```
 //! METHOD: `held` (sample and hold at H, as a master without the interface models),
-//! `models` (the interface models of MODEL.md §11 at H, as the FMUs with them connected),
+//! `models` (the interface models of docs/model.md §11 at H, as the FMUs with them connected),
 //! `located:TOL:DWELL` (one ODE, every contact event located, error tolerance TOL,
-//! dwell DWELL; MODEL.md §8's reference). Default: held models located:1e-12:1e-6.
+//! dwell DWELL; docs/model.md §8's reference). Default: held models located:1e-12:1e-6.
 
 use contact_physics::dopri5::Settings;
 use contact_physics::system::{Monolithic, Signals};

@@ -108,7 +108,7 @@ fn fmus_ready(o: &Options) -> Result<(), MasterError> {
 }
 
 /// Whether `paper` also runs `scenario` at half its step. The published-gains runs never
-/// reach the wall (MODEL.md §9 item 7): they are smooth free-space runs at the variable
+/// reach the wall (docs/model.md §9 item 7): they are smooth free-space runs at the variable
 /// family's step, whose halving the variable runs already show, so they are not repeated.
 fn halved(o: &Options, scenario: &Scenario) -> bool {
     o.halving && scenario.family != Family::VariablePublishedGains
@@ -337,7 +337,7 @@ pub fn report(o: &Options, wall_seconds: f64) -> Result<ExitCode, MasterError> {
                     csv,
                 })
                 .collect(),
-            references: &paper::References,
+            references: &crate::reference::References,
         },
     )
     .map_err(MasterError)?;
@@ -397,23 +397,23 @@ pub fn converged(
             (None, true) => "agrees",
             (None, false) => "differs",
         };
-        println!(
+        crate::stdout::line(format_args!(
             "{verdict}\t{}\t{}\t{}\t{}\t{}",
             c.label,
             c.stat_name().to_lowercase(),
             c.base,
             c.other,
             c.allowed
-        );
+        ))?;
     }
     let agree = comparisons.iter().filter(|c| c.agrees()).count();
-    println!(
-        "{}: {agree} of {} statistics agree with the reference (MODEL.md §8) over the {} \
+    crate::stdout::line(format_args!(
+        "{}: {agree} of {} statistics agree with the reference (docs/model.md §8) over the {} \
          samples from t = {first} to {stop} s",
         path.display(),
         comparisons.len(),
         reference_rows
-    );
+    ))?;
     Ok(if agree == comparisons.len() {
         ExitCode::SUCCESS
     } else {
@@ -445,7 +445,7 @@ pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, 
     let result = cosim_engine::csv::read(&out).map_err(MasterError)?;
     let drifts = compare(&result, &reference, o.tolerance).map_err(MasterError)?;
     if drifts.is_empty() {
-        println!(
+        crate::stdout::line(format_args!(
             "{}: {} signals at {} times within tolerance (rtol {}, atol {} of range) of {}",
             scenario.name,
             reference.headers.len(),
@@ -453,17 +453,17 @@ pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, 
             o.tolerance.relative,
             o.tolerance.absolute,
             reference_path.display()
-        );
+        ))?;
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    crate::stdout::line(format_args!(
         "{}: {} signals drift from {}:",
         scenario.name,
         drifts.len(),
         reference_path.display()
-    );
+    ))?;
     for d in &drifts {
-        println!(
+        crate::stdout::line(format_args!(
             "  {:<32} from t = {} ({} samples outside); worst at t = {}: {} vs reference {} (allowed ±{:.3e})",
             d.signal,
             d.first_time,
@@ -472,7 +472,7 @@ pub fn check(o: &Options, reference_path: &std::path::Path) -> Result<ExitCode, 
             d.worst_value,
             d.worst_reference,
             d.worst_allowed
-        );
+        ))?;
     }
     Ok(ExitCode::FAILURE)
 }
@@ -488,7 +488,7 @@ fn setting_json(s: &contact_system::Setting) -> serde_json::Value {
     serde_json::json!({"component": s.component, "name": s.name, "value": value})
 }
 
-pub fn list(json: bool) {
+pub fn list(json: bool) -> Result<(), MasterError> {
     if json {
         let scenarios: Vec<serde_json::Value> = SCENARIOS
             .iter()
@@ -502,22 +502,23 @@ pub fn list(json: bool) {
                 })
             })
             .collect();
-        println!("{}", serde_json::Value::Array(scenarios));
-        return;
+        crate::stdout::line(format_args!("{}", serde_json::Value::Array(scenarios)))?;
+        return Ok(());
     }
     for s in SCENARIOS {
-        println!(
+        crate::stdout::line(format_args!(
             "{:<40} tool.kind {}  stop {} s",
             s.name,
             s.tool_kind(),
             s.stop_time
-        );
+        ))?;
     }
+    Ok(())
 }
 
 /// `cosim list --fmus [--json]`: the registry of FMUs (`contact_system::FMUS`), which the
 /// packer, the test suites and scripts read too.
-pub fn list_fmus(json: bool) {
+pub fn list_fmus(json: bool) -> Result<(), MasterError> {
     if json {
         let fmus: Vec<serde_json::Value> = contact_system::FMUS
             .iter()
@@ -530,18 +531,19 @@ pub fn list_fmus(json: bool) {
                 })
             })
             .collect();
-        println!("{}", serde_json::Value::Array(fmus));
-        return;
+        crate::stdout::line(format_args!("{}", serde_json::Value::Array(fmus)))?;
+        return Ok(());
     }
     for f in contact_system::FMUS {
-        println!(
+        crate::stdout::line(format_args!(
             "{:<12} {:<10} {:<24} {}",
             f.model_identifier(),
             f.role.as_str(),
             f.package,
             f.name()
-        );
+        ))?;
     }
+    Ok(())
 }
 
 /// The study's names for a sweep over the FMU directory of `o`.
@@ -566,7 +568,7 @@ pub fn sweep(
     use cosim_engine::sweep::{Isolation, SweepOptions, WorkerProgram};
     let names = catalogue(o);
     if count {
-        println!("{}", command::count_runs(file, &names)?);
+        crate::stdout::line(format_args!("{}", command::count_runs(file, &names)?))?;
         return Ok(ExitCode::SUCCESS);
     }
     let stem = file

@@ -11,5 +11,6 @@ pub mod monolithic;
 pub mod paper;
 pub mod reference;
 pub mod robustness;
+pub mod stdout;
 
 pub use cosim_engine::MasterError;

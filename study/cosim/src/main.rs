@@ -125,7 +125,7 @@ enum Command {
         #[command(flatten)]
         output: Output,
     },
-    /// A result of any master against the reference by MODEL.md §8's rule (exit 1 if a
+    /// A result of any master against the reference by docs/model.md §8's rule (exit 1 if a
     /// statistic differs)
     Converged {
         #[command(flatten)]
@@ -133,7 +133,7 @@ enum Command {
         /// The result CSV (columns named COMPONENT.VARIABLE)
         #[arg(long, value_name = "FILE.csv")]
         result: PathBuf,
-        /// How far apart two onsets may be, in s (default: MODEL.md §8's between masters)
+        /// How far apart two onsets may be, in s (default: docs/model.md §8's between masters)
         #[arg(long, value_name = "S", value_parser = positive, allow_hyphen_values = true)]
         event_tolerance: Option<f64>,
         #[command(flatten)]
@@ -286,7 +286,7 @@ struct FmuDir {
 struct SystemArgs {
     #[command(flatten)]
     fmus: FmuDir,
-    /// Leave the interface models of MODEL.md §11 unconnected: every input is held over a
+    /// Leave the interface models of docs/model.md §11 unconnected: every input is held over a
     /// step, as with a master that ignores them
     #[arg(long)]
     held_inputs: bool,
@@ -532,14 +532,12 @@ fn stop_signals() -> Result<Interrupt, MasterError> {
 fn main() -> ExitCode {
     let o = Options::defaults();
     let result = match Cli::parse().command {
-        Command::List { json, fmus } => {
-            if fmus {
-                commands::list_fmus(json);
-            } else {
-                commands::list(json);
-            }
-            return ExitCode::SUCCESS;
+        Command::List { json, fmus } => if fmus {
+            commands::list_fmus(json)
+        } else {
+            commands::list(json)
         }
+        .map(|()| ExitCode::SUCCESS),
         Command::Run {
             ssp,
             parameter_set,

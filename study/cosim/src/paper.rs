@@ -1,8 +1,8 @@
 //! The paper's runs: FMUs built and packaged when missing or stale, the nine scenarios in parallel,
-//! the CSVs, and the converged references the report (contact-report) compares them with.
+//! their CSVs, and the scenarios' settings as assignments (the converged references the report
+//! compares them with are [`crate::reference`]'s).
 
 use contact_physics::environment::WallModel;
-use contact_report::{ReferenceRunner, ReferenceWall, Table};
 use contact_system::{COMPONENTS, INTERFACE_MODELS, SIGNALS, Scenario};
 use cosim_engine::MasterError;
 use cosim_engine::algorithm::{RunOptions, RunSummary};
@@ -92,13 +92,13 @@ pub fn ensure_fmus(fmu_dir: &Path, beside: &'static str) -> Result<(), MasterErr
     .map_err(|e| MasterError(format!("packaging the FMUs failed: {e}")))
 }
 
-/// The paper's system (MODEL.md §6, with the interface models of §11) from the FMUs in
+/// The paper's system (docs/model.md §6, with the interface models of §11) from the FMUs in
 /// `fmu_dir`.
 pub fn system(fmu_dir: &Path) -> SystemSpec {
     connected_system(fmu_dir, true)
 }
 
-/// The paper's system with only the connections of MODEL.md §6: the FMUs hold their
+/// The paper's system with only the connections of docs/model.md §6: the FMUs hold their
 /// inputs over each step, as with a master that ignores the interface models.
 pub fn held_system(fmu_dir: &Path) -> SystemSpec {
     connected_system(fmu_dir, false)
@@ -136,7 +136,7 @@ pub fn scenario_assignments(scenario: &Scenario) -> Vec<Assignment> {
         .collect()
 }
 
-/// The inputs the interface models of MODEL.md §11 feed, as (component, input): what
+/// The inputs the interface models of docs/model.md §11 feed, as (component, input): what
 /// `--held-inputs` leaves unconnected, so every input is held over a step.
 pub fn interface_model_inputs() -> Vec<(String, String)> {
     INTERFACE_MODELS
@@ -155,7 +155,7 @@ pub struct Job {
     pub csv: PathBuf,
     pub overrides: Vec<Assignment>,
     pub progress: bool,
-    /// Whether the interface models of MODEL.md §11 are connected (else every input is
+    /// Whether the interface models of docs/model.md §11 are connected (else every input is
     /// held over a step).
     pub interface_models: bool,
 }
@@ -277,7 +277,7 @@ pub fn hunt_crossley() -> Assignment {
 }
 
 /// How much shorter than the scenario's own `robot.contact.restTime` the resting-contact
-/// study runs the variable scenarios again (MODEL.md §7: each statistic converged in it).
+/// study runs the variable scenarios again (docs/model.md §7: each statistic converged in it).
 pub const REST_TIME_DIVISORS: [f64; 2] = [10.0, 100.0];
 
 /// The variable runs' `robot.contact.restTime` (s): the one `overrides` set, else the
@@ -301,35 +301,6 @@ pub fn rest_time_override(seconds: f64) -> Assignment {
         component: "robot".to_owned(),
         variable: "contact.restTime".to_owned(),
         value: ParamValue::Typed(Value::Real(seconds)),
-    }
-}
-
-/// The report's converged references, run in process by [`crate::reference`] (the report
-/// crate runs nothing itself: it cannot depend on the master).
-pub struct References;
-
-impl ReferenceRunner for References {
-    fn run(
-        &self,
-        scenario: &'static Scenario,
-        wall: ReferenceWall,
-        stop: f64,
-    ) -> Result<Table, String> {
-        let overrides = match wall {
-            ReferenceWall::Scenario => Vec::new(),
-            ReferenceWall::HuntCrossley => vec![hunt_crossley()],
-        };
-        crate::reference::run(
-            scenario,
-            &overrides,
-            Some(stop),
-            &crate::reference::SETTINGS,
-        )
-        .map_err(|e| e.0)
-    }
-
-    fn tolerance(&self) -> f64 {
-        crate::reference::SETTINGS.tolerance
     }
 }
 

@@ -1,11 +1,13 @@
-//! The converged answer of a scenario (MODEL.md §8): the whole loop as one ODE, in
+//! The converged answer of a scenario (docs/model.md §8): the whole loop as one ODE, in
 //! process, the controller and the environment's own law evaluated at every stage of
 //! error-controlled steps, every contact onset and lift-off located
 //! (`Monolithic::step_located`), sampled every millisecond into the columns of a master's
-//! result file. The co-simulation at any communication step is compared with it.
+//! result file. The co-simulation at any communication step is compared with it; the
+//! report asks for it through [`References`].
 
 use contact_physics::dopri5::Settings;
 use contact_physics::system::Signals;
+use contact_report::{ReferenceRunner, ReferenceWall};
 use contact_system::Scenario;
 use cosim_engine::MasterError;
 use cosim_engine::csv::{CsvWriter, Table};
@@ -13,7 +15,7 @@ use cosim_engine::system::Assignment;
 use std::path::Path;
 
 /// The reference's error control: tight enough that a hundred times looser, with a
-/// dwell, moves no statistic by a tenth of what MODEL.md §8 allows
+/// dwell, moves no statistic by a tenth of what docs/model.md §8 allows
 /// (`tests/interface_models.rs::the_reference_is_converged`), loose enough to run a
 /// variable scenario in half a second.
 pub const SETTINGS: Settings = Settings {
@@ -161,6 +163,29 @@ pub fn write(table: &Table, path: &Path) -> Result<(), MasterError> {
         w.row(t, &row)?;
     }
     w.finish()
+}
+
+/// The report's converged references, run in process by [`run`] (the report
+/// crate runs nothing itself: it cannot depend on the master).
+pub struct References;
+
+impl ReferenceRunner for References {
+    fn run(
+        &self,
+        scenario: &'static Scenario,
+        wall: ReferenceWall,
+        stop: f64,
+    ) -> Result<Table, String> {
+        let overrides = match wall {
+            ReferenceWall::Scenario => Vec::new(),
+            ReferenceWall::HuntCrossley => vec![crate::paper::hunt_crossley()],
+        };
+        run(scenario, &overrides, Some(stop), &SETTINGS).map_err(|e| e.0)
+    }
+
+    fn tolerance(&self) -> f64 {
+        SETTINGS.tolerance
+    }
 }
 
 #[cfg(test)]

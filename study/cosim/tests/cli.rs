@@ -348,3 +348,28 @@ fn run_of_a_given_system_takes_its_defaults_from_the_file() {
     assert!(out.status.success(), "{stderr}");
     assert_eq!(rows(&csv), 11);
 }
+
+#[test]
+fn a_reader_that_has_gone_ends_the_answer_quietly() {
+    // A pipe whose reading end is already closed: every write to it fails with EPIPE,
+    // which `println!` turns into a panic.
+    for args in [
+        &["list", "--json"][..],
+        &["list", "--fmus"][..],
+        &["list"][..],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success() && stderr.is_empty(),
+            "cosim {args:?} into a closed pipe: {:?}, stderr {stderr}",
+            out.status
+        );
+    }
+}

@@ -133,7 +133,7 @@ fn coupling_errors(name: &str) -> [(f64, f64); 2] {
 #[test]
 fn coupling_error_of_the_fixed_scenarios_is_bounded() {
     // At 1 ms with the interface models, against the loop as one ODE with the contact
-    // located. Held over 1 ms the same runs are off by about 100 N (MODEL.md §11); what
+    // located. Held over 1 ms the same runs are off by about 100 N (docs/model.md §11); what
     // is left is the torque model's linearization over a step and the sample taken 1.35
     // µs after the onset, where the force rises at K_env v = 1e5 N/s.
     for (name, fx_bound, tau_bound) in BOUNDS {

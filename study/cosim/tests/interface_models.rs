@@ -1,4 +1,4 @@
-//! The interface models of MODEL.md §11 through the packaged FMUs: at the default 1 ms
+//! The interface models of docs/model.md §11 through the packaged FMUs: at the default 1 ms
 //! communication step the co-simulation gives the converged answer (the in-process loop
 //! as one ODE with every contact event located, `cosim::reference`), and with the models
 //! left unconnected the robot holds its inputs exactly as before them.
@@ -241,7 +241,7 @@ fn with_the_models_unconnected_the_robot_holds_its_inputs_bit_for_bit() {
 }
 
 /// The reference is converged: a hundred times looser, and with the robot's dwell after a
-/// switch, it agrees with itself on every statistic to within a tenth of what MODEL.md §8
+/// switch, it agrees with itself on every statistic to within a tenth of what docs/model.md §8
 /// allows between two runs, for a fixed and a variable scenario.
 #[test]
 fn the_reference_is_converged() {

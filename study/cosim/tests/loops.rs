@@ -1,6 +1,6 @@
 //! Algebraic loops on the packaged FMUs (`cosim run --loops solve`): a robot whose
 //! modelDescription is rewritten to declare that its measured force depends directly on
-//! the torque input (the wrist sensor MODEL.md §2.3 rules out, which would see the
+//! the torque input (the wrist sensor docs/model.md §2.3 rules out, which would see the
 //! acceleration) closes sensor.fx -> controller -> tau1 -> robot into a loop. The master
 //! refuses it by default and, told to solve it, iterates it at every communication
 //! point; since the FMU's force does not really depend on the torque, the solution is the

@@ -56,7 +56,7 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
     }
     // The resting contact's study: each variable scenario again at a tenth and a
     // hundredth of its `contact.restTime`, the rigid tool's statistics converged in it
-    // (MODEL.md §7), and the sentence the onset counts contradict gone.
+    // (docs/model.md §7), and the sentence the onset counts contradict gone.
     for s in SCENARIOS
         .iter()
         .filter(|s| s.family == contact_system::Family::Variable)
@@ -78,7 +78,7 @@ fn paper_writes_nine_csvs_a_filled_report_and_every_figure() {
         "the rigid tool's resting contact is not converged in contact.restTime"
     );
     assert!(!report.contains("convergent series"));
-    // MODEL.md §8's halving rule from 1 ms to 0.5 ms: every statistic of every fixed and
+    // docs/model.md §8's halving rule from 1 ms to 0.5 ms: every statistic of every fixed and
     // variable run agrees (a knife-edge extreme left out is named, and counts as agreeing
     // only when its event agrees).
     for s in SCENARIOS

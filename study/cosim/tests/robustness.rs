@@ -179,7 +179,7 @@ fn quick_writes_a_table_per_sweep_the_figures_and_a_paragraph_per_factor() {
         "{report}"
     );
     assert!(
-        report.contains("Finding: this factor changes no run by construction (MODEL.md §4"),
+        report.contains("Finding: this factor changes no run by construction (docs/model.md §4"),
         "{report}"
     );
 }

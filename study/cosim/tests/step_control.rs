@@ -52,7 +52,7 @@ fn controlled(spec: &SystemSpec, control: StepControl) -> (RunSummary, Table) {
     (summary, cosim_engine::csv::read(&csv).unwrap())
 }
 
-/// Sample standard deviation (n − 1), MODEL.md §8's and the benchmarks' "fx std".
+/// Sample standard deviation (n − 1), docs/model.md §8's and the benchmarks' "fx std".
 fn std(x: &[f64]) -> f64 {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n;

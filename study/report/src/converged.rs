@@ -1,6 +1,6 @@
 //! The report's section on the converged answer: each fixed run at the communication
 //! step against the loop as one ODE with every contact event located
-//! (run by the master, [`crate::ReferenceRunner`]), MODEL.md §8's rule statistic by
+//! (run by the master, [`crate::ReferenceRunner`]), docs/model.md §8's rule statistic by
 //! statistic; and a Hunt–Crossley wall at 1 ms with the interface models against held
 //! inputs.
 
@@ -30,7 +30,7 @@ pub enum ReferenceWall {
 
 /// The scenario the Hunt–Crossley comparison runs.
 pub fn hunt_crossley_scenario() -> &'static Scenario {
-    scenario("fixed-rigid").expect("a scenario of MODEL.md §7")
+    scenario("fixed-rigid").expect("a scenario of docs/model.md §7")
 }
 
 /// fixed-rigid with a Hunt–Crossley wall at 1 ms: with the interface models and held.
@@ -124,7 +124,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
         o,
         "## The converged answer\n\n\
          Every run above is a co-simulation of the three FMUs at h = {h:e} s with the \
-         interface models of MODEL.md §11 connected: the environment publishes its normal \
+         interface models of docs/model.md §11 connected: the environment publishes its normal \
          law and the controller an affine model of its torques, and the robot evaluates \
          both inside its own error-controlled steps and locates every contact onset and \
          lift-off there. The converged answer it is compared with here is the loop as one \
@@ -134,7 +134,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
          differs by at most {rel} % of its value or {range} % of its signal's range; an \
          extreme set by a sample taken within {edge} µs after a contact onset or lift-off \
          is left out when the two runs place that event within {masters} µs of each other \
-         (MODEL.md §8).\n",
+         (docs/model.md §8).\n",
         h = loaded
             .first()
             .map_or(contact_system::COMMUNICATION_STEP, |l| l.step),
@@ -187,7 +187,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded], refs: &References) {
         "An extreme left out is set by a sample taken microseconds after the first onset: \
          whether that sample is in contact, and how deep, turns on the onset instant to a \
          fraction of a microsecond, so it is compared through the onset instant instead \
-         (MODEL.md §8).\n"
+         (docs/model.md §8).\n"
     );
     if let Some((reference, models, held)) = &refs.hunt_crossley {
         let (with, without) = (

@@ -7,7 +7,7 @@
 use cosim_engine::csv::Table;
 use std::path::Path;
 
-/// Sampling of the paper's statistics (MODEL.md §8).
+/// Sampling of the paper's statistics (docs/model.md §8).
 pub const STATS_INTERVAL: f64 = 1e-3;
 
 /// The columns the report reads.
@@ -78,7 +78,7 @@ impl Col {
             Col::RefFx => "controller.ref.fx",
             Col::TaskFx => "controller.taskForce.fx",
             Col::TaskFy => "controller.taskForce.fy",
-            // The torques where they act (MODEL.md §8): a Jacobi master records the
+            // The torques where they act (docs/model.md §8): a Jacobi master records the
             // controller's own `tau1/2` a step behind the robot.
             Col::Tau1 => "robot.applied.tau1",
             Col::Tau2 => "robot.applied.tau2",

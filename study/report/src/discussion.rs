@@ -144,7 +144,7 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                  0.3418 m, so the tip first snaps down to the reference (|y_D − y| < 1 mm \
                  from t = {} s on); that snap dominates FATDPT's mean and std in the \
                  paper's runs and ours alike. Our reference is the double-S profile of \
-                 MODEL.md §5 (TDDP max {}, mean {}; paper {}, {}){}",
+                 docs/model.md §5 (TDDP max {}, mean {}; paper {}, {}){}",
                 per_arm(fd, |l| opt_time(l.facts.tangential_settle)),
                 v4(tddp, |s| s.max),
                 v4(tddp, |s| s.mean),
@@ -159,7 +159,7 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                     )
                 } else {
                     ", the paper's profile of Tables IX–X (0 → 0.45 m at 0.04 m/s, \
-                     MODEL.md §9 item 3)."
+                     docs/model.md §9 item 3)."
                         .to_owned()
                 }
             );
@@ -180,7 +180,7 @@ pub(super) fn discussion(fd: &FamilyData, q: Quantity) -> String {
                      {} (paper {}): normal speeds of ±1.5 m/s over a 0.135 m gap, as in the \
                      paper, need a far higher approach bound than the 0.1 m/s that Table \
                      II's fixed gains give with ḟ = K̂_env ẋ, so the paper's normal channel \
-                     did not use that force rate with those gains (MODEL.md §9 item 4). ",
+                     did not use that force rate with those gains (docs/model.md §9 item 4). ",
                     v4(stat(fd, "FANDVT", q, m), |s| s.max),
                     v4(stat(fd, "FANDVT", q, m), |s| s.min),
                     p("FANDVT", 0),
@@ -355,7 +355,7 @@ fn force_discussion(s: &mut String, fd: &FamilyData, first: &str, fraction: &str
              no disturbance, and the wall carries the controller's push. The impact and the \
              bounces after it set (a)'s extremes: FANDFT / SANDFT / TANDFT max {} / {} / {} \
              N (paper {} / {} / {}), std {} / {} / {} (paper {} / {} / {}). The paper's \
-             larger stds are those of a tip that keeps bouncing, as MODEL.md §7 expects; \
+             larger stds are those of a tip that keeps bouncing, as docs/model.md §7 expects; \
              the exact dynamics of the gated law does not (the step study, variable \
              environment). ",
             per_arm(fd, |l| {

@@ -119,7 +119,7 @@ pub fn setting(scenario: &Scenario, component: &str, name: &str, default: f64) -
 }
 
 /// The free-space approach speed bound k_NP f_D / (k_NV K̂_env) of the model-based
-/// force rate (MODEL.md §4), for `scenario` with desired force `f_d`.
+/// force rate (docs/model.md §4), for `scenario` with desired force `f_d`.
 pub fn approach_speed_bound(scenario: &Scenario, f_d: f64) -> f64 {
     let k_np = setting(scenario, "controller", "gain.kNP", 1e7);
     let k_nv = setting(scenario, "controller", "gain.kNV", 1e3);

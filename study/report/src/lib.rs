@@ -3,7 +3,7 @@
 //! [`write_report`] reads one CSV per scenario (the master's result format, [`Table`]: a
 //! header of double-quoted `<component>.<variable>` names after `time`, one row per
 //! output interval), computes the statistics of the paper's Tables V–XIII over the 1 ms
-//! samples (MODEL.md §8), puts the paper's printed values beside ours, compares each run
+//! samples (docs/model.md §8), puts the paper's printed values beside ours, compares each run
 //! with the same run at half the communication step and with its converged reference,
 //! and draws the paper's Figs. 3–18 as SVG. Everything it writes goes to `report.md` and
 //! `figures/*.svg`.
@@ -18,7 +18,7 @@
 //! `paper` command runs the scenarios and calls [`write_report`], so the dependency goes
 //! one way only. The report takes the runs as data, the CSV files the master wrote. The
 //! one thing it needs beyond them, the converged reference of each run it compares
-//! (the loop as one ODE, MODEL.md §8), is run by the master too: the report asks a
+//! (the loop as one ODE, docs/model.md §8), is run by the master too: the report asks a
 //! [`ReferenceRunner`] for each reference, giving the scenario and the stop time it read
 //! off the run's CSV, and the master answers with `cosim::reference`. The report decides
 //! which runs are compared and for how long; the runner only runs.
@@ -51,7 +51,7 @@ pub use stats::Stats;
 /// commands write.
 pub use svg::check as figure_check;
 
-/// What runs the converged references the report compares runs with (MODEL.md §8).
+/// What runs the converged references the report compares runs with (docs/model.md §8).
 ///
 /// The master's in-process ODE answers it; the report cannot run it itself without
 /// depending on the master, which depends on the report.
@@ -80,7 +80,7 @@ pub struct ScenarioResult {
 }
 
 /// A variable scenario's run at one `robot.contact.restTime` (the resting contact's
-/// regularization, MODEL.md §7); the study includes the scenario's own run.
+/// regularization, docs/model.md §7); the study includes the scenario's own run.
 pub struct RestTimeRun {
     pub scenario: &'static Scenario,
     /// The run's `robot.contact.restTime` (s).

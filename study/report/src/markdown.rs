@@ -41,7 +41,7 @@ pub(crate) fn report(
          Compliant Degrees of Freedom: A Hybrid Position-Force Control Approach with \
          Feedback Linearization* (Ardakanian, Kardan, Akbari, Mousavi). Our numbers come \
          from the co-simulation of the three FMUs (robot, environment, controller) of \
-         MODEL.md; the paper's are transcribed from its appendix and printed beside ours.\n"
+         docs/model.md; the paper's are transcribed from its appendix and printed beside ours.\n"
     );
     let loaded = runs.all;
     runs_section(o, inputs, loaded, out_dir);
@@ -68,7 +68,7 @@ fn runs_section(o: &mut String, inputs: &ReportInputs, loaded: &[Loaded], out_di
     let _ = writeln!(o, "## Runs\n");
     let _ = writeln!(
         o,
-        "- Communication step: {}. The interface models of MODEL.md §11 are connected: the \
+        "- Communication step: {}. The interface models of docs/model.md §11 are connected: the \
          environment publishes its normal law and the controller an affine model of its \
          torques, and the robot evaluates both at every stage of its Dormand–Prince 5(4) \
          steps (error-controlled to `solver.tolerance`) and locates every contact onset and \
@@ -81,7 +81,7 @@ fn runs_section(o: &mut String, inputs: &ReportInputs, loaded: &[Loaded], out_di
     let _ = writeln!(
         o,
         "- Output interval {:e} s; the statistics use the samples every {:e} s from t = 0 \
-         to the stop time inclusive (MODEL.md §8: 1 ms{}).",
+         to the stop time inclusive (docs/model.md §8: 1 ms{}).",
         inputs.output_interval,
         round_sig(used, 6),
         if (used - 1e-3).abs() > 1e-9 {
@@ -476,7 +476,7 @@ fn family_section(
         .unwrap_or(f64::NAN);
     let _ = writeln!(
         o,
-        "With the model-based force rate ḟ = K̂_env ẋ (MODEL.md §4, §9 item 4) the force \
+        "With the model-based force rate ḟ = K̂_env ẋ (docs/model.md §4, §9 item 4) the force \
          law commands a_x = (k_NP (f_D − fx) − k_NV K̂_env ẋ) / K̂_env, which in free space \
          drives ẋ towards k_NP f_D / (k_NV K̂_env) = {bound:.4} m/s: that is the approach \
          speed bound in the table above.\n"
@@ -538,7 +538,7 @@ fn table_xiii_section(o: &mut String, runs: &Runs) {
          (negative = the spring-damper reduces it). The paper's last row prints 4.9703 → \
          5.5272 (+11.2 %), which is Table XII's joint-1 torque std (FAFJT, TAFJT), not a \
          force error; its Table XI gives the tangential force-error std as 8.2559 → 9.2690 \
-         (+12.3 %), used here (MODEL.md §9 item 8). Force rows are given for both forces; \
+         (+12.3 %), used here (docs/model.md §9 item 8). Force rows are given for both forces; \
          the paper's tangential force is the task-space one.\n"
     );
     let _ = writeln!(
@@ -682,7 +682,7 @@ fn published_gains_section(o: &mut String, fd: &FamilyData, figures: &FigureList
          {:.1} mm gap in {stop} s, and never touch the wall, yet the paper's Tables IX–XII \
          show contact (FANDPT max 0.5201 m, FANDFT max 55.1 N). So our Tables IX–XII use \
          the fixed-case gains, with which the force statistics come close to the paper's \
-         Table XI, and the published gains get these runs of their own (MODEL.md §9 \
+         Table XI, and the published gains get these runs of their own (docs/model.md §9 \
          item 7). They confirm it: largest normal travel {} mm (rigid / spring / \
          spring-damper; a little more than from rest because of what the tangential snap \
          adds through sample and hold, see the communication-step section), first contact \
@@ -718,7 +718,7 @@ fn paper_notes_section(o: &mut String) {
     let _ = writeln!(
         o,
         "## Notes on the paper's tables\n\n\
-         Besides Table XIII's last row (MODEL.md §9 item 8) and the published \
+         Besides Table XIII's last row (docs/model.md §9 item 8) and the published \
          variable-case gains (§9 item 7):\n"
     );
     for note in paper_notes() {

@@ -1,4 +1,4 @@
-//! The rows of the paper's Tables V–XII and the signals behind them (MODEL.md §8).
+//! The rows of the paper's Tables V–XII and the signals behind them (docs/model.md §8).
 //!
 //! Abbreviations follow the paper's Table XIV: F/S/T = first (rigid), second (spring),
 //! third (spring-damper) arm; AN/AT = actual normal/tangential; ND/TD = normal/
@@ -43,7 +43,7 @@ impl Quantity {
     }
 }
 
-/// Which force the force rows are computed from (MODEL.md §8 reports both).
+/// Which force the force rows are computed from (docs/model.md §8 reports both).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ForceSource {
     /// The measured interaction force f = `robot.sensor.*` (f = −F at the tool tip).

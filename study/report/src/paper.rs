@@ -195,7 +195,7 @@ pub(crate) struct ComparisonRow {
     /// As printed: rigid, spring-damper, change in %.
     pub printed: [f64; 3],
     /// What Tables V–XII give for the same metric when the printed values are not
-    /// theirs (MODEL.md §9 item 8), with the change they imply.
+    /// theirs (docs/model.md §9 item 8), with the change they imply.
     pub corrected: Option<[f64; 3]>,
 }
 
@@ -269,7 +269,7 @@ pub(crate) const TABLE_XIII: &[ComparisonRow] = &[
         metric: "Tangential force-error std",
         quantity: Quantity::Force,
         rigid_row: "FATDFE",
-        // Table XII's FAFJT and TAFJT std, not a force error (MODEL.md §9 item 8).
+        // Table XII's FAFJT and TAFJT std, not a force error (docs/model.md §9 item 8).
         printed: [4.9703, 5.5272, 11.2],
         corrected: Some([8.2559, 9.2690, 12.3]),
     },

@@ -1,7 +1,7 @@
-//! The variable runs' resting contact (MODEL.md §7): each variable scenario run again
+//! The variable runs' resting contact (docs/model.md §7): each variable scenario run again
 //! with the robot's `contact.restTime` ten and a hundred times shorter, the report showing
 //! the measured force's spread and the located onsets per value and checking every
-//! statistic by MODEL.md §8's rule between the two shortest.
+//! statistic by docs/model.md §8's rule between the two shortest.
 
 use super::convergence::{self, Comparison};
 use super::data::{Col, Run};
@@ -81,14 +81,14 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded]) {
         "### The resting contact, the converged answer\n\n\
          The gated disturbance (B = 50 N, more than f_D = 10 N) throws the tip out of the \
          wall at each contact, and the controller pushes it back. Located exactly, this is \
-         a sequence of bounces whose durations shrink without a lower bound (MODEL.md §7 \
+         a sequence of bounces whose durations shrink without a lower bound (docs/model.md §7 \
          measures on variable-rigid tenfold more bounces for each tenfold shorter one, \
          each decade taking about 6 ms), so the bounces die out exponentially in time \
          rather than accumulating at a Zeno instant. Their limit is Filippov's sliding \
          solution: the \
          tip rests at δ = 0, the wall carries the controller's push, and the gated \
          disturbance does not act. That resting contact is the converged answer of these \
-         runs (MODEL.md §7). The robot starts it once a bounce would last less than its \
+         runs (docs/model.md §7). The robot starts it once a bounce would last less than its \
          `contact.restTime`; that regularization is valid where the statistics are \
          converged in it, which these runs check: each variable scenario again with \
          `robot.contact.restTime` ten and a hundred times shorter.\n"
@@ -153,7 +153,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded]) {
     }
     let _ = writeln!(
         o,
-        "By MODEL.md §8's rule (a statistic agrees when it differs by at most {rel} % of \
+        "By docs/model.md §8's rule (a statistic agrees when it differs by at most {rel} % of \
          its value or {range} % of its signal's range), between the two shortest values: \
          {}. So {}.\n",
         verdicts.join("; "),
@@ -181,7 +181,7 @@ pub(crate) fn section(o: &mut String, loaded: &[Loaded]) {
         "The paper's larger force spreads in Tables IX–XII ({}) are read as an artefact of \
          a method that keeps the tip chattering rather than of the model: held inputs, a \
          fixed solver step or a dwell time bounce the tip in and out of the wall at the \
-         scale of that step, and its 1 ms samples catch the chatter (MODEL.md §7 measures \
+         scale of that step, and its 1 ms samples catch the chatter (docs/model.md §7 measures \
          fx std about 19.6 N, 21.6 million onsets in 22.5 s, with a 0.1 µs dwell). Here the \
          bounces are located and end in the resting contact, so the force figures below \
          (variable-force.svg, variable-force-error.svg) show a few bounces after each \

@@ -1,5 +1,5 @@
 //! The report's communication-step study: each run against the same run at half the
-//! step, statistic by statistic, by MODEL.md §8's rule.
+//! step, statistic by statistic, by docs/model.md §8's rule.
 
 use super::convergence::{self, Comparison, KnifeEdge};
 use super::data::{Col, Run};
@@ -222,8 +222,8 @@ pub(super) fn section(o: &mut String, loaded: &[Loaded]) {
     let _ = writeln!(
         o,
         "## Communication step\n\n\
-         {}, each with the interface models of MODEL.md §11 connected. Each scenario that \
-         was also run at h/2 is compared here by MODEL.md §8's rule: a statistic agrees \
+         {}, each with the interface models of docs/model.md §11 connected. Each scenario that \
+         was also run at h/2 is compared here by docs/model.md §8's rule: a statistic agrees \
          when halving the step changes it by at most {rel} % of its value or {range} % of \
          its signal's range (max − min over the run), whichever is larger; an extreme set \
          by a sample taken within {edge} µs after a contact onset or lift-off is left out \

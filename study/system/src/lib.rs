@@ -1,4 +1,4 @@
-//! The co-simulated system of MODEL.md §6–7: its three components, the connections
+//! The co-simulated system of docs/model.md §6–7: its three components, the connections
 //! between them and the paper's scenarios as parameter sets.
 //!
 //! The master, the SSP package and the documentation all read these tables; a test checks
@@ -26,7 +26,7 @@ pub struct Component {
     pub model_identifier: &'static str,
 }
 
-/// The components, in the order of MODEL.md §6's evaluation sequence.
+/// The components, in the order of docs/model.md §6's evaluation sequence.
 pub const COMPONENTS: &[Component] = &[
     Component {
         name: "robot",
@@ -42,7 +42,7 @@ pub const COMPONENTS: &[Component] = &[
     },
 ];
 
-/// The signals of MODEL.md §6: what every master connects.
+/// The signals of docs/model.md §6: what every master connects.
 pub static SIGNALS: &[Connection] = &[
     wire("robot", "tip.x", "environment", "tip.x"),
     wire("robot", "tip.y", "environment", "tip.y"),
@@ -60,7 +60,7 @@ pub static SIGNALS: &[Connection] = &[
     wire("controller", "tau2", "robot", "tau2"),
 ];
 
-/// The interface models of MODEL.md §11, from the models' port tables (same names on both
+/// The interface models of docs/model.md §11, from the models' port tables (same names on both
 /// sides): the environment's normal law, then the controller's torque model, each to the
 /// robot. A master that leaves these out runs the FMUs with held inputs.
 pub static INTERFACE_MODELS: &[Connection] = &interface_models();
@@ -101,14 +101,14 @@ const fn wire(
     Connection::fixed((from, output), (to, input))
 }
 
-/// An interface model signal of MODEL.md §11 from `from` to the robot input of the same
+/// An interface model signal of docs/model.md §11 from `from` to the robot input of the same
 /// name.
 const fn model(from: &'static str, signal: &'static str) -> Connection {
     wire(from, signal, "robot", signal)
 }
 
 /// The communication step of every scenario and of a run without one (s). The interface
-/// models of MODEL.md §11 make the answer independent of it down to the statistics'
+/// models of docs/model.md §11 make the answer independent of it down to the statistics'
 /// tolerance (the report's step study halves it); with held inputs the fixed runs need
 /// steps of about 1e-6 s.
 pub const COMMUNICATION_STEP: f64 = fmu_interface::DEFAULT_STEP_SIZE;

@@ -1,4 +1,4 @@
-//! The paper's scenarios (MODEL.md §7), each built from named blocks: the wall law, the
+//! The paper's scenarios (docs/model.md §7), each built from named blocks: the wall law, the
 //! disturbance, the gain set and the tool. A scenario's parameter settings are derived from
 //! its blocks, so each fact (the tool kind above all) is stated once; the gains, the tool
 //! kinds, the wall laws and the disturbance's gating are the models' own types.
@@ -48,7 +48,7 @@ pub enum Family {
     VariablePublishedGains,
 }
 
-/// The wall law of the environment (MODEL.md §3).
+/// The wall law of the environment (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Wall {
     /// Kelvin-Voigt spring-damper wall ([`WallModel::KelvinVoigt`]).
@@ -72,7 +72,7 @@ impl WallPosition {
     }
 }
 
-/// The moving wall of the variable family (MODEL.md §3.2).
+/// The moving wall of the variable family (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disturbance {
     pub a: f64,
@@ -82,7 +82,7 @@ pub struct Disturbance {
     pub gating: DisturbanceGating,
 }
 
-/// The robot's passive tool (MODEL.md §2.3).
+/// The robot's passive tool (docs/model.md §2.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Tool {
     Rigid,
@@ -107,7 +107,7 @@ impl Tool {
     }
 }
 
-/// One of the paper's runs (MODEL.md §7).
+/// One of the paper's runs (docs/model.md §7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scenario {
     pub name: &'static str,
@@ -268,7 +268,7 @@ const fn variable(name: &'static str, family: Family, gains: Gains, tool: Tool) 
     }
 }
 
-/// The nine scenarios of MODEL.md §7, in the paper's order.
+/// The nine scenarios of docs/model.md §7, in the paper's order.
 pub const SCENARIOS: &[Scenario] = &[
     fixed("fixed-rigid", Tool::Rigid),
     fixed("fixed-spring", Tool::Spring { k: 1e3 }),

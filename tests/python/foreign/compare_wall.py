@@ -3,7 +3,7 @@
     python tests/python/foreign/compare_wall.py [--wall DIR/kelvin_voigt_wall.fmu]
         [--dist dist] [--stop 2] [--step 1e-3]
 
-Runs the scenario fixed-rigid with held inputs (MODEL.md section 6 connections only)
+Runs the scenario fixed-rigid with held inputs (docs/model.md §6 connections only)
 twice with the project's hand-written FMPy master, examples/fmpy_master.py (imported, not
 copied, so both runs make the very same FMI calls): once with dist/environment.fmu, once
 with the PythonFMU wall in its place (a folder where environment.fmu is the wall; the

@@ -1,9 +1,9 @@
 """A Kelvin-Voigt wall written with PythonFMU: a foreign stand-in for our environment FMU.
 
-Nobody on the team wrote this against our Rust code; it is written from MODEL.md section 3
+Nobody on the team wrote this against our Rust code; it is written from docs/model.md §3
 and from what models/fmu-environment/src/lib.rs and models/physics/src/{environment,contact}.rs do, so
 that `robot + controller + kelvin_voigt_wall` run with held inputs (only the connections of
-MODEL.md section 6; no `law.*` interface model, which this FMU does not publish) gives the
+docs/model.md §6; no `law.*` interface model, which this FMU does not publish) gives the
 same numbers as `robot + controller + environment`.
 
 The interface is the part of the environment's that the master connects and that the
@@ -35,7 +35,7 @@ import math
 from pythonfmu import (Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability,
                        Integer, Real)
 
-# The names MODEL.md section 10 gives, with the types and defaults of our environment
+# The names docs/model.md §10 gives, with the types and defaults of our environment
 # (modelDescription/environment.xml): a master setting them must find the same variables.
 PARAMETERS_REAL = [
     ("wall.x", 0.5, "Position of the wall surface (the wall occupies x > wall.x), m"),
@@ -55,7 +55,7 @@ PARAMETERS_INTEGER = [
 PARAMETERS_BOOLEAN = [
     ("disturbance.enabled", False, "Switches the normal disturbance d(t) on"),
 ]
-# Our environment's input start values: the robot's initial tip (MODEL.md 2.4).
+# Our environment's input start values: the robot's initial tip (docs/model.md §2.4).
 INPUTS = [
     ("tip.x", 0.3649, "Tool tip position along the wall normal, m"),
     ("tip.y", 0.3418, "Tool tip position along the wall, m"),

@@ -39,7 +39,7 @@ fn params(kind: ToolKind) -> PlantParams {
 
 const ALL_KINDS: [ToolKind; 3] = [ToolKind::Rigid, ToolKind::Spring, ToolKind::SpringDamper];
 
-/// MODEL.md §2.4 pose, moving, with the passive element displaced and moving.
+/// docs/model.md §2.4 pose, moving, with the passive element displaced and moving.
 fn moving_state() -> PlantState {
     PlantState {
         q: DEFAULT_INITIAL_Q,

@@ -59,7 +59,7 @@ pub struct FactorDef {
     pub display: Display,
     /// The level without the imperfection: the baseline run's.
     pub neutral: f64,
-    /// Why the factor changes no run by construction (MODEL.md's statement), if it does
+    /// Why the factor changes no run by construction (docs/model.md's statement), if it does
     /// not; the report states it as the finding and checks the runs against it.
     pub by_construction: Option<&'static str>,
     pub levels: LevelsDef,
@@ -154,7 +154,7 @@ pub const FACTORS: &[FactorDef] = &[
         display: Display::Millimetre,
         neutral: 0.0,
         by_construction: Some(
-            "MODEL.md §4: the force-controlled approach needs no wall position; the \
+            "docs/model.md §4: the force-controlled approach needs no wall position; the \
              controller reports `wall.x` as x_D but no command uses it",
         ),
         levels: LevelsDef::Range {

@@ -23,7 +23,7 @@ pub struct Environment {
     pub contact_window: bool,
 }
 
-/// The wall standing still and the wall with the disturbance (MODEL.md §7).
+/// The wall standing still and the wall with the disturbance (docs/model.md §7).
 pub const ENVIRONMENTS: [Environment; 2] = [
     Environment {
         key: "fixed",
@@ -45,7 +45,7 @@ pub const ENVIRONMENTS: [Environment; 2] = [
 pub const QUICK_STOP: f64 = 1.6;
 /// The longest stop's margin over the slowest approach the K̂ range allows: the baseline's
 /// approach time × K̂_max/K_env (the free-space speed bound k_NP f_D / (k_NV K̂_env) falls
-/// as 1/K̂_env, MODEL.md §4), lengthened by a quarter for the approaches that model and
+/// as 1/K̂_env, docs/model.md §4), lengthened by a quarter for the approaches that model and
 /// friction errors slow further.
 pub const APPROACH_MARGIN: f64 = 1.25;
 /// `--quick`: the Latin hypercube's points.

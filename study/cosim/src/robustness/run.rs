@@ -129,7 +129,7 @@ fn longest_stop(size: Size, kenv_max: f64) -> String {
         format!("--quick's stop, {} s", super::plan::QUICK_STOP)
     } else {
         format!(
-            "the free-space approach speed is bounded by k_NP f_D / (k_NV K̂_env), MODEL.md \
+            "the free-space approach speed is bounded by k_NP f_D / (k_NV K̂_env), docs/model.md \
              §4, so the slowest approach of the study, at K̂_env = ×{kenv_max} K_env, takes \
              about ×{kenv_max} the baseline's; the longest stop is that ×{} margin for the \
              approaches model and friction errors slow further, plus the window",

@@ -7,7 +7,7 @@ mod data;
 
 use contact_report::{ReportInputs, ScenarioResult, write_report};
 use contact_system::SCENARIOS;
-use cosim::paper::References;
+use cosim::reference::References;
 use data::write_csv;
 use std::path::{Path, PathBuf};
 

@@ -1,7 +1,7 @@
 //! The system as an SSP 1.0 package (System Structure and Parameterization, Modelica
 //! Association): `SystemStructure.ssd` with the three FMU components, their connectors and
-//! the connections of MODEL.md §6, the three FMUs under `resources/`, and one `.ssv`
-//! parameter set per scenario of MODEL.md §7.
+//! the connections of docs/model.md §6, the three FMUs under `resources/`, and one `.ssv`
+//! parameter set per scenario of docs/model.md §7.
 //!
 //! Everything written comes from [`contact_system`] (components, connections, scenarios) and
 //! from the FMUs' own variable declarations (connector types, units, causalities); the

@@ -125,7 +125,7 @@ pub fn parameter_set(scenario: &Scenario) -> Result<ParameterSet, PackError> {
     Ok(ParameterSet {
         name: scenario.name.to_owned(),
         description: Some(format!(
-            "MODEL.md section 7: {:?} family, tool kind {}, stop time {} s",
+            "docs/model.md §7: {:?} family, tool kind {}, stop time {} s",
             scenario.family,
             scenario.tool_kind(),
             scenario.stop_time

@@ -620,7 +620,7 @@ pub fn report(study: &Study, figures: &[(String, String)]) -> String {
     );
     let _ = writeln!(
         out,
-        "- Metrics (MODEL.md §8 signals, after first contact where stated): {}. A run \
+        "- Metrics (docs/model.md §8 signals, after first contact where stated): {}. A run \
          counts as diverged when an FMU fails during its steps.",
         study
             .metrics
