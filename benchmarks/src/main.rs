@@ -8,8 +8,10 @@
 //! Sections: `fmi-calls` (one FMI call through the C ABI on a loaded FMU), `robot-step`,
 //! `controller`, `master-step` (a whole three-FMU master step against the same loop
 //! in-process), `scenarios` (the nine paper scenarios end to end, and co-simulation /
-//! monolithic per scenario), `fmpy` (FMPy's simulate_ssp against our master) and
-//! `paper-command` (the README's main command; not with --quick).
+//! monolithic per scenario), `fmpy` (FMPy's simulate_ssp against our master), `libcosim`
+//! (libcosim's master on the same system), `interface-models` (each master's accuracy at
+//! 1 ms against the converged answer) and `paper-command` (the README's main command; not
+//! with --quick). BENCHMARKS.md says what each measures.
 //!
 //! Every FMU is the packaged one in dist/, loaded through fmi-rs (so every call crosses
 //! the real C boundary of the shared library). The table is printed and written as JSON

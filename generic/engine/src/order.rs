@@ -1,5 +1,6 @@
 //! The order in which a master settles the signals at a communication point, derived from
-//! the FMUs' `ModelStructure` dependencies (docs/model.md §6), and algebraic-loop detection.
+//! the FMUs' `ModelStructure` dependencies (an output is read after the inputs it depends
+//! on are set), and algebraic-loop detection.
 
 use crate::MasterError;
 

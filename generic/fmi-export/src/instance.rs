@@ -835,7 +835,7 @@ impl<M: Model> Instance<M> {
             && self.info_enabled()
         {
             self.info(format_args!(
-                "{F}: tolerance {tol} noted; the FMU integrates with fixed steps (solver.maxStep where it has one)"
+                "{F}: tolerance {tol} noted and not used: the model's own parameters set its accuracy (e.g. a solver tolerance parameter)"
             ));
         }
         self.core.start_time = start_time;

@@ -1,5 +1,4 @@
-//! The FMI 2.0 Co-Simulation export layer shared by the robot, controller and environment
-//! FMUs.
+//! An FMI 2.0 Co-Simulation export layer: what every FMU written in Rust over it shares.
 //!
 //! A model crate implements [`Model`] (its variables and its step) and calls
 //! [`export_fmu!`]; this crate supplies the 44 C functions of FMI 2.0, the state machine,

@@ -326,8 +326,8 @@ impl Model for Controller {
         v[SINGULAR] = out.singular;
     }
 
-    /// The torque model (docs/model.md §11.2), in dual numbers: nine times the cost of the law
-    /// itself, so it is computed only for the masters that read it.
+    /// The torque model (docs/model.md §11.2), in dual numbers: about seven times the cost
+    /// of the law itself (BENCHMARKS.md), so it is computed only for the masters that read it.
     fn update_on_demand_outputs(&mut self, v: &mut Values, time: f64) {
         let (_, model) = self.params.torque_model(&self.point(v, time));
         TORQUE_MODEL.write_coefficients(v, &model);

@@ -1,6 +1,7 @@
 //! The robot plant FMU (docs/model.md §2): a 2-link planar arm carrying a tool with an optional
-//! passive prismatic degree of freedom, integrated with RK4 substeps inside each
-//! communication step.
+//! passive prismatic degree of freedom, integrated inside each communication step: with
+//! error-controlled Dormand–Prince 5(4) steps while an interface model or an input
+//! derivative drives it, with fixed RK4 substeps while every input is held.
 #![forbid(unsafe_code)]
 
 use contact_physics::contact::ContactMode;

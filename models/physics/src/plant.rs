@@ -1,6 +1,7 @@
 //! Robot plant of docs/model.md §2.1–2.3: the arm, a tool with an optional passive
 //! prismatic degree of freedom along world x, joint friction, actuator limits and the
-//! force sensor, integrated with fixed-step RK4.
+//! force sensor; its rates, and fixed-step RK4 for a step with every input held (the
+//! driven steps integrate the same rates with Dormand–Prince: `coupled`, `dopri5`).
 //!
 //! Generalized coordinates are (q1, q2, s), s being the compression of the passive
 //! element, so the tip is T = W(q) − (s, 0). For the rigid tool s ≡ 0.

@@ -1,4 +1,4 @@
-//! The report's section on the converged answer: each fixed run at the communication
+//! The report's section on the converged answer: each fixed and variable run at the communication
 //! step against the loop as one ODE with every contact event located
 //! (run by the master, [`crate::ReferenceRunner`]), docs/model.md §8's rule statistic by
 //! statistic; and a Hunt–Crossley wall at 1 ms with the interface models against held

@@ -1,6 +1,6 @@
 //! docs/model.md §8's convergence rule, one statistic at a time: two runs of a scenario (a run
 //! and its half-step run, a master and the reference) agree on a statistic of Tables
-//! V–VIII when it differs by at most 1 % of its value or 0.1 % of its signal's range,
+//! V–XII when it differs by at most 1 % of its value or 0.1 % of its signal's range,
 //! whichever is larger; an extreme set by a sample taken within 10 µs after a contact
 //! onset or lift-off may be left out, provided that event's instant itself agrees.
 

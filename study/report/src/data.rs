@@ -1,4 +1,4 @@
-//! A scenario CSV (the master's result format, read by [`crate::table::read`]) reduced to
+//! A scenario CSV (the master's result format, read by `cosim_engine::csv::read`) reduced to
 //! the signals the report needs.
 //!
 //! Only the columns in [`Col`] are kept, and a file sampled finer than 1 ms is thinned to
