@@ -1,6 +1,6 @@
 //! `documentation/index.html` of an FMU: what the model is, its equations, its variables.
 
-use crate::model_description::format_real;
+use crate::real_text::format_real;
 use crate::variables::{Start, Variable};
 use crate::{Model, ModelInfo};
 

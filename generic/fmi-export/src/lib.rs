@@ -13,6 +13,7 @@ mod instance;
 mod linked;
 mod logging;
 pub mod model_description;
+mod real_text;
 mod state;
 #[cfg(test)]
 mod test_model;

@@ -1,5 +1,6 @@
 //! modelDescription.xml generated from a model's one declaration (serde + quick-xml).
 
+use crate::real_text::format_real;
 use crate::units::{self, UnitDef};
 use crate::variables::{Causality, Start, VarType, Variable};
 use crate::{LOG_CATEGORIES, ModelInfo};
@@ -207,16 +208,6 @@ struct Unknown {
     index: usize,
     #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
     dependencies: Option<String>,
-}
-
-/// Formats a double so that it reads back bit-identical and stays short.
-pub fn format_real(x: f64) -> String {
-    let magnitude = x.abs();
-    if x == 0.0 || (1e-4..1e7).contains(&magnitude) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
 }
 
 /// Why a declaration cannot become a valid modelDescription.xml.

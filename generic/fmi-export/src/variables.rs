@@ -294,10 +294,7 @@ impl Variable {
         if self.min_exclusive
             && let Some(lo) = self.min
         {
-            text.push_str(&format!(
-                " (> {})",
-                crate::model_description::format_real(lo)
-            ));
+            text.push_str(&format!(" (> {})", crate::real_text::format_real(lo)));
         }
         if !self.choices.is_empty() {
             let choices: Vec<String> = self
