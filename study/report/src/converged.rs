@@ -7,12 +7,12 @@
 use super::Loaded;
 use super::convergence;
 use super::data::{Col, Run};
-use super::markdown::capitalize;
 use super::stats::fmt_value;
 use super::step_study::{
     closest_to_limit, event_counts, first_onset, largest_moment_change, left_out_list,
 };
 use super::svg::{self, Axis, BUCKETS, Figure, Line, Panel, Style};
+use super::wording::capitalize;
 use crate::ReferenceRunner;
 use contact_system::{Family, Scenario, scenario};
 use std::fmt::Write;

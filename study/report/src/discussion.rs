@@ -3,9 +3,9 @@
 
 use super::data::Col;
 use super::facts::setting;
-use super::markdown::{ms, opt_time, per_arm, stat, v4};
 use super::metrics::{Axis, ForceSource, Quantity, Signal};
 use super::paper;
+use super::wording::{ms, opt_time, per_arm, stat, v4};
 use super::{FamilyData, Loaded};
 use contact_system::Family;
 use std::fmt::Write;

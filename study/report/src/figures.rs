@@ -2,9 +2,9 @@
 //! tool kinds side by side.
 
 use super::data::{Col, Run};
-use super::markdown::capitalize;
 use super::metrics::{ARM_NAMES, Axis, ForceSource, Quantity, Signal};
 use super::svg::{self, BUCKETS, Figure, Key, Line, Panel, Style};
+use super::wording::capitalize;
 
 const ACTUAL: Style = Style {
     color: "#1f5fbf",

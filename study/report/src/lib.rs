@@ -39,6 +39,7 @@ mod step_study;
 mod svg;
 #[cfg(test)]
 mod tests;
+mod wording;
 
 use contact_system::{Family, Scenario};
 use std::path::{Path, PathBuf};

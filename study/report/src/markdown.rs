@@ -10,6 +10,7 @@ use super::paper::{self, PaperTable};
 use super::rest_time;
 use super::stats::{STAT_NAMES, Stats, fmt_percent, fmt_value, percent_change, relative_change};
 use super::step_study;
+use super::wording::{capitalize, ms, opt_time, per_arm, stat, v4};
 use super::{FamilyData, Loaded, ReportInputs, Runs, family_slug, family_title};
 use contact_system::Family;
 use std::fmt::Write;
@@ -352,24 +353,6 @@ fn agreement(fd: &FamilyData, q: Quantity, source: ForceSource, p: &PaperTable) 
     )
 }
 
-pub(super) fn ms(x: f64) -> String {
-    format!("{:.3}", 1e3 * x)
-}
-
-pub(super) fn opt_time(t: Option<f64>) -> String {
-    t.map(|t| format!("{t:.3}"))
-        .unwrap_or_else(|| "never".to_owned())
-}
-
-/// Per arm, `f(loaded)` joined as "a / b / c" (rigid / spring / spring-damper).
-pub(super) fn per_arm(fd: &FamilyData, f: impl Fn(&Loaded) -> String) -> String {
-    fd.runs
-        .iter()
-        .map(|l| l.map(&f).unwrap_or_else(|| "—".to_owned()))
-        .collect::<Vec<_>>()
-        .join(" / ")
-}
-
 fn facts_table(o: &mut String, fd: &FamilyData) {
     let _ = writeln!(
         o,
@@ -423,23 +406,6 @@ fn facts_table(o: &mut String, fd: &FamilyData) {
         format!("{:.5}, {:.3}", l.facts.end_x, l.facts.end_fx)
     });
     o.push('\n');
-}
-
-pub(super) fn stat(
-    fd: &FamilyData,
-    label: &str,
-    q: Quantity,
-    source: ForceSource,
-) -> Option<Stats> {
-    rows(q)
-        .into_iter()
-        .find(|r| r.label == label)
-        .and_then(|r| fd.stats(&r, source))
-}
-
-pub(super) fn v4(s: Option<Stats>, f: impl Fn(&Stats) -> f64) -> String {
-    s.map(|s| fmt_value(f(&s)))
-        .unwrap_or_else(|| "—".to_owned())
 }
 
 /// One family's tables; the variable family's with the resting-contact study beside them.
@@ -518,15 +484,6 @@ fn family_section(
         for kind in figure_kinds(q) {
             figure(o, fd, figures, kind);
         }
-    }
-}
-
-/// `s` with its first letter upper case (a title or a sentence made from a lower-case name).
-pub(crate) fn capitalize(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
-        None => String::new(),
     }
 }
 

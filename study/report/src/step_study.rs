@@ -3,8 +3,8 @@
 
 use super::convergence::{self, Comparison, KnifeEdge};
 use super::data::{Col, Run};
-use super::markdown::capitalize;
 use super::stats::{STAT_NAMES, fmt_value};
+use super::wording::capitalize;
 use super::{FAMILIES, Loaded, family_title};
 use contact_system::Family;
 use std::fmt::Write;

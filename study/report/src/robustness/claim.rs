@@ -5,10 +5,9 @@
 //! verdict is the comparison of medians with the ±[`SAME_BAND`] band the factor sections
 //! use; no sentence says what the numbers do not.
 
-use super::summary::{Level, levels, median, paired, reaching_all};
-use super::text::{SAME_BAND, no_effect, num};
+use super::summary::{Level, SAME_BAND, levels, median, no_effect, num, paired, reaching_all};
 use super::{Status, Study, TOOLS};
-use crate::markdown::capitalize;
+use crate::wording::capitalize;
 use std::fmt::Write;
 
 /// The metric the claim is judged on first, and the ones the paper also names.

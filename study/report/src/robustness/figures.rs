@@ -7,10 +7,10 @@
 
 use super::summary::{levels, paired};
 use super::{FIGURE_METRICS, Run, Status, Study, TOOLS};
-use crate::markdown::capitalize;
 use crate::svg::{
     Axis, ColourBar, Diverging, Figure, Key, Line, Marker, Panel, Point, Shape, Style,
 };
+use crate::wording::capitalize;
 
 /// The tools' line styles, in [`TOOLS`] order.
 const TOOL_STYLES: [Style; 3] = [
@@ -247,7 +247,7 @@ fn bar_ticks(scale: Diverging) -> Vec<(f64, String)> {
     }
     ticks
         .into_iter()
-        .map(|(r, beyond)| (r, format!("{beyond}×{}", super::text::num(r))))
+        .map(|(r, beyond)| (r, format!("{beyond}×{}", super::summary::num(r))))
         .collect()
 }
 
@@ -350,9 +350,9 @@ fn map_panel(
         let marker = match v {
             Versus::Ratio(r) => {
                 ratios += 1;
-                if r < 1.0 - super::text::SAME_BAND {
+                if r < 1.0 - super::summary::SAME_BAND {
                     lower += 1;
-                } else if r > 1.0 + super::text::SAME_BAND {
+                } else if r > 1.0 + super::summary::SAME_BAND {
                     higher += 1;
                 }
                 Marker {
@@ -375,7 +375,7 @@ fn map_panel(
     }
     // Ratios first, the rarer marks on top of them.
     points.sort_by_key(|p| p.marker.shape != Shape::Dot);
-    let band = super::text::SAME_BAND * 100.0;
+    let band = super::summary::SAME_BAND * 100.0;
     let mut title = format!(
         "{} vs rigid: lower by over {band:.0} % at {lower}, higher at {higher} of {ratios} points",
         capitalize(TOOLS[tool])

@@ -2,7 +2,7 @@
 //! the median of each metric over its completed runs and the share of runs that diverged;
 //! paired comparisons of two tools.
 
-use super::{Environment, Run, Status, Sweep};
+use super::{Environment, Run, Status, Study, Sweep};
 
 /// One level of a one-factor sweep (its runs over the noise seeds, if any).
 #[derive(Clone, Debug, PartialEq)]
@@ -113,6 +113,71 @@ pub fn reaching_all(environment: &Environment, peak: usize, sweeps: &[&Sweep]) -
         .into_iter()
         .filter(|p| others.iter().all(|o| o.contains(p)))
         .collect()
+}
+
+/// A compliant tool's metric within ±10 % of the rigid tool's counts as "no difference";
+/// below that band the passive DOF helps, above it it hurts.
+pub const SAME_BAND: f64 = 0.10;
+
+/// A number to three significant digits, trailing zeros dropped.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return "NaN".into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let magnitude = x.abs().log10().floor();
+    if !(-3.0..6.0).contains(&magnitude) {
+        return format!("{x:.2e}");
+    }
+    let decimals = (2.0 - magnitude).max(0.0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
+/// Whether every level of every tool has every metric's median within [`SAME_BAND`] of
+/// the tool's baseline (both NaN counts as the same: no contact either way) and no run
+/// diverged or failed.
+pub(super) fn no_effect(
+    study: &Study,
+    environment: usize,
+    per_tool: &[(usize, Vec<Level>)],
+) -> bool {
+    within(study, environment, per_tool, SAME_BAND)
+}
+
+/// Whether every level of every tool has every metric's median within `band` (relative)
+/// of the tool's baseline, and no run diverged or failed; a band of 0 asks for identical
+/// medians.
+pub(super) fn within(
+    study: &Study,
+    environment: usize,
+    per_tool: &[(usize, Vec<Level>)],
+    band: f64,
+) -> bool {
+    per_tool.iter().all(|(tool, levels)| {
+        let Some(base) = study
+            .baselines
+            .iter()
+            .find(|b| b.environment == environment && b.tool == *tool)
+        else {
+            return false;
+        };
+        levels.iter().all(|l| {
+            l.diverged == 0
+                && l.failed == 0
+                && l.medians.iter().zip(&base.metrics).all(|(&m, &b)| {
+                    (m.is_nan() && b.is_nan())
+                        || (m == b)
+                        || (b != 0.0 && ((m / b) - 1.0).abs() <= band)
+                })
+        })
+    })
 }
 
 #[cfg(test)]

@@ -3,38 +3,15 @@
 //! of the passive DOF compares medians with the thresholds below; nothing is said that
 //! the numbers do not show.
 
-use super::summary::{Level, levels, median, never_reached, paired, reaching_all};
+use super::summary::{
+    Level, SAME_BAND, levels, median, never_reached, no_effect, num, paired, reaching_all, within,
+};
 use super::{FIGURE_METRICS, Run, Status, Study, Sweep, TOOLS};
-use crate::markdown::capitalize;
+use crate::wording::capitalize;
 use std::fmt::Write;
-
-/// A compliant tool's metric within ±10 % of the rigid tool's counts as "no difference";
-/// below that band the passive DOF helps, above it it hurts.
-pub const SAME_BAND: f64 = 0.10;
 
 /// Levels listed one by one up to this many; more are given as their range and count.
 const LIST_LEVELS: usize = 4;
-
-/// A number to three significant digits, trailing zeros dropped.
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return "NaN".into();
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let magnitude = x.abs().log10().floor();
-    if !(-3.0..6.0).contains(&magnitude) {
-        return format!("{x:.2e}");
-    }
-    let decimals = (2.0 - magnitude).max(0.0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    } else {
-        s
-    }
-}
 
 fn show(study: &Study, factor: usize, level: f64) -> String {
     study.factors[factor].display.show(level)
@@ -227,41 +204,6 @@ fn sensitivity(
         "largest median against the tool's baseline: {}",
         parts.join("; ")
     )
-}
-
-/// Whether every level of every tool has every metric's median within [`SAME_BAND`] of
-/// the tool's baseline (both NaN counts as the same: no contact either way) and no run
-/// diverged or failed.
-pub(super) fn no_effect(
-    study: &Study,
-    environment: usize,
-    per_tool: &[(usize, Vec<Level>)],
-) -> bool {
-    within(study, environment, per_tool, SAME_BAND)
-}
-
-/// Whether every level of every tool has every metric's median within `band` (relative)
-/// of the tool's baseline, and no run diverged or failed; a band of 0 asks for identical
-/// medians.
-fn within(study: &Study, environment: usize, per_tool: &[(usize, Vec<Level>)], band: f64) -> bool {
-    per_tool.iter().all(|(tool, levels)| {
-        let Some(base) = study
-            .baselines
-            .iter()
-            .find(|b| b.environment == environment && b.tool == *tool)
-        else {
-            return false;
-        };
-        levels.iter().all(|l| {
-            l.diverged == 0
-                && l.failed == 0
-                && l.medians.iter().zip(&base.metrics).all(|(&m, &b)| {
-                    (m.is_nan() && b.is_nan())
-                        || (m == b)
-                        || (b != 0.0 && ((m / b) - 1.0).abs() <= band)
-                })
-        })
-    })
 }
 
 fn factor_section(out: &mut String, study: &Study, f: usize, figures: &[(String, String)]) {
