@@ -182,7 +182,8 @@ enum Command {
         fmus: FmuDir,
     },
     /// The robustness study: each imperfection (controller mass error, K̂_env/K_env,
-    /// wall-position error, force-sensor noise and delay, sample period, torque limit)
+    /// wall-position error, force-sensor noise and delay, sample period, actuator lag,
+    /// torque limit)
     /// alone for the three tools on the fixed and the disturbed wall, then all together in
     /// a Latin hypercube; a table per sweep, figures and report.md in --out. Tables already
     /// there are resumed
@@ -202,7 +203,7 @@ enum Command {
         #[arg(long)]
         quick: bool,
         /// Only these factors, comma-separated (default: all): mass, kenv, wall, noise,
-        /// delay, period, torque-limit
+        /// delay, period, lag, torque-limit
         #[arg(long, value_name = "A,B,...")]
         factors: Option<String>,
         /// Replace the tables in --out instead of resuming them

@@ -373,3 +373,26 @@ fn a_reader_that_has_gone_ends_the_answer_quietly() {
         );
     }
 }
+
+#[test]
+fn the_robustness_help_names_every_factor_of_the_study() {
+    let out = cosim(&["robustness", "--help"]);
+    assert!(out.status.success());
+    let help = String::from_utf8_lossy(&out.stdout);
+    // The words of the --factors option's help, up to the next option.
+    let option = help
+        .split("--factors")
+        .nth(1)
+        .and_then(|rest| rest.split("--").next())
+        .unwrap_or_else(|| panic!("no --factors in `cosim robustness --help`:\n{help}"));
+    let listed: Vec<&str> = option
+        .split(|c: char| c == ',' || c == ':' || c.is_whitespace())
+        .collect();
+    for f in cosim::robustness::factors::FACTORS {
+        assert!(
+            listed.contains(&f.key),
+            "`cosim robustness --help` does not list the factor {} under --factors:{option}",
+            f.key
+        );
+    }
+}
