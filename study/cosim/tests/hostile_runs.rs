@@ -319,6 +319,17 @@ range = [3e5, 1e6]
 count = 8
 "#;
 
+/// A sweep that lasts seconds (100 runs of 2 s at 1 ms, some 20-40 ms each),
+/// so that a signal or a second sweep comes while it runs, however fast the machine.
+const LONG_SWEEP: &str = r#"
+scenario = "fixed-rigid"
+stop = 2.0
+[[factor]]
+name = "controller.kEnv"
+range = [3e5, 1e6]
+count = 100
+"#;
+
 /// The table's rows without the wall time (the last column).
 fn rows(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path)
@@ -354,7 +365,7 @@ fn sweep_command(dir: &Path, out: &Path, extra: &[&str]) -> Command {
 fn a_sweep_interrupted_by_a_signal_keeps_whole_rows_and_resumes() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("tmp")).unwrap();
-    std::fs::write(dir.path().join("sweep.toml"), SWEEP).unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), LONG_SWEEP).unwrap();
     let whole = dir.path().join("whole.csv");
     let o = sweep_command(dir.path(), &whole, &["--in-process"])
         .output()
@@ -371,7 +382,7 @@ fn a_sweep_interrupted_by_a_signal_keeps_whole_rows_and_resumes() {
     assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("interrupted by SIGINT"), "{stderr}");
     let kept = rows(&table);
-    assert!(kept.len() < 9, "the sweep ran to its end: {stderr}");
+    assert!(kept.len() < 101, "the sweep ran to its end: {stderr}");
     assert!(rows(&whole).starts_with(&kept[..1]));
     for row in &kept[1..] {
         assert!(rows(&whole).contains(row), "{row}");
@@ -388,7 +399,7 @@ fn a_sweep_interrupted_by_a_signal_keeps_whole_rows_and_resumes() {
 fn a_second_sweep_on_a_table_being_written_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("tmp")).unwrap();
-    std::fs::write(dir.path().join("sweep.toml"), SWEEP).unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), LONG_SWEEP).unwrap();
     let table = dir.path().join("table.csv");
     let mut first = sweep_command(dir.path(), &table, &["--jobs", "1"])
         .spawn()
@@ -407,7 +418,7 @@ fn a_second_sweep_on_a_table_being_written_is_refused() {
         "{}",
         String::from_utf8_lossy(&first.stderr)
     );
-    assert_eq!(rows(&table).len(), 9);
+    assert_eq!(rows(&table).len(), 101);
 }
 
 #[test]
