@@ -88,6 +88,7 @@ pub fn shared_library(interpreter: &Path) -> Result<PathBuf, String> {
 /// symbols; or why it cannot.
 #[cfg(unix)]
 pub fn preload(interpreter: Option<&Path>) -> Result<PathBuf, String> {
+    use crate::fmu::binary::loader_reason;
     use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
     let interpreter = interpreter.unwrap_or(Path::new(DEFAULT_INTERPRETER));
     let library = shared_library(interpreter)?;
@@ -95,7 +96,7 @@ pub fn preload(interpreter: Option<&Path>) -> Result<PathBuf, String> {
     // runtime's own data (the interpreter starts when the FMU calls Py_Initialize); the
     // path is the library the interpreter names as its own.
     let loaded = unsafe { Library::open(Some(&library), RTLD_NOW | RTLD_GLOBAL) }
-        .map_err(|e| format!("{}: {}", library.display(), reason(&e)))?;
+        .map_err(|e| format!("{}: {}", library.display(), loader_reason(&e)))?;
     // Kept loaded for the process's life: the interpreter an FMU starts in it is never
     // finalized, and its symbols stay bound in the FMU's code.
     std::mem::forget(loaded);
@@ -106,22 +107,6 @@ pub fn preload(interpreter: Option<&Path>) -> Result<PathBuf, String> {
 #[cfg(not(unix))]
 pub fn preload(_interpreter: Option<&Path>) -> Result<PathBuf, String> {
     Err("preloading a Python runtime is supported on Linux and macOS only".to_owned())
-}
-
-/// An error and every source under it, as one line: the loader's own reason included
-/// ("dlopen failed: …: undefined symbol: _Py_NoneStruct").
-pub fn reason(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        let next = s.to_string();
-        if !text.contains(&next) {
-            text.push_str(": ");
-            text.push_str(&next);
-        }
-        source = s.source();
-    }
-    text
 }
 
 #[cfg(test)]
@@ -161,26 +146,5 @@ mod tests {
         assert!(e.contains("/nonexistent/python3"), "{e}");
         assert!(e.contains("install Python 3"), "{e}");
         assert!(e.contains("--python or COSIM_PYTHON"), "{e}");
-    }
-
-    #[test]
-    fn the_chain_of_sources_is_one_line() {
-        #[derive(Debug)]
-        struct Outer(std::io::Error);
-        impl std::fmt::Display for Outer {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("dlopen failed")
-            }
-        }
-        impl std::error::Error for Outer {
-            fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-                Some(&self.0)
-            }
-        }
-        let e = Outer(std::io::Error::other("undefined symbol: _Py_NoneStruct"));
-        assert_eq!(
-            reason(&e),
-            "dlopen failed: undefined symbol: _Py_NoneStruct"
-        );
     }
 }
